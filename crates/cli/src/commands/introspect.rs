@@ -1,0 +1,104 @@
+//! `quadgait gaits`, `quadgait fsm`, `quadgait schedule`: introspection of the gait layer.
+
+use clap::Args;
+use experiments::gait_core::{GaitId, SchedulerConfig};
+use experiments::introspect::{self, ScheduleRequest};
+
+use super::print_json;
+use crate::CliError;
+
+/// Parses a gait name for clap; the error lists the valid names.
+pub fn parse_gait(s: &str) -> Result<GaitId, String> {
+    s.parse::<GaitId>().map_err(|e| e.to_string())
+}
+
+#[derive(Args, Debug)]
+pub struct GaitsArgs {
+    /// Print a JSON array of {name, id, duty_factor, phase, period}.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn gaits(args: &GaitsArgs) -> Result<(), CliError> {
+    let rows = introspect::gait_table(&SchedulerConfig::default());
+    if args.json {
+        return print_json(&rows);
+    }
+    println!("{:<3} {:<9} {:>5}  {:>5} {:>5} {:>5} {:>5}  {:>8}", "id", "gait", "β", "φ_FR", "φ_FL", "φ_RR", "φ_RL", "T [s]");
+    for r in rows {
+        println!(
+            "{:<3} {:<9} {:>5.2}  {:>5.2} {:>5.2} {:>5.2} {:>5.2}  {:>8.3}",
+            r.id, r.name, r.duty_factor, r.phase[0], r.phase[1], r.phase[2], r.phase[3], r.period
+        );
+    }
+    Ok(())
+}
+
+#[derive(Args, Debug)]
+pub struct FsmArgs {
+    /// The current gait (walk, trot, bound, run, trot-run).
+    #[arg(long, value_parser = parse_gait)]
+    from: GaitId,
+    /// The requested gait.
+    #[arg(long, value_parser = parse_gait)]
+    to: GaitId,
+    /// Print {"actions": [[from_id, to_id], …]}.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn fsm(args: &FsmArgs) -> Result<(), CliError> {
+    if args.json {
+        return print_json(&serde_json::json!({ "actions": introspect::fsm_actions(args.from, args.to) }));
+    }
+    let labels = introspect::fsm_action_labels(args.from, args.to);
+    println!("{}", serde_json::to_string(&labels).map_err(|e| CliError::Run(e.to_string()))?);
+    Ok(())
+}
+
+#[derive(Args, Debug)]
+pub struct ScheduleArgs {
+    /// The gait at t = 0.
+    #[arg(long, value_parser = parse_gait)]
+    gait: GaitId,
+    /// Length of the schedule in seconds.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    duration: f64,
+    /// Sampling interval in seconds.
+    #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
+    dt: f64,
+    /// Request this gait at time --at (the FSM orders the transitions).
+    #[arg(long, value_parser = parse_gait, requires = "at")]
+    to: Option<GaitId>,
+    /// Time of the --to request in seconds.
+    #[arg(long, requires = "to", allow_negative_numbers = true)]
+    at: Option<f64>,
+    /// Print the schedule as JSON ({dt, legs, rows: [{t, stance, gait, action, duty_factor, phase}]}).
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn schedule(args: &ScheduleArgs) -> Result<(), CliError> {
+    let request = ScheduleRequest {
+        gait: args.gait,
+        duration: args.duration,
+        dt: args.dt,
+        switch: args.to.zip(args.at),
+    };
+    let schedule = introspect::contact_schedule(&SchedulerConfig::default(), &request)
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    if args.json {
+        return print_json(&schedule);
+    }
+    println!("S = stance, - = swing");
+    println!("{:>7}  {}  {:<9} {:>5}  action", "t [s]", schedule.legs.join(" "), "gait", "β");
+    for r in &schedule.rows {
+        let marks: Vec<&str> = r.stance.iter().map(|&s| if s == 1 { "S " } else { "- " }).collect();
+        let action = r
+            .action
+            .map(|[a, b]| format!("{}→{}", GaitId::from_index(a).map_or("?", GaitId::name), GaitId::from_index(b).map_or("?", GaitId::name)))
+            .unwrap_or_default();
+        println!("{:>7.3}  {} {:<9} {:>5.3}  {}", r.t, marks.join(" "), r.gait, r.duty_factor, action);
+    }
+    Ok(())
+}

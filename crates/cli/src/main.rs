@@ -1,0 +1,84 @@
+//! `quadgait`: the command-line front of quadgait. Thin: arguments in, calls into `experiments`, text or
+//! JSON out. Bad input exits with status 2 and a one-line message naming the argument and the reason.
+
+mod commands;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser, Debug)]
+#[command(name = "quadgait", version, about = "Quadruped gait selection and locomotion on the simulated Unitree Go2")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// The five gaits: duty factor, lift-off phases (FR FL RR RL) and stride period.
+    Gaits(commands::introspect::GaitsArgs),
+    /// The FSM's action sequence from one gait to another.
+    Fsm(commands::introspect::FsmArgs),
+    /// The contact matrix of a gait over time, optionally through a transition.
+    Schedule(commands::introspect::ScheduleArgs),
+}
+
+/// A failure to report: bad input (exit 2) or a failed run (exit 1).
+#[derive(Debug)]
+pub enum CliError {
+    /// The user's input is wrong; the message names the argument, file or field and the reason.
+    Input(String),
+    /// The work itself failed.
+    Run(String),
+}
+
+impl CliError {
+    fn exit_code(&self) -> ExitCode {
+        match self {
+            CliError::Input(_) => ExitCode::from(2),
+            CliError::Run(_) => ExitCode::from(1),
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return report_clap_error(e),
+    };
+    let result = match cli.command {
+        Command::Gaits(args) => commands::introspect::gaits(&args),
+        Command::Fsm(args) => commands::introspect::fsm(&args),
+        Command::Schedule(args) => commands::introspect::schedule(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let (CliError::Input(msg) | CliError::Run(msg)) = &e;
+            eprintln!("error: {msg}");
+            e.exit_code()
+        }
+    }
+}
+
+/// Help and version go to stdout with status 0; an invalid value is reported on one line (clap's own
+/// first line, which names the argument and carries the parser's reason) with status 2.
+fn report_clap_error(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    match e.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            let _ = e.print();
+            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand { ExitCode::from(2) } else { ExitCode::SUCCESS }
+        }
+        ErrorKind::InvalidValue | ErrorKind::ValueValidation => {
+            let text = e.render().to_string();
+            eprintln!("{}", text.lines().next().unwrap_or("error: invalid value"));
+            ExitCode::from(2)
+        }
+        _ => {
+            let _ = e.print();
+            ExitCode::from(2)
+        }
+    }
+}

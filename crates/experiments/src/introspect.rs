@@ -1,0 +1,202 @@
+//! Introspection of the gait layer: the gait table, FSM action sequences and contact schedules, as
+//! plain data (serialisable) for the CLI and the Python package.
+
+use gait_core::{ActionPlan, GaitId, GaitScheduler, Leg, SchedulerConfig};
+use serde::Serialize;
+
+/// One row of the gait table.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GaitRow {
+    /// Gait name ("walk" … "trot-run").
+    pub name: &'static str,
+    /// FSM state number 0..4.
+    pub id: usize,
+    /// Duty factor β.
+    pub duty_factor: f64,
+    /// Lift-off phases φ in leg order FR, FL, RR, RL.
+    pub phase: [f64; 4],
+    /// Stride period in seconds.
+    pub period: f64,
+}
+
+/// The five gaits with the periods of `config`.
+pub fn gait_table(config: &SchedulerConfig) -> Vec<GaitRow> {
+    GaitId::ALL
+        .iter()
+        .map(|&g| {
+            let gait = config.periods.gait(g);
+            GaitRow { name: g.name(), id: g.index(), duty_factor: gait.duty_factor(), phase: gait.phase(), period: gait.period() }
+        })
+        .collect()
+}
+
+/// The FSM's action sequence for event E_`to` in state `from`, as (from id, to id) pairs.
+pub fn fsm_actions(from: GaitId, to: GaitId) -> Vec<[usize; 2]> {
+    ActionPlan::between(from, to).iter().map(|a| [a.from().index(), a.to().index()]).collect()
+}
+
+/// The same sequence as labels, e.g. `"trot-run→trot"`.
+pub fn fsm_action_labels(from: GaitId, to: GaitId) -> Vec<String> {
+    ActionPlan::between(from, to).iter().map(|a| a.to_string()).collect()
+}
+
+/// A request for a contact schedule.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScheduleRequest {
+    /// The gait at t = 0.
+    pub gait: GaitId,
+    /// Length of the schedule in seconds (> 0).
+    pub duration: f64,
+    /// Sampling interval in seconds (> 0).
+    pub dt: f64,
+    /// A gait requested at a time: `(gait, t)`.
+    pub switch: Option<(GaitId, f64)>,
+}
+
+/// One sample of a contact schedule.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ScheduleRow {
+    /// Time in seconds.
+    pub t: f64,
+    /// 1 for stance, 0 for swing, in leg order FR, FL, RR, RL.
+    pub stance: [u8; 4],
+    /// The last gait reached.
+    pub gait: &'static str,
+    /// The transition in progress as (from id, to id), if any.
+    pub action: Option<[usize; 2]>,
+    /// Instantaneous duty factor β(t).
+    pub duty_factor: f64,
+    /// Instantaneous lift-off phases φ(t).
+    pub phase: [f64; 4],
+}
+
+/// A contact schedule: the contact matrix over time.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Schedule {
+    /// Sampling interval in seconds.
+    pub dt: f64,
+    /// Leg names in column order.
+    pub legs: [&'static str; 4],
+    /// The samples, from t = 0 to the duration inclusive.
+    pub rows: Vec<ScheduleRow>,
+}
+
+/// Why a schedule could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum ScheduleRequestError {
+    /// A non-positive or non-finite duration.
+    #[error("--duration: {0} s is not a finite positive number")]
+    Duration(f64),
+    /// A non-positive or non-finite sampling interval.
+    #[error("--dt: {0} s is not a finite positive number")]
+    Dt(f64),
+    /// A switch time outside [0, duration].
+    #[error("--at: {at} s is outside the schedule [0, {duration}] s")]
+    SwitchTime {
+        /// The rejected time.
+        at: f64,
+        /// The schedule's duration.
+        duration: f64,
+    },
+    /// The scheduler refused the configuration.
+    #[error("{0}")]
+    Scheduler(#[from] gait_core::ScheduleError),
+}
+
+/// The internal step of the scheduler when sampling a schedule (samples may be coarser).
+const SCHEDULE_SUBSTEP: f64 = 0.001;
+
+/// Samples the contact schedule of `request` with scheduler `config`.
+pub fn contact_schedule(config: &SchedulerConfig, request: &ScheduleRequest) -> Result<Schedule, ScheduleRequestError> {
+    let &ScheduleRequest { gait, duration, dt, switch } = request;
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(ScheduleRequestError::Duration(duration));
+    }
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(ScheduleRequestError::Dt(dt));
+    }
+    if let Some((_, at)) = switch {
+        if !(at.is_finite() && (0.0..=duration).contains(&at)) {
+            return Err(ScheduleRequestError::SwitchTime { at, duration });
+        }
+    }
+    let mut scheduler = GaitScheduler::new(*config, gait)?;
+    let samples = (duration / dt + 1e-9).floor() as usize;
+    let mut rows = Vec::with_capacity(samples + 1);
+    let mut pending = switch;
+    for k in 0..=samples {
+        advance_to(&mut scheduler, k as f64 * dt, &mut pending)?;
+        let params = scheduler.params();
+        rows.push(ScheduleRow {
+            t: k as f64 * dt,
+            stance: scheduler.contacts().map(|c| u8::from(c.is_stance())),
+            gait: scheduler.gait().name(),
+            action: scheduler.action().map(|a| [a.from().index(), a.to().index()]),
+            duty_factor: params.duty_factor(),
+            phase: params.phase(),
+        });
+    }
+    Ok(Schedule { dt, legs: Leg::ALL.map(Leg::name), rows })
+}
+
+/// Steps `scheduler` to time `t` in sub-steps of at most 1 ms, serving the `pending` request at its time.
+fn advance_to(
+    scheduler: &mut GaitScheduler,
+    t: f64,
+    pending: &mut Option<(GaitId, f64)>,
+) -> Result<(), gait_core::ScheduleError> {
+    loop {
+        if let Some((target, at)) = *pending {
+            if at <= scheduler.time() + 1e-12 {
+                scheduler.request(target)?;
+                *pending = None;
+            }
+        }
+        let left = t - scheduler.time();
+        if left <= 1e-12 {
+            return Ok(());
+        }
+        let mut h = left.min(SCHEDULE_SUBSTEP);
+        if let Some((_, at)) = *pending {
+            h = h.min(at - scheduler.time());
+        }
+        scheduler.step(h)?;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fsm_actions_from_trot_run_to_run() {
+        assert_eq!(fsm_actions(GaitId::TrotRun, GaitId::Run), vec![[4, 1], [1, 2], [2, 3]]);
+        assert_eq!(fsm_action_labels(GaitId::TrotRun, GaitId::Run), vec!["trot-run→trot", "trot→bound", "bound→run"]);
+    }
+
+    #[test]
+    fn a_schedule_with_a_switch_ends_in_the_new_gait() {
+        let config = SchedulerConfig::default();
+        let s = contact_schedule(
+            &config,
+            &ScheduleRequest { gait: GaitId::Trot, duration: 1.5, dt: 0.05, switch: Some((GaitId::Bound, 0.4)) },
+        )
+        .unwrap();
+        assert_eq!(s.rows.len(), 31);
+        assert_eq!(s.rows[0].gait, "trot");
+        assert!(s.rows.iter().any(|r| r.action == Some([1, 2])));
+        let last = s.rows.last().unwrap();
+        assert_eq!(last.gait, "bound");
+        assert_eq!(last.stance[0], last.stance[1], "front legs together in a bound");
+    }
+
+    #[test]
+    fn bad_requests_name_the_argument() {
+        let config = SchedulerConfig::default();
+        let bad = |r: ScheduleRequest| contact_schedule(&config, &r).unwrap_err().to_string();
+        let ok = ScheduleRequest { gait: GaitId::Trot, duration: 1.0, dt: 0.05, switch: None };
+        assert!(bad(ScheduleRequest { duration: -1.0, ..ok }).starts_with("--duration"));
+        assert!(bad(ScheduleRequest { dt: 0.0, ..ok }).starts_with("--dt"));
+        assert!(bad(ScheduleRequest { switch: Some((GaitId::Walk, 2.0)), ..ok }).starts_with("--at"));
+    }
+}

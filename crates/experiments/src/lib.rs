@@ -1,0 +1,11 @@
+//! # experiments
+//!
+//! Composes quadgait's crates into what a user runs: introspection of the gait layer, trials, sweeps,
+//! the multi-gait strategy and its baselines, recordings and plots. The `quadgait` binary is a thin
+//! argument layer over this crate; the Python package is a thin layer over it too.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod introspect;
+
+pub use gait_core;

@@ -1,0 +1,39 @@
+//! Serialised forms of gait ids, gaits and velocity-gait maps, and their validation on load.
+
+use gait_core::{Gait, GaitId, GaitMap, TerrainClass};
+
+#[test]
+fn a_map_round_trips_through_json() {
+    let mut m = GaitMap::new(&[0.3, 0.5, 0.7, 0.9]).unwrap();
+    m.insert(TerrainClass::Flat, 0.1, &[GaitId::Trot, GaitId::Trot, GaitId::Run, GaitId::Run]).unwrap();
+    m.insert(TerrainClass::Flat, 0.9, &[GaitId::Trot; 4]).unwrap();
+    m.insert(TerrainClass::Slope, 0.5, &[GaitId::Trot, GaitId::Trot, GaitId::Trot, GaitId::TrotRun]).unwrap();
+    let json = serde_json::to_string(&m).unwrap();
+    assert!(json.starts_with(r#"{"speeds":[0.3,0.5,0.7,0.9],"entries":[{"terrain":"flat","c":0.1,"gaits":["trot","trot","run","run"]}"#), "{json}");
+    let back: GaitMap = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, m);
+    assert_eq!(back.lookup(TerrainClass::Slope, 0.5, 1.0), Ok(GaitId::TrotRun));
+}
+
+#[test]
+fn invalid_map_files_are_rejected_with_the_field_named() {
+    let err = |s: &str| serde_json::from_str::<GaitMap>(s).unwrap_err().to_string();
+    assert!(err(r#"{"speeds":[0.5,0.3],"entries":[]}"#).contains("speeds[1]"));
+    assert!(err(r#"{"speeds":[0.3],"entries":[{"terrain":"flat","c":2.0,"gaits":["trot"]}]}"#).contains("entries[0].c"));
+    assert!(err(r#"{"speeds":[0.3,0.5],"entries":[{"terrain":"flat","c":0.5,"gaits":["trot"]}]}"#).contains("entries[0].gaits"));
+    assert!(err(r#"{"speeds":[0.3],"entries":[{"terrain":"mud","c":0.5,"gaits":["trot"]}]}"#).contains("mud"));
+    assert!(err(r#"{"speeds":[0.3],"entries":[{"terrain":"flat","c":0.5,"gaits":["gallop"]}]}"#).contains("gallop"));
+    assert!(err(r#"{"speeds":[0.3],"entries":[],"extra":1}"#).contains("extra"));
+}
+
+#[test]
+fn gaits_deserialise_only_when_valid() {
+    let g: Gait = serde_json::from_str(r#"{"duty_factor":0.6,"phase":[0.0,0.5,0.25,0.75],"period":0.4}"#).unwrap();
+    assert_eq!(g.duty_factor(), 0.6);
+    let e = serde_json::from_str::<Gait>(r#"{"duty_factor":1.2,"phase":[0.0,0.5,0.25,0.75],"period":0.4}"#).unwrap_err();
+    assert!(e.to_string().contains("duty_factor 1.2"), "{e}");
+    let e = serde_json::from_str::<Gait>(r#"{"duty_factor":0.5,"phase":[0.0,1.5,0.25,0.75],"period":0.4}"#).unwrap_err();
+    assert!(e.to_string().contains("leg FL"), "{e}");
+    assert_eq!(serde_json::to_string(&GaitId::TrotRun).unwrap(), r#""trot-run""#);
+    assert_eq!(serde_json::from_str::<GaitId>("4").unwrap(), GaitId::TrotRun);
+}
