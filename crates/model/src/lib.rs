@@ -1,0 +1,36 @@
+//! # quadgait-model
+//!
+//! The immutable models quadgait simulates and controls, with no simulator in them:
+//!
+//! - [`RobotModel`]: a quadruped loaded from URDF ([`RobotModel::from_urdf_file`]). Visuals are ignored,
+//!   links without `<inertial>` are massless, fixed joints are merged into their parent body (mass,
+//!   COM, inertia by the parallel-axis rule, colliders moved along), and the twelve actuated joints are
+//!   found by leg (FR, FL, RR, RL) and role (hip, thigh, calf). Every value is validated; an error names
+//!   the file, the element and the reason.
+//! - Leg kinematics ([`RobotModel::leg_kinematics`]): foot position and Jacobian in the base frame, from
+//!   the loaded joint origins and axes; the whole-body composite inertia ([`RobotModel::composite_inertia`]).
+//! - [`Terrain`]: flat, uniform slopes and piecewise courses, with height, normal and slope-pitch queries.
+//!
+//! Conventions (SPEC.md): SI units, world x forward, y left, z up; leg order FR, FL, RR, RL; joint
+//! order per leg hip, thigh, calf.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod error;
+mod kinematics;
+mod mesh;
+mod robot;
+mod terrain;
+mod urdf;
+
+pub use error::{ModelError, ModelErrorKind};
+pub use kinematics::{CompositeInertia, LegKinematics};
+pub use robot::{
+    ActuatedJoint, Body, Collider, JointRole, LegChain, RobotModel, Shape, JOINT_COUNT, LEG_COUNT, LEG_NAMES,
+};
+pub use terrain::{Terrain, TerrainError, TerrainSegment};
+
+/// Poses, vectors and matrices used throughout (nalgebra, f64).
+pub mod math {
+    pub use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
+}

@@ -1,0 +1,280 @@
+//! Terrains: a ground profile z(x) made of straight sections (constant across y), with height, normal
+//! and slope queries. The simulator builds its static colliders from the same sections, so the
+//! controller, the metrics and the physics agree on the ground.
+//!
+//! Named terrains (`Terrain::parse`), with their documented defaults (lengths in metres, angles in degrees):
+//!
+//! | spec | profile |
+//! |---|---|
+//! | `flat` | level ground |
+//! | `slope:DEG` | a uniform incline of DEG (uphill along +x; negative is downhill), through x = 0 |
+//! | `flat-slope[:flat=4,length=8,deg=12]` | level to x = flat, then the incline for `length`, then level |
+//! | `continuous-slope[:flat=2,length=4]` | level, then 8°, 12° and 18° inclines of `length` each, then level |
+//! | `up-down[:flat=2,up=5,down=5,deg=12]` | level, up `deg` for `up`, down `deg` for `down`, then level |
+//!
+//! Every terrain runs from x = −10 m to x = 200 m and is 20 m wide (y ∈ [−10, 10]); a robot starts at
+//! x = 0. The *course* of a terrain ends where its last incline ends ([`Terrain::course_end`]).
+
+use std::fmt;
+
+use nalgebra::Vector3;
+
+/// Where every terrain starts along x (m).
+const X_MIN: f64 = -10.0;
+/// Where every terrain ends along x (m).
+const X_MAX: f64 = 200.0;
+/// Terrain width across y (m).
+const WIDTH: f64 = 20.0;
+
+/// One straight section of the ground profile.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TerrainSegment {
+    /// Start along x (m).
+    pub x0: f64,
+    /// End along x (m).
+    pub x1: f64,
+    /// Height at `x0` (m).
+    pub z0: f64,
+    /// Inclination in rad: positive rises along +x.
+    pub angle: f64,
+}
+
+impl TerrainSegment {
+    /// Height at the section's end (m).
+    pub fn z1(&self) -> f64 {
+        self.z0 + (self.x1 - self.x0) * self.angle.tan()
+    }
+}
+
+/// A terrain that cannot be built from its description.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TerrainError {
+    /// The name is not one of the terrains.
+    #[error("unknown terrain '{0}'; valid: flat, slope:DEG, flat-slope, continuous-slope, up-down")]
+    Unknown(String),
+    /// A parameter is malformed, unknown or out of range.
+    #[error("terrain '{terrain}': {reason}")]
+    Parameter {
+        /// The terrain spec.
+        terrain: String,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// A ground profile z(x), constant across y.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Terrain {
+    name: String,
+    segments: Vec<TerrainSegment>,
+    course_end: Option<f64>,
+}
+
+impl fmt::Display for Terrain {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.name)
+    }
+}
+
+/// Parses `key=value,key=value` parameters, allowing only `allowed` keys.
+fn parse_params<'a>(spec: &str, params: Option<&'a str>, allowed: &[&str]) -> Result<Vec<(&'a str, f64)>, TerrainError> {
+    let err = |reason: String| TerrainError::Parameter { terrain: spec.to_string(), reason };
+    let Some(params) = params else { return Ok(Vec::new()) };
+    let mut out = Vec::new();
+    for item in params.split(',') {
+        let (key, value) = item.split_once('=').ok_or_else(|| err(format!("parameter '{item}' is not key=value")))?;
+        let key = key.trim();
+        if !allowed.contains(&key) {
+            return Err(err(format!("unknown parameter '{key}' (allowed: {})", allowed.join(", "))));
+        }
+        let v: f64 = value.trim().parse().map_err(|_| err(format!("{key}: '{value}' is not a number")))?;
+        if !v.is_finite() {
+            return Err(err(format!("{key}: {v} is not finite")));
+        }
+        out.push((key, v));
+    }
+    Ok(out)
+}
+
+impl Terrain {
+    /// Builds a terrain from its spec string (see the module docs).
+    pub fn parse(spec: &str) -> Result<Terrain, TerrainError> {
+        let (name, params) = match spec.split_once(':') {
+            Some((n, p)) => (n, Some(p)),
+            None => (spec, None),
+        };
+        let err = |reason: String| TerrainError::Parameter { terrain: spec.to_string(), reason };
+        let get = |list: &[(&str, f64)], key: &str, default: f64| list.iter().rev().find(|(k, _)| *k == key).map_or(default, |(_, v)| *v);
+        let length = |list: &[(&str, f64)], key: &str, default: f64, min: f64| {
+            let v = get(list, key, default);
+            if v >= min && v <= 100.0 { Ok(v) } else { Err(err(format!("{key} = {v} m is outside [{min}, 100]"))) }
+        };
+        let angle = |deg: f64| {
+            if deg.abs() < 45.0 { Ok(deg.to_radians()) } else { Err(err(format!("deg = {deg}° is outside (−45°, 45°)"))) }
+        };
+        match name {
+            "flat" => {
+                if params.is_some() {
+                    return Err(err("flat takes no parameters".into()));
+                }
+                Ok(Terrain::flat())
+            }
+            "slope" => {
+                let deg_text = params.ok_or_else(|| err("give the angle as slope:DEG, e.g. slope:12".into()))?;
+                let deg: f64 = deg_text.trim().parse().map_err(|_| err(format!("angle '{deg_text}' is not a number of degrees")))?;
+                if !deg.is_finite() {
+                    return Err(err(format!("angle {deg} is not finite")));
+                }
+                Ok(Terrain::slope(angle(deg)?, spec))
+            }
+            "flat-slope" => {
+                let p = parse_params(spec, params, &["flat", "length", "deg"])?;
+                Ok(Terrain::profile(spec, length(&p, "flat", 4.0, 0.0)?, &[(length(&p, "length", 8.0, 0.5)?, angle(get(&p, "deg", 12.0))?)]))
+            }
+            "continuous-slope" => {
+                let p = parse_params(spec, params, &["flat", "length"])?;
+                let l = length(&p, "length", 4.0, 0.5)?;
+                Ok(Terrain::profile(spec, length(&p, "flat", 2.0, 0.0)?, &[(l, 8f64.to_radians()), (l, 12f64.to_radians()), (l, 18f64.to_radians())]))
+            }
+            "up-down" => {
+                let p = parse_params(spec, params, &["flat", "up", "down", "deg"])?;
+                let a = angle(get(&p, "deg", 12.0))?;
+                Ok(Terrain::profile(spec, length(&p, "flat", 2.0, 0.0)?, &[(length(&p, "up", 5.0, 0.5)?, a), (length(&p, "down", 5.0, 0.5)?, -a)]))
+            }
+            _ => Err(TerrainError::Unknown(spec.to_string())),
+        }
+    }
+
+    /// Level ground at z = 0.
+    pub fn flat() -> Terrain {
+        Terrain { name: "flat".into(), segments: vec![TerrainSegment { x0: X_MIN, x1: X_MAX, z0: 0.0, angle: 0.0 }], course_end: None }
+    }
+
+    /// A uniform incline of `angle` rad through the origin (uphill along +x for a positive angle).
+    pub fn slope(angle: f64, name: &str) -> Terrain {
+        Terrain {
+            name: name.to_string(),
+            segments: vec![TerrainSegment { x0: X_MIN, x1: X_MAX, z0: X_MIN * angle.tan(), angle }],
+            course_end: None,
+        }
+    }
+
+    /// Level ground up to x = `flat`, then the sections `(length, angle)` in order, then level ground.
+    pub fn profile(name: &str, flat: f64, sections: &[(f64, f64)]) -> Terrain {
+        let mut segments = vec![TerrainSegment { x0: X_MIN, x1: flat, z0: 0.0, angle: 0.0 }];
+        let (mut x, mut z) = (flat, 0.0);
+        for &(length, angle) in sections {
+            let s = TerrainSegment { x0: x, x1: x + length, z0: z, angle };
+            z = s.z1();
+            x = s.x1;
+            segments.push(s);
+        }
+        segments.push(TerrainSegment { x0: x, x1: X_MAX, z0: z, angle: 0.0 });
+        Terrain { name: name.to_string(), segments, course_end: Some(x) }
+    }
+
+    /// The spec this terrain was built from.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The straight sections, in order along x.
+    pub fn segments(&self) -> &[TerrainSegment] {
+        &self.segments
+    }
+
+    /// Width across y (m), centred on y = 0.
+    pub fn width(&self) -> f64 {
+        WIDTH
+    }
+
+    /// Where the course ends along x (the end of the last incline), for terrains that are courses.
+    pub fn course_end(&self) -> Option<f64> {
+        self.course_end
+    }
+
+    /// The section under x (the first or last section beyond the ends).
+    pub fn segment_at(&self, x: f64) -> &TerrainSegment {
+        let i = self.segments.partition_point(|s| s.x1 <= x).min(self.segments.len() - 1);
+        &self.segments[i]
+    }
+
+    /// Ground height at (x, y), m.
+    pub fn height(&self, x: f64, _y: f64) -> f64 {
+        let s = self.segment_at(x);
+        s.z0 + (x - s.x0) * s.angle.tan()
+    }
+
+    /// Inclination of the ground along +x at (x, y), rad (positive uphill).
+    pub fn slope_angle(&self, x: f64, _y: f64) -> f64 {
+        self.segment_at(x).angle
+    }
+
+    /// The pitch a base aligned with the ground at (x, y) would have, in the SPEC convention (pitch
+    /// positive = nose down): uphill along +x gives a negative pitch.
+    pub fn slope_pitch(&self, x: f64, y: f64) -> f64 {
+        -self.slope_angle(x, y)
+    }
+
+    /// Upward unit normal of the ground at (x, y).
+    pub fn normal(&self, x: f64, y: f64) -> Vector3<f64> {
+        let a = self.slope_angle(x, y);
+        Vector3::new(-a.sin(), 0.0, a.cos())
+    }
+
+    /// Lowest ground height anywhere (m).
+    pub fn min_height(&self) -> f64 {
+        self.segments.iter().map(|s| s.z0.min(s.z1())).fold(f64::INFINITY, f64::min)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn named_terrains_and_their_geometry() {
+        let f = Terrain::parse("flat").unwrap();
+        assert_eq!(f.height(3.0, 1.0), 0.0);
+        assert_eq!(f.normal(3.0, 0.0), Vector3::new(0.0, 0.0, 1.0));
+        let s = Terrain::parse("slope:12").unwrap();
+        let t = 12f64.to_radians();
+        assert!((s.height(1.0, 0.0) - t.tan()).abs() < 1e-12);
+        assert!((s.slope_pitch(5.0, 0.0) + t).abs() < 1e-12, "uphill along +x pitches the nose up (negative)");
+        let fs = Terrain::parse("flat-slope").unwrap();
+        assert_eq!(fs.height(3.9, 0.0), 0.0);
+        assert!((fs.height(12.0, 0.0) - 8.0 * t.tan()).abs() < 1e-12);
+        assert!((fs.height(50.0, 0.0) - 8.0 * t.tan()).abs() < 1e-12, "level on top");
+        assert_eq!(fs.course_end(), Some(12.0));
+        let cs = Terrain::parse("continuous-slope").unwrap();
+        assert_eq!(cs.segments().len(), 5);
+        assert!((cs.slope_angle(11.0, 0.0) - 18f64.to_radians()).abs() < 1e-12);
+        let ud = Terrain::parse("up-down:deg=10,up=3,down=3").unwrap();
+        assert!((ud.height(5.0, 0.0) - 3.0 * 10f64.to_radians().tan()).abs() < 1e-12, "the ridge");
+        assert!(ud.slope_angle(6.0, 0.0) < 0.0);
+        assert!(ud.height(8.0, 0.0).abs() < 1e-12, "back down");
+        assert_eq!(ud.course_end(), Some(8.0));
+    }
+
+    #[test]
+    fn heights_are_continuous_at_every_kink() {
+        for spec in ["flat-slope", "continuous-slope", "up-down"] {
+            let t = Terrain::parse(spec).unwrap();
+            for w in t.segments().windows(2) {
+                assert!((w[0].z1() - w[1].z0).abs() < 1e-12, "{spec}");
+                assert_eq!(w[0].x1, w[1].x0);
+            }
+        }
+    }
+
+    #[test]
+    fn bad_specs_are_errors_naming_the_part() {
+        assert_eq!(Terrain::parse("mud"), Err(TerrainError::Unknown("mud".into())));
+        assert!(Terrain::parse("slope").unwrap_err().to_string().contains("slope:DEG"));
+        assert!(Terrain::parse("slope:abc").unwrap_err().to_string().contains("'abc'"));
+        assert!(Terrain::parse("slope:60").unwrap_err().to_string().contains("60"));
+        assert!(Terrain::parse("flat-slope:lenght=3").unwrap_err().to_string().contains("unknown parameter 'lenght'"));
+        assert!(Terrain::parse("up-down:up=-1").unwrap_err().to_string().contains("up = -1"));
+        assert!(Terrain::parse("flat:1").is_err());
+    }
+}

@@ -1,0 +1,86 @@
+//! The project's Go2 model loads as a quadruped with the official mass properties and kinematics.
+
+use quadgait_model::math::Vector3;
+use quadgait_model::{JointRole, RobotModel, LEG_NAMES};
+
+fn go2() -> RobotModel {
+    RobotModel::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/go2/go2.urdf")).expect("the project's Go2 loads")
+}
+
+#[test]
+fn fixed_links_are_merged_into_thirteen_bodies_with_the_official_mass() {
+    let m = go2();
+    assert_eq!(m.bodies.len(), 13);
+    assert_eq!(m.joints.len(), 12);
+    assert!((m.total_mass() - 16.087).abs() < 1e-9, "{}", m.total_mass());
+    // The base carries the head and the four hip rotors; each calf carries its foot.
+    let base = &m.bodies[0];
+    assert_eq!(base.name, "base");
+    assert!((base.mass - (6.921 + 0.002 + 4.0 * 0.089)).abs() < 1e-12);
+    let calf = &m.bodies[m.legs[0].foot_body];
+    assert_eq!(calf.name, "FR_calf");
+    assert!((calf.mass - 0.194).abs() < 1e-12);
+    assert!(calf.links.iter().any(|l| l.name == "FR_foot"));
+}
+
+#[test]
+fn joints_are_in_canonical_order_with_their_limits() {
+    let m = go2();
+    for (leg, name) in LEG_NAMES.iter().enumerate() {
+        for (k, role) in ["hip", "thigh", "calf"].iter().enumerate() {
+            let j = &m.joints[3 * leg + k];
+            assert_eq!(j.name, format!("{name}_{role}_joint"));
+            assert_eq!(j.role as usize, k);
+            assert_eq!(j.leg, leg);
+        }
+    }
+    assert_eq!(m.effort_limits(), [23.7, 23.7, 45.43, 23.7, 23.7, 45.43, 23.7, 23.7, 45.43, 23.7, 23.7, 45.43]);
+    assert_eq!(m.joints[JointRole::Calf as usize].lower, -2.7227);
+    assert_eq!(m.joints[3 + 1].upper, 3.4907, "front thigh");
+    assert_eq!(m.joints[6 + 1].upper, 4.5379, "rear thigh");
+}
+
+#[test]
+fn leg_kinematics_match_the_reference_stand_geometry() {
+    // controller.md: at (0, 0.9, −1.8) the foot centres are at x 0.192 (front) / −0.195 (rear),
+    // y ±0.142, z −0.266 from the base.
+    let m = go2();
+    for leg in 0..4 {
+        let k = m.leg_kinematics(leg, [0.0, 0.9, -1.8]);
+        let front = leg < 2;
+        let right = leg % 2 == 0;
+        assert!((k.foot.x - if front { 0.192 } else { -0.195 }).abs() < 2e-3, "{}: {}", LEG_NAMES[leg], k.foot);
+        assert!((k.foot.y - if right { -0.142 } else { 0.142 }).abs() < 1e-3);
+        assert!((k.foot.z + 0.266).abs() < 2e-3, "{}", k.foot.z);
+    }
+}
+
+#[test]
+fn the_jacobian_matches_finite_differences() {
+    let m = go2();
+    let q = [0.1, 0.7, -1.4];
+    for leg in 0..4 {
+        let k = m.leg_kinematics(leg, q);
+        for c in 0..3 {
+            let mut qp = q;
+            let mut qm = q;
+            qp[c] += 1e-6;
+            qm[c] -= 1e-6;
+            let d: Vector3<f64> = (m.leg_kinematics(leg, qp).foot - m.leg_kinematics(leg, qm).foot) / 2e-6;
+            assert!((d - k.jacobian.column(c)).norm() < 1e-7, "leg {leg} column {c}");
+        }
+    }
+}
+
+#[test]
+fn composite_inertia_matches_the_reference_single_rigid_body() {
+    // controller.md (Pinocchio on the official URDF): at (0, 0.9, −1.8) COM (−0.00169, 0, −0.0176),
+    // Ixx 0.1656, Iyy 0.5012, Izz 0.5621, Ixz −0.0156.
+    let m = go2();
+    let ci = m.composite_inertia(&[0.0, 0.9, -1.8, 0.0, 0.9, -1.8, 0.0, 0.9, -1.8, 0.0, 0.9, -1.8]);
+    assert!((ci.mass - 16.087).abs() < 1e-9);
+    assert!((ci.com - Vector3::new(-0.00169, 0.0, -0.0176)).norm() < 2e-4, "{}", ci.com);
+    for (got, want) in [(ci.inertia[(0, 0)], 0.1656), (ci.inertia[(1, 1)], 0.5012), (ci.inertia[(2, 2)], 0.5621), (ci.inertia[(0, 2)], -0.0156)] {
+        assert!((got - want).abs() < 1e-3, "{got} vs {want}");
+    }
+}
