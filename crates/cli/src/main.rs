@@ -22,6 +22,10 @@ enum Command {
     Fsm(commands::introspect::FsmArgs),
     /// The contact matrix of a gait over time, optionally through a transition.
     Schedule(commands::introspect::ScheduleArgs),
+    /// Hold the robot's home pose under joint PD and report height, tilt and foot forces.
+    Stand(commands::sim::StandArgs),
+    /// Benchmarks (medians over repeated runs).
+    Bench(commands::sim::BenchArgs),
 }
 
 /// A failure to report: bad input (exit 2) or a failed run (exit 1).
@@ -51,6 +55,8 @@ fn main() -> ExitCode {
         Command::Gaits(args) => commands::introspect::gaits(&args),
         Command::Fsm(args) => commands::introspect::fsm(&args),
         Command::Schedule(args) => commands::introspect::schedule(&args),
+        Command::Stand(args) => commands::sim::stand(&args),
+        Command::Bench(args) => commands::sim::bench(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

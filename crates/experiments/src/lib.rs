@@ -6,6 +6,10 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod bench;
 pub mod introspect;
+pub mod stand;
 
 pub use gait_core;
+pub use quadgait_model;
+pub use sim_rapier;

@@ -30,6 +30,17 @@ pub use robot::{
 };
 pub use terrain::{Terrain, TerrainError, TerrainSegment};
 
+/// The project's Unitree Go2 model (`models/go2/go2.urdf`), embedded so the tools work from any folder.
+pub const GO2_URDF: &str = include_str!("../../../models/go2/go2.urdf");
+
+impl RobotModel {
+    /// The project's Go2 model, from the embedded [`GO2_URDF`].
+    pub fn go2() -> RobotModel {
+        RobotModel::from_urdf_str(GO2_URDF, std::path::Path::new("."), std::path::Path::new("models/go2/go2.urdf (embedded)"))
+            .expect("the embedded Go2 model is valid (tested)")
+    }
+}
+
 /// Poses, vectors and matrices used throughout (nalgebra, f64).
 pub mod math {
     pub use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};

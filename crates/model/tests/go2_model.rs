@@ -84,3 +84,43 @@ fn composite_inertia_matches_the_reference_single_rigid_body() {
         assert!((got - want).abs() < 1e-3, "{got} vs {want}");
     }
 }
+
+#[test]
+fn a_collision_mesh_next_to_the_file_becomes_a_convex_hull() {
+    use quadgait_model::Shape;
+    let dir = std::env::temp_dir().join(format!("quadgait-mesh-test-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    // A 0.3 × 0.1 × 0.1 box as twelve triangles.
+    let (hx, hy, hz) = (0.15f32, 0.05f32, 0.05f32);
+    let v = |i: u8| stl_io::Vector::new([if i & 1 == 0 { -hx } else { hx }, if i & 2 == 0 { -hy } else { hy }, if i & 4 == 0 { -hz } else { hz }]);
+    let faces = [[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1], [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]];
+    let triangles: Vec<stl_io::Triangle> =
+        faces.iter().map(|f| stl_io::Triangle { normal: stl_io::Vector::new([0.0, 0.0, 0.0]), vertices: [v(f[0]), v(f[1]), v(f[2])] }).collect();
+    let mut file = std::fs::File::create(dir.join("meshes/trunk.stl")).unwrap();
+    stl_io::write_stl(&mut file, triangles.iter()).unwrap();
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/go2/go2.urdf")).unwrap().replacen(
+        r#"<geometry><box size="0.3762 0.0935 0.114"/></geometry>
+    </collision>"#,
+        r#"<geometry><mesh filename="package://go2_description/meshes/trunk.stl" scale="2 1 1"/></geometry>
+    </collision>"#,
+        1,
+    );
+    let urdf = dir.join("urdf/go2.urdf");
+    std::fs::create_dir_all(urdf.parent().unwrap()).unwrap();
+    std::fs::write(&urdf, text).unwrap();
+    let m = RobotModel::from_urdf_file(&urdf).unwrap();
+    let hull = m.bodies[0].colliders.iter().find_map(|c| match &c.shape {
+        Shape::ConvexHull { points } => Some(points.clone()),
+        _ => None,
+    });
+    let points = hull.expect("the base's collider is the mesh");
+    assert_eq!(points.len(), 8);
+    let max_x = points.iter().map(|p| p.x).fold(f64::MIN, f64::max);
+    assert!((max_x - 0.3).abs() < 1e-6, "scale applied: {max_x}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_embedded_model_is_the_file() {
+    assert_eq!(RobotModel::go2().bodies, go2().bodies);
+}

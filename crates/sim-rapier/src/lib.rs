@@ -1,0 +1,39 @@
+//! # sim-rapier
+//!
+//! The physics of quadgait: a quadruped [`RobotModel`](quadgait_model::RobotModel) as an articulated
+//! body in Rapier (rapier3d-f64, impulse joints, one rigid body per merged URDF body), standing on a
+//! [`Terrain`](quadgait_model::Terrain) of static colliders. It knows nothing of gaits or controllers:
+//! each step takes twelve joint torques and answers the robot's state.
+//!
+//! ```no_run
+//! use quadgait_model::{RobotModel, Terrain};
+//! use sim_rapier::{SimConfig, Simulator};
+//!
+//! let model = RobotModel::from_urdf_file("models/go2/go2.urdf")?;
+//! let mut sim = Simulator::new(&model, &Terrain::flat(), SimConfig::default())?;
+//! sim.spawn_standing(&[0.0, 0.9, -1.8].repeat(4).try_into().unwrap(), 0.0, 0.0)?;
+//! let report = sim.step(&[0.0; 12])?;
+//! let state = sim.state();
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! Modelling choices (see [`SimConfig`] for the numbers):
+//! - Torques are clamped to the URDF effort limits; each step reports which joints were clamped.
+//! - Joint position limits are enforced by Rapier within (−π, π) (a range wider than that, such as the
+//!   Go2 thigh's 3.49 rad upper limit, is capped just inside π: Rapier measures angles in (−π, π]).
+//! - Coulomb friction (one friction constraint per contact point), restitution 0, friction μ of the
+//!   terrain; robot bodies collide with the terrain only (no self-collision).
+//! - Rotor reflected inertia (armature) is **not** modelled. A joint-space inertia term has no
+//!   counterpart in maximal coordinates: adding it to a child body's inertia would also resist the
+//!   rotation of the whole robot (on the Go2 it would add ≈16 % to the body's pitch inertia). The rotors'
+//!   mass is included (they are fixed links of the URDF). The consequence is a lighter knee and hip in
+//!   swing (the Go2 calf's reflected inertia ≈ 0.0165 kg·m² against ≈ 0.003 kg·m² of link inertia about
+//!   the knee); stance, where the ground carries the leg, is little affected.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod build;
+mod convert;
+mod simulator;
+
+pub use simulator::{FootContact, RobotState, SimConfig, SimError, Simulator, StepReport};

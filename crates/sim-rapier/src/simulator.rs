@@ -1,0 +1,416 @@
+//! The simulator: spawn, step with joint torques, read the state.
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use quadgait_model::{RobotModel, Terrain, JOINT_COUNT, LEG_COUNT};
+use std::f64::consts::PI;
+
+use crate::build::{build, World};
+use crate::convert::{pose_from_rapier, pose_to_rapier, rot_from_rapier, vec_from_rapier, vec_to_rapier};
+
+/// Simulation settings. Defaults: dt 1 ms, μ 0.8, 4 solver iterations, no extra joint damping, g 9.81.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimConfig {
+    /// Time step in seconds (default 0.001).
+    pub dt: f64,
+    /// Coulomb friction coefficient between the robot and the terrain (default 0.8).
+    pub friction: f64,
+    /// Rapier solver iterations per step (default 4).
+    pub solver_iterations: usize,
+    /// Viscous joint damping in N·m·s/rad added to the URDF's `<dynamics damping>` (default 0).
+    pub joint_damping: f64,
+    /// Gravitational acceleration in m/s², acting along −z (default 9.81).
+    pub gravity: f64,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig { dt: 0.001, friction: 0.8, solver_iterations: 4, joint_damping: 0.0, gravity: 9.81 }
+    }
+}
+
+impl SimConfig {
+    /// Checks every field; the error names the field and the reason.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let bad = |field: &'static str, reason: String| Err(SimError::Config { field, reason });
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.01) {
+            return bad("dt", format!("{} s is outside (0, 0.01]", self.dt));
+        }
+        if !(self.friction.is_finite() && self.friction >= 0.0) {
+            return bad("friction", format!("{} is not a non-negative number", self.friction));
+        }
+        if !(1..=100).contains(&self.solver_iterations) {
+            return bad("solver_iterations", format!("{} is outside 1..=100", self.solver_iterations));
+        }
+        if !(self.joint_damping.is_finite() && self.joint_damping >= 0.0) {
+            return bad("joint_damping", format!("{} is not a non-negative number", self.joint_damping));
+        }
+        if !(self.gravity.is_finite() && self.gravity >= 0.0) {
+            return bad("gravity", format!("{} is not a non-negative number", self.gravity));
+        }
+        Ok(())
+    }
+}
+
+/// Why the simulator refused or stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// An invalid setting.
+    #[error("simulator setting {field}: {reason}")]
+    Config {
+        /// The field.
+        field: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// A collider the physics cannot represent.
+    #[error("link '{link}': {reason}")]
+    Collider {
+        /// The link.
+        link: String,
+        /// Why.
+        reason: String,
+    },
+    /// A terrain the physics cannot represent.
+    #[error("terrain: {0}")]
+    Terrain(String),
+    /// A commanded torque that is not finite.
+    #[error("torque for joint '{joint}' is {value}, not a finite number")]
+    NonFiniteTorque {
+        /// The joint.
+        joint: String,
+        /// The value.
+        value: f64,
+    },
+    /// An invalid spawn request.
+    #[error("spawn: {0}")]
+    Spawn(String),
+    /// The simulation produced a non-finite state.
+    #[error("the simulation diverged at t = {time:.3} s: the robot state is no longer finite")]
+    Diverged {
+        /// Simulated time of the step that diverged.
+        time: f64,
+    },
+}
+
+/// The robot's state after a step. Velocities are in the world frame; the base linear velocity is that
+/// of the base link's origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotState {
+    /// Simulated time in seconds.
+    pub time: f64,
+    /// Base link origin in the world (m).
+    pub base_position: Vector3<f64>,
+    /// Base orientation in the world.
+    pub base_orientation: UnitQuaternion<f64>,
+    /// Linear velocity of the base origin, world frame (m/s).
+    pub base_linear_velocity: Vector3<f64>,
+    /// Angular velocity of the base, world frame (rad/s).
+    pub base_angular_velocity: Vector3<f64>,
+    /// Joint angles in canonical order (rad).
+    pub q: [f64; JOINT_COUNT],
+    /// Joint velocities in canonical order (rad/s).
+    pub qd: [f64; JOINT_COUNT],
+}
+
+impl RobotState {
+    /// Base orientation as (roll, pitch, yaw), ZYX convention; pitch positive = nose down.
+    pub fn roll_pitch_yaw(&self) -> (f64, f64, f64) {
+        self.base_orientation.euler_angles()
+    }
+
+    /// The base pose as an isometry.
+    pub fn base_pose(&self) -> Isometry3<f64> {
+        Isometry3::from_parts(Translation3::from(self.base_position), self.base_orientation)
+    }
+
+    /// True if every number is finite.
+    pub fn is_finite(&self) -> bool {
+        self.base_position.iter().chain(self.base_linear_velocity.iter()).chain(self.base_angular_velocity.iter()).all(|v| v.is_finite())
+            && self.base_orientation.coords.iter().all(|v| v.is_finite())
+            && self.q.iter().chain(self.qd.iter()).all(|v| v.is_finite())
+    }
+}
+
+/// One foot's contact with the terrain during the last step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FootContact {
+    /// True if the terrain pushed on the foot.
+    pub in_contact: bool,
+    /// Normal contact force (N).
+    pub normal_force: f64,
+    /// Direction of the normal force on the foot (unit, world frame, from the ground into the foot);
+    /// zero when not in contact. Friction forces are not reported.
+    pub normal: Vector3<f64>,
+}
+
+/// What one step did with the commanded torques.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepReport {
+    /// The torques applied, after clamping to the effort limits (N·m).
+    pub applied: [f64; JOINT_COUNT],
+    /// Bit i is set if joint i's command exceeded its effort limit and was clamped.
+    pub clamped: u16,
+}
+
+impl StepReport {
+    /// Number of joints clamped this step.
+    pub fn clamped_count(&self) -> u32 {
+        self.clamped.count_ones()
+    }
+}
+
+/// Per-joint data the step needs, taken from the model once.
+#[derive(Clone, Debug)]
+struct JointData {
+    parent: usize,
+    child: usize,
+    /// Rotation of the joint frame in the parent body frame.
+    origin_rotation: UnitQuaternion<f64>,
+    /// Axis in the child frame.
+    axis: Vector3<f64>,
+    effort: f64,
+    damping: f64,
+}
+
+/// A quadruped in Rapier on a terrain.
+pub struct Simulator {
+    config: SimConfig,
+    world: World,
+    joints: Vec<JointData>,
+    joint_names: Vec<String>,
+    body_names: Vec<String>,
+    model: RobotModel,
+    terrain: Terrain,
+    state: RobotState,
+    applied: [f64; JOINT_COUNT],
+    clamp_count: u64,
+    steps: u64,
+}
+
+impl Simulator {
+    /// Builds the simulator for `model` on `terrain`. The robot starts 1 m above the origin at q = 0;
+    /// call [`Simulator::spawn`] or [`Simulator::spawn_standing`].
+    pub fn new(model: &RobotModel, terrain: &Terrain, config: SimConfig) -> Result<Simulator, SimError> {
+        config.validate()?;
+        let world = build(model, terrain, &config)?;
+        let joints = model
+            .joints
+            .iter()
+            .map(|j| JointData {
+                parent: j.parent,
+                child: j.child,
+                origin_rotation: j.origin.rotation,
+                axis: j.axis.into_inner(),
+                effort: j.effort,
+                damping: j.damping + config.joint_damping,
+            })
+            .collect();
+        let zero = RobotState {
+            time: 0.0,
+            base_position: Vector3::zeros(),
+            base_orientation: UnitQuaternion::identity(),
+            base_linear_velocity: Vector3::zeros(),
+            base_angular_velocity: Vector3::zeros(),
+            q: [0.0; JOINT_COUNT],
+            qd: [0.0; JOINT_COUNT],
+        };
+        let mut sim = Simulator {
+            config,
+            world,
+            joints,
+            joint_names: model.joints.iter().map(|j| j.name.clone()).collect(),
+            body_names: model.bodies.iter().map(|b| b.name.clone()).collect(),
+            model: model.clone(),
+            terrain: terrain.clone(),
+            state: zero,
+            applied: [0.0; JOINT_COUNT],
+            clamp_count: 0,
+            steps: 0,
+        };
+        sim.spawn(&Isometry3::translation(0.0, 0.0, 1.0), &[0.0; JOINT_COUNT])?;
+        Ok(sim)
+    }
+
+    /// The settings in use.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// The robot model simulated.
+    pub fn model(&self) -> &RobotModel {
+        &self.model
+    }
+
+    /// The terrain simulated.
+    pub fn terrain(&self) -> &Terrain {
+        &self.terrain
+    }
+
+    /// Joint names in canonical order.
+    pub fn joint_names(&self) -> &[String] {
+        &self.joint_names
+    }
+
+    /// Places the robot at `base` (pose of the base link in the world) with joint angles `q`, at rest,
+    /// and resets the clock to 0.
+    pub fn spawn(&mut self, base: &Isometry3<f64>, q: &[f64; JOINT_COUNT]) -> Result<(), SimError> {
+        if !q.iter().all(|v| v.is_finite()) || !base.translation.vector.iter().all(|v| v.is_finite()) {
+            return Err(SimError::Spawn("the base pose and the joint angles must be finite".into()));
+        }
+        let mut poses = vec![Isometry3::identity(); self.model.bodies.len()];
+        self.model.body_poses(base, q, &mut poses);
+        for (h, pose) in self.world.bodies.iter().zip(&poses) {
+            let rb = &mut self.world.physics.bodies[*h];
+            rb.set_position(pose_to_rapier(pose), true);
+            rb.set_linvel(vec_to_rapier(&Vector3::zeros()), true);
+            rb.set_angvel(vec_to_rapier(&Vector3::zeros()), true);
+            rb.reset_torques(true);
+        }
+        self.state.q = *q;
+        self.state.time = 0.0;
+        self.applied = [0.0; JOINT_COUNT];
+        self.clamp_count = 0;
+        self.steps = 0;
+        self.refresh_state();
+        Ok(())
+    }
+
+    /// Places the robot with joint angles `q` standing on the terrain at (x, y): the base aligned with
+    /// the ground's slope, heading +x, the lowest foot touching the ground.
+    pub fn spawn_standing(&mut self, q: &[f64; JOINT_COUNT], x: f64, y: f64) -> Result<(), SimError> {
+        let pitch = self.terrain.slope_pitch(x, y);
+        let rotation = UnitQuaternion::from_euler_angles(0.0, pitch, 0.0);
+        let mut base = Isometry3::from_parts(Translation3::new(x, y, 0.0), rotation);
+        let gap = (0..LEG_COUNT)
+            .map(|leg| {
+                let k = self.model.leg_kinematics(leg, [q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]]);
+                let foot = base.transform_point(&k.foot.into());
+                foot.z - self.model.legs[leg].foot_radius - self.terrain.height(foot.x, foot.y)
+            })
+            .fold(f64::INFINITY, f64::min);
+        base.translation.vector.z -= gap;
+        self.spawn(&base, q)
+    }
+
+    /// Advances the simulation by one step with the commanded joint torques `tau` (canonical order,
+    /// N·m). Torques beyond a joint's effort limit are clamped to it; the report says which.
+    pub fn step(&mut self, tau: &[f64; JOINT_COUNT]) -> Result<StepReport, SimError> {
+        let mut clamped = 0u16;
+        for (i, (&t, j)) in tau.iter().zip(&self.joints).enumerate() {
+            if !t.is_finite() {
+                return Err(SimError::NonFiniteTorque { joint: self.joint_names[i].clone(), value: t });
+            }
+            let c = t.clamp(-j.effort, j.effort);
+            if c != t {
+                clamped |= 1 << i;
+            }
+            self.applied[i] = c;
+        }
+        self.clamp_count += u64::from(clamped.count_ones());
+        let bodies = &mut self.world.physics.bodies;
+        for h in &self.world.bodies {
+            bodies[*h].reset_torques(false);
+        }
+        for (i, j) in self.joints.iter().enumerate() {
+            let parent_rotation = rot_from_rapier(*bodies[self.world.bodies[j.parent]].rotation());
+            let axis = parent_rotation * (j.origin_rotation * j.axis);
+            let torque = vec_to_rapier(&(axis * (self.applied[i] - j.damping * self.state.qd[i])));
+            bodies[self.world.bodies[j.child]].add_torque(torque, false);
+            bodies[self.world.bodies[j.parent]].add_torque(-torque, false);
+        }
+        self.world.physics.step();
+        self.steps += 1;
+        self.state.time = self.steps as f64 * self.config.dt;
+        self.refresh_state();
+        if !self.state.is_finite() {
+            return Err(SimError::Diverged { time: self.state.time });
+        }
+        Ok(StepReport { applied: self.applied, clamped })
+    }
+
+    /// The state after the last step (or spawn).
+    pub fn state(&self) -> &RobotState {
+        &self.state
+    }
+
+    /// The torques applied in the last step, after clamping (N·m).
+    pub fn applied_torques(&self) -> &[f64; JOINT_COUNT] {
+        &self.applied
+    }
+
+    /// Mechanical power of each joint motor in the last step, τ·q̇ (W); negative when braking.
+    pub fn joint_power(&self) -> [f64; JOINT_COUNT] {
+        std::array::from_fn(|i| self.applied[i] * self.state.qd[i])
+    }
+
+    /// How many joint torques were clamped since the last spawn (one per joint per step).
+    pub fn clamp_count(&self) -> u64 {
+        self.clamp_count
+    }
+
+    /// Contact of each foot (FR FL RR RL) with the terrain in the last step.
+    pub fn foot_contacts(&self) -> [FootContact; LEG_COUNT] {
+        let np = &self.world.physics.narrow_phase;
+        let inv_dt = 1.0 / self.config.dt;
+        self.world.feet.map(|foot| {
+            let mut weighted = Vector3::zeros();
+            let mut normal_force = 0.0;
+            for pair in np.contact_pairs_with(foot) {
+                // Manifold normals point from collider1 to collider2; the ground pushes the foot away
+                // from itself.
+                let sign = if pair.collider1 == foot { -1.0 } else { 1.0 };
+                normal_force += pair.total_impulse_magnitude() * inv_dt;
+                weighted += sign * vec_from_rapier(pair.total_impulse()) * inv_dt;
+            }
+            let normal = if normal_force > 0.0 { weighted.normalize() } else { Vector3::zeros() };
+            FootContact { in_contact: normal_force > 0.0, normal_force, normal }
+        })
+    }
+
+    /// The first non-foot body touching the terrain (penetrating or in contact), if any, by name.
+    pub fn non_foot_ground_contact(&self) -> Option<&str> {
+        let np = &self.world.physics.narrow_phase;
+        for &(collider, body) in &self.world.others {
+            for pair in np.contact_pairs_with(collider) {
+                let touching = pair.manifolds().iter().any(|m| m.points.iter().any(|p| p.dist <= 1e-4));
+                if touching {
+                    return Some(&self.body_names[body]);
+                }
+            }
+        }
+        None
+    }
+
+    /// World pose of every body, in model order (base first).
+    pub fn body_poses(&self) -> Vec<Isometry3<f64>> {
+        self.world.bodies.iter().map(|h| pose_from_rapier(self.world.physics.bodies[*h].position())).collect()
+    }
+
+    fn refresh_state(&mut self) {
+        let bodies = &self.world.physics.bodies;
+        let base = &bodies[self.world.bodies[0]];
+        let pose = pose_from_rapier(base.position());
+        let com = vec_from_rapier(base.center_of_mass());
+        let omega = vec_from_rapier(base.angvel());
+        self.state.base_position = pose.translation.vector;
+        self.state.base_orientation = pose.rotation;
+        self.state.base_angular_velocity = omega;
+        self.state.base_linear_velocity = vec_from_rapier(base.linvel()) + omega.cross(&(pose.translation.vector - com));
+        for (i, j) in self.joints.iter().enumerate() {
+            let parent = &bodies[self.world.bodies[j.parent]];
+            let child = &bodies[self.world.bodies[j.child]];
+            let pr = rot_from_rapier(*parent.rotation());
+            let cr = rot_from_rapier(*child.rotation());
+            // child = parent · origin · R(axis, q): the remaining rotation is about the axis.
+            let rel = (pr * j.origin_rotation).inverse() * cr;
+            let s = rel.imag().dot(&j.axis);
+            let raw = 2.0 * s.atan2(rel.w);
+            // Unwrap to the angle nearest the previous one (the Go2 thigh may pass ±π).
+            let prev = self.state.q[i];
+            let turns = ((prev - raw) / (2.0 * PI)).round();
+            self.state.q[i] = raw + turns * 2.0 * PI;
+            let axis_world = pr * (j.origin_rotation * j.axis);
+            self.state.qd[i] = (vec_from_rapier(child.angvel()) - vec_from_rapier(parent.angvel())).dot(&axis_world);
+        }
+    }
+}

@@ -1,0 +1,172 @@
+//! The simulator against physics a user can check by hand: an analytic joint acceleration, the weight
+//! carried by the feet, a PD stand that holds, torque limits, contact detection and determinism.
+
+use quadgait_model::{RobotModel, Terrain};
+use sim_rapier::{SimConfig, SimError, Simulator};
+
+const HOME: [f64; 12] = [0.0, 0.9, -1.8, 0.0, 0.9, -1.8, 0.0, 0.9, -1.8, 0.0, 0.9, -1.8];
+
+fn go2() -> RobotModel {
+    RobotModel::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/go2/go2.urdf")).unwrap()
+}
+
+/// Joint PD toward `target` (Kp 100, Kd 2), for `seconds`; returns the largest tilt seen after 1 s (deg).
+fn pd_stand(sim: &mut Simulator, target: &[f64; 12], seconds: f64) -> f64 {
+    let steps = (seconds / sim.config().dt).round() as usize;
+    let mut max_tilt: f64 = 0.0;
+    for k in 0..steps {
+        let s = *sim.state();
+        let tau: [f64; 12] = std::array::from_fn(|i| 100.0 * (target[i] - s.q[i]) - 2.0 * s.qd[i]);
+        sim.step(&tau).unwrap();
+        if k as f64 * sim.config().dt > 1.0 {
+            let (r, p, _) = sim.state().roll_pitch_yaw();
+            let relative_pitch = p - sim.terrain().slope_pitch(s.base_position.x, s.base_position.y);
+            max_tilt = max_tilt.max(r.abs().max(relative_pitch.abs()).to_degrees());
+        }
+    }
+    max_tilt
+}
+
+#[test]
+fn a_known_knee_torque_gives_the_analytic_acceleration() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/heavy_quadruped.urdf");
+    let model = RobotModel::from_urdf_file(path).unwrap();
+    let config = SimConfig { gravity: 0.0, ..SimConfig::default() };
+    let mut sim = Simulator::new(&model, &Terrain::flat(), config).unwrap();
+    sim.spawn(&nalgebra::Isometry3::translation(0.0, 0.0, 2.0), &[0.0; 12]).unwrap();
+    let tau = 0.3;
+    let mut cmd = [0.0; 12];
+    cmd[2] = tau; // FR knee
+    // I about the knee axis = 0.001 + 0.2 · 0.1² = 0.003 kg·m²  →  α = τ / I = 100 rad/s².
+    let expected = tau / (0.001 + 0.2 * 0.1 * 0.1);
+    let steps = 20;
+    for _ in 0..steps {
+        sim.step(&cmd).unwrap();
+    }
+    let alpha = sim.state().qd[2] / (steps as f64 * config.dt);
+    assert!((alpha - expected).abs() / expected < 0.005, "α = {alpha}, expected {expected}");
+    // Only that knee moved.
+    for (i, qd) in sim.state().qd.iter().enumerate() {
+        if i != 2 {
+            assert!(qd.abs() < 1e-3, "joint {i} moved: {qd}");
+        }
+    }
+}
+
+#[test]
+fn standing_feet_carry_the_weight_on_flat_and_on_a_slope() {
+    let model = go2();
+    let weight = model.total_mass() * 9.81;
+    for (terrain, angle) in [("flat", 0.0f64), ("slope:12", 12f64.to_radians())] {
+        let mut sim = Simulator::new(&model, &Terrain::parse(terrain).unwrap(), SimConfig::default()).unwrap();
+        sim.spawn_standing(&HOME, 0.0, 0.0).unwrap();
+        pd_stand(&mut sim, &HOME, 3.0);
+        let sum: f64 = sim.foot_contacts().iter().map(|c| c.normal_force).sum();
+        let expected = weight * angle.cos();
+        assert!((sum - expected).abs() / expected < 0.02, "{terrain}: Σ normal force {sum:.1} N, expected {expected:.1} N");
+        // The normals are the terrain's.
+        let n = sim.terrain().normal(0.0, 0.0);
+        for c in sim.foot_contacts() {
+            assert!((c.normal - n).norm() < 1e-6, "{terrain}: normal {} vs {}", c.normal, n);
+        }
+        assert!(sim.foot_contacts().iter().all(|c| c.in_contact));
+    }
+}
+
+#[test]
+fn the_pd_stand_holds_ten_seconds_on_flat_and_on_a_12_degree_slope() {
+    let model = go2();
+    for terrain in ["flat", "slope:12"] {
+        let mut sim = Simulator::new(&model, &Terrain::parse(terrain).unwrap(), SimConfig::default()).unwrap();
+        sim.spawn_standing(&HOME, 0.0, 0.0).unwrap();
+        let max_tilt = pd_stand(&mut sim, &HOME, 10.0);
+        let s = *sim.state();
+        let clearance = s.base_position.z - sim.terrain().height(s.base_position.x, 0.0);
+        assert!(clearance > 0.25, "{terrain}: base sagged to {clearance:.3} m");
+        assert!(s.base_position.x.abs() < 0.05, "{terrain}: slid {:.3} m", s.base_position.x);
+        assert!(sim.non_foot_ground_contact().is_none());
+        if terrain == "flat" {
+            assert!(max_tilt < 1.0, "tilt {max_tilt:.2}°");
+        } else {
+            assert!(max_tilt < 5.0, "tilt relative to the slope {max_tilt:.2}°");
+        }
+    }
+}
+
+#[test]
+fn torques_are_clamped_to_the_effort_limits_and_reported() {
+    let model = go2();
+    let mut sim = Simulator::new(&model, &Terrain::flat(), SimConfig::default()).unwrap();
+    sim.spawn_standing(&HOME, 0.0, 0.0).unwrap();
+    let mut cmd = [0.0; 12];
+    cmd[0] = 100.0; // FR hip, limit 23.7
+    cmd[2] = -50.0; // FR calf, limit 45.43
+    cmd[4] = 23.0; // FL thigh, within its limit
+    let report = sim.step(&cmd).unwrap();
+    assert_eq!(report.applied[0], 23.7);
+    assert_eq!(report.applied[2], -45.43);
+    assert_eq!(report.applied[4], 23.0);
+    assert_eq!(report.clamped, 0b101);
+    assert_eq!(report.clamped_count(), 2);
+    assert_eq!(sim.clamp_count(), 2);
+    assert_eq!(sim.joint_power()[0], 23.7 * sim.state().qd[0]);
+}
+
+#[test]
+fn without_torques_the_robot_collapses_onto_its_body() {
+    let model = go2();
+    let mut sim = Simulator::new(&model, &Terrain::flat(), SimConfig::default()).unwrap();
+    sim.spawn_standing(&HOME, 0.0, 0.0).unwrap();
+    let mut touched = None;
+    for _ in 0..2000 {
+        sim.step(&[0.0; 12]).unwrap();
+        if let Some(body) = sim.non_foot_ground_contact() {
+            touched = Some(body.to_string());
+            break;
+        }
+    }
+    assert!(touched.is_some(), "a body other than a foot must reach the ground; base at {:.3} m", sim.state().base_position.z);
+    assert!(sim.state().base_position.z < 0.2);
+}
+
+#[test]
+fn non_finite_input_is_an_error() {
+    let model = go2();
+    let mut sim = Simulator::new(&model, &Terrain::flat(), SimConfig::default()).unwrap();
+    let mut cmd = [0.0; 12];
+    cmd[5] = f64::NAN;
+    match sim.step(&cmd) {
+        Err(SimError::NonFiniteTorque { joint, .. }) => assert_eq!(joint, "FL_calf_joint"),
+        other => panic!("expected a non-finite torque error, got {other:?}"),
+    }
+    let mut q = HOME;
+    q[3] = f64::INFINITY;
+    assert!(matches!(sim.spawn_standing(&q, 0.0, 0.0), Err(SimError::Spawn(_))));
+    assert!(matches!(
+        Simulator::new(&model, &Terrain::flat(), SimConfig { dt: -1.0, ..SimConfig::default() }),
+        Err(SimError::Config { field: "dt", .. })
+    ));
+}
+
+#[test]
+fn the_same_start_gives_a_bit_identical_state_after_ten_seconds() {
+    let model = go2();
+    let run = |seed: u64| {
+        let mut sim = Simulator::new(&model, &Terrain::parse("slope:12").unwrap(), SimConfig::default()).unwrap();
+        // A seeded perturbation of the start pose (a small LCG, so the test needs no RNG crate).
+        let mut x = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let mut q = HOME;
+        for v in &mut q {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            *v += ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.02;
+        }
+        sim.spawn_standing(&q, 0.0, 0.0).unwrap();
+        pd_stand(&mut sim, &HOME, 10.0);
+        let s = *sim.state();
+        let mut bits: Vec<u64> = s.q.iter().chain(s.qd.iter()).map(|v| v.to_bits()).collect();
+        bits.extend(s.base_position.iter().chain(s.base_orientation.coords.iter()).map(|v| v.to_bits()));
+        bits
+    };
+    assert_eq!(run(7), run(7));
+    assert_ne!(run(7), run(8), "different seeds must differ");
+}
