@@ -3,7 +3,7 @@
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use quadgait_model::{RobotModel, Shape, Terrain};
-use rapier3d_f64::dynamics::{CoefficientCombineRule, FrictionModel, GenericJointBuilder, JointAxesMask, JointAxis, MassProperties, RigidBodyBuilder, RigidBodyHandle};
+use rapier3d_f64::dynamics::{CoefficientCombineRule, FrictionModel, GenericJointBuilder, ImpulseJointHandle, JointAxesMask, JointAxis, MassProperties, RigidBodyBuilder, RigidBodyHandle};
 use rapier3d_f64::geometry::{ColliderBuilder, ColliderHandle, Group, InteractionGroups, InteractionTestMode};
 use rapier3d_f64::pipeline::PhysicsWorld;
 
@@ -30,6 +30,8 @@ pub(crate) struct World {
     pub feet: [ColliderHandle; 4],
     /// Every other robot collider, with the index of the body it belongs to.
     pub others: Vec<(ColliderHandle, usize)>,
+    /// One impulse joint per actuated joint, with the position limits Rapier enforces for it (if any).
+    pub joints: Vec<(ImpulseJointHandle, Option<[f64; 2]>)>,
 }
 
 /// The rotation that takes the x axis onto `axis` (Rapier's revolute joints turn about their frame's x).
@@ -103,17 +105,23 @@ pub(crate) fn build(model: &RobotModel, terrain: &Terrain, config: &SimConfig) -
         bodies.push(handle);
     }
 
+    let mut joints = Vec::with_capacity(model.joints.len());
     for joint in &model.joints {
         let frame = x_onto(&joint.axis);
-        let mut builder = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+        let builder = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
             .local_frame1(pose_to_rapier(&(joint.origin * Isometry3::from_parts(Vector3::zeros().into(), frame))))
             .local_frame2(pose_to_rapier(&Isometry3::from_parts(Vector3::zeros().into(), frame)))
             .contacts_enabled(false);
         let (lo, hi) = (joint.lower.max(-std::f64::consts::PI + LIMIT_MARGIN), joint.upper.min(std::f64::consts::PI - LIMIT_MARGIN));
-        if lo < hi {
-            builder = builder.limits(JointAxis::AngX, [lo, hi]);
-        }
-        physics.impulse_joints.insert(bodies[joint.parent], bodies[joint.child], builder.build(), true);
+        // The limit values are stored now; the simulator switches the limit on only near them.
+        let mut generic = builder.build();
+        let limits = (lo < hi).then(|| {
+            generic.set_limits(JointAxis::AngX, [lo, hi]);
+            generic.limit_axes = JointAxesMask::empty();
+            [lo, hi]
+        });
+        let handle = physics.impulse_joints.insert(bodies[joint.parent], bodies[joint.child], generic, true);
+        joints.push((handle, limits));
     }
 
     // The terrain: each straight section as a slab whose top face is the section's surface. Where two
@@ -141,5 +149,5 @@ pub(crate) fn build(model: &RobotModel, terrain: &Terrain, config: &SimConfig) -
     }
 
     let feet = feet.map(|f| f.expect("the model marks one foot collider per leg"));
-    Ok(World { physics, bodies, feet, others })
+    Ok(World { physics, bodies, feet, others, joints })
 }

@@ -20,7 +20,11 @@
 //! Modelling choices (see [`SimConfig`] for the numbers):
 //! - Torques are clamped to the URDF effort limits; each step reports which joints were clamped.
 //! - Joint position limits are enforced by Rapier within (−π, π) (a range wider than that, such as the
-//!   Go2 thigh's 3.49 rad upper limit, is capped just inside π: Rapier measures angles in (−π, π]).
+//!   Go2 thigh's 3.49 rad upper limit, is capped just inside π: Rapier measures angles in (−π, π]). A
+//!   limit is handed to Rapier only while its joint is within 0.15 rad of it (each limit row costs
+//!   ≈30 % of a step). Rapier engages a limit once it is passed: a joint that hits its stop at speed
+//!   overshoots briefly (≈0.17 rad for a free Go2 hip arriving at 44 rad/s) and is pushed back at a
+//!   capped velocity (≈1.5 rad/s); at rest against a stop it holds within 1 mrad.
 //! - Coulomb friction (one friction constraint per contact point), restitution 0, friction μ of the
 //!   terrain; robot bodies collide with the terrain only (no self-collision).
 //! - Rotor reflected inertia (armature) is **not** modelled. A joint-space inertia term has no

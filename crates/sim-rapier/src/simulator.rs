@@ -4,6 +4,8 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use quadgait_model::{RobotModel, Terrain, JOINT_COUNT, LEG_COUNT};
 use std::f64::consts::PI;
 
+use rapier3d_f64::dynamics::JointAxesMask;
+
 use crate::build::{build, World};
 use crate::convert::{pose_from_rapier, pose_to_rapier, rot_from_rapier, vec_from_rapier, vec_to_rapier};
 
@@ -170,6 +172,8 @@ struct JointData {
     axis: Vector3<f64>,
     effort: f64,
     damping: f64,
+    /// Velocity limit (rad/s), bounding how far the joint can travel in one step.
+    velocity: f64,
 }
 
 /// A quadruped in Rapier on a terrain.
@@ -185,7 +189,15 @@ pub struct Simulator {
     applied: [f64; JOINT_COUNT],
     clamp_count: u64,
     steps: u64,
+    /// Bit i is set while Rapier enforces joint i's position limit.
+    limits_active: u16,
 }
+
+/// A joint's position limit is handed to Rapier while the joint is within this distance of it (rad).
+/// It must exceed the largest travel in one step (30 rad/s × 1 ms = 0.03 rad for the Go2 hips and
+/// thighs at dt = 1 ms; twice the velocity limit's travel is used where that is larger). Inactive
+/// limits are left out of Rapier because each one costs a constraint row (≈30 % of a step).
+const LIMIT_ACTIVATION: f64 = 0.15;
 
 impl Simulator {
     /// Builds the simulator for `model` on `terrain`. The robot starts 1 m above the origin at q = 0;
@@ -203,6 +215,7 @@ impl Simulator {
                 axis: j.axis.into_inner(),
                 effort: j.effort,
                 damping: j.damping + config.joint_damping,
+                velocity: j.velocity,
             })
             .collect();
         let zero = RobotState {
@@ -226,6 +239,7 @@ impl Simulator {
             applied: [0.0; JOINT_COUNT],
             clamp_count: 0,
             steps: 0,
+            limits_active: 0,
         };
         sim.spawn(&Isometry3::translation(0.0, 0.0, 1.0), &[0.0; JOINT_COUNT])?;
         Ok(sim)
@@ -272,6 +286,7 @@ impl Simulator {
         self.clamp_count = 0;
         self.steps = 0;
         self.refresh_state();
+        self.update_limits();
         Ok(())
     }
 
@@ -325,6 +340,7 @@ impl Simulator {
         if !self.state.is_finite() {
             return Err(SimError::Diverged { time: self.state.time });
         }
+        self.update_limits();
         Ok(StepReport { applied: self.applied, clamped })
     }
 
@@ -384,6 +400,23 @@ impl Simulator {
     /// World pose of every body, in model order (base first).
     pub fn body_poses(&self) -> Vec<Isometry3<f64>> {
         self.world.bodies.iter().map(|h| pose_from_rapier(self.world.physics.bodies[*h].position())).collect()
+    }
+
+    /// Hands Rapier the position limits of the joints that are near them, and takes the others away.
+    fn update_limits(&mut self) {
+        for (i, (handle, limits)) in self.world.joints.iter().enumerate() {
+            let Some([lo, hi]) = limits else { continue };
+            let q = self.state.q[i];
+            let margin = LIMIT_ACTIVATION.max(2.0 * self.joints[i].velocity * self.config.dt);
+            let near = q < lo + margin || q > hi - margin;
+            let bit = 1u16 << i;
+            if near != (self.limits_active & bit != 0) {
+                self.limits_active ^= bit;
+                if let Some(joint) = self.world.physics.impulse_joints.get_mut(*handle, false) {
+                    joint.data.limit_axes = if near { JointAxesMask::ANG_X } else { JointAxesMask::empty() };
+                }
+            }
+        }
     }
 
     fn refresh_state(&mut self) {

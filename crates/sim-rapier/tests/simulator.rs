@@ -170,3 +170,39 @@ fn the_same_start_gives_a_bit_identical_state_after_ten_seconds() {
     assert_eq!(run(7), run(7));
     assert_ne!(run(7), run(8), "different seeds must differ");
 }
+
+#[test]
+fn joint_position_limits_hold_under_full_torque() {
+    let model = go2();
+    let config = SimConfig { gravity: 0.0, ..SimConfig::default() };
+    let mut sim = Simulator::new(&model, &Terrain::flat(), config).unwrap();
+    sim.spawn(&nalgebra::Isometry3::translation(0.0, 0.0, 2.0), &HOME).unwrap();
+    // Full torque folding every knee (toward its lower limit) and opening every hip outward.
+    let cmd: [f64; 12] = std::array::from_fn(|i| match i % 3 {
+        0 => if (i / 3) % 2 == 0 { -23.7 } else { 23.7 },
+        1 => 0.0,
+        _ => -45.43,
+    });
+    let mut lowest = [f64::INFINITY; 12];
+    let mut highest = [f64::NEG_INFINITY; 12];
+    for _ in 0..1500 {
+        sim.step(&cmd).unwrap();
+        for (i, q) in sim.state().q.iter().enumerate() {
+            lowest[i] = lowest[i].min(*q);
+            highest[i] = highest[i].max(*q);
+        }
+    }
+    // A joint that hits its stop at speed (the free hips reach 44 rad/s here) overshoots briefly: Rapier
+    // engages a limit once it is passed and pushes back at a capped velocity. Then the stop holds.
+    for (i, j) in model.joints.iter().enumerate() {
+        assert!(lowest[i] > j.lower - 0.25 && highest[i] < j.upper + 0.25, "{}: [{:.3}, {:.3}] outside [{}, {}]", j.name, lowest[i], highest[i], j.lower, j.upper);
+        let q = sim.state().q[i];
+        assert!(q > j.lower - 0.003 && q < j.upper + 0.003, "{} rests at {q:.4}, outside [{}, {}]", j.name, j.lower, j.upper);
+    }
+    for leg in 0..4 {
+        let (hip, knee) = (3 * leg, 3 * leg + 2);
+        assert!((sim.state().q[knee] - model.joints[knee].lower).abs() < 0.003, "knee {leg} at its stop");
+        let stop = if leg % 2 == 0 { model.joints[hip].lower } else { model.joints[hip].upper };
+        assert!((sim.state().q[hip] - stop).abs() < 0.003, "hip {leg} at its stop");
+    }
+}

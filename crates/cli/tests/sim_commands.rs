@@ -1,0 +1,48 @@
+//! `quadgait stand` and `quadgait bench sim` as a user runs them.
+
+use std::process::{Command, Output};
+
+fn quadgait(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_quadgait")).args(args).output().expect("run quadgait")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = quadgait(args);
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+#[test]
+fn stand_json_reports_height_tilt_and_forces() {
+    let v = json(&["stand", "--duration", "2", "--json"]);
+    assert!((v["total_mass"].as_f64().unwrap() - 16.087).abs() < 1e-6);
+    let h = v["base_height"].as_f64().unwrap();
+    assert!((0.25..0.30).contains(&h), "base height {h}");
+    assert!(v["tilt_deg"].as_f64().unwrap() < 1.0);
+    assert_eq!(v["foot_forces"].as_array().unwrap().len(), 4);
+    assert!((v["force_sum_over_weight"].as_f64().unwrap() - 1.0).abs() < 0.02);
+    let slope = json(&["stand", "--terrain", "slope:12", "--duration", "2", "--json"]);
+    let expected = 12f64.to_radians().cos();
+    assert!((slope["force_sum_over_weight"].as_f64().unwrap() - expected).abs() < 0.02);
+}
+
+#[test]
+fn stand_reports_bad_input_with_status_2() {
+    let out = quadgait(&["stand", "--urdf", "/no/such/robot.urdf"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/robot.urdf"));
+    let out = quadgait(&["stand", "--terrain", "slope:abc"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--terrain"));
+    let out = quadgait(&["stand", "--duration", "-3"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--duration"));
+}
+
+#[test]
+fn bench_sim_json_has_steps_per_second_and_dt() {
+    let v = json(&["bench", "sim", "--steps", "300", "--repeats", "3", "--json"]);
+    assert!(v["steps_per_s"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["dt"], 0.001);
+    assert_eq!(v["repeats"], 3);
+}
