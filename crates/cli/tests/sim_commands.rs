@@ -46,3 +46,18 @@ fn bench_sim_json_has_steps_per_second_and_dt() {
     assert_eq!(v["dt"], 0.001);
     assert_eq!(v["repeats"], 3);
 }
+
+#[test]
+fn bench_mpc_json_has_one_object_per_horizon() {
+    let v = json(&["bench", "mpc", "--json"]);
+    let rows = v.as_array().unwrap();
+    let horizons: Vec<u64> = rows.iter().map(|r| r["horizon"].as_u64().unwrap()).collect();
+    assert_eq!(horizons, [10, 16, 20]);
+    for r in rows {
+        for key in ["median_ms", "p95_ms", "p99_ms", "max_ms"] {
+            assert!(r[key].as_f64().unwrap() > 0.0, "{key}");
+        }
+        assert!(r["median_ms"].as_f64() <= r["p99_ms"].as_f64());
+        assert!(r["p99_ms"].as_f64() <= r["max_ms"].as_f64());
+    }
+}

@@ -55,6 +55,8 @@ pub fn stand(args: &StandArgs) -> Result<(), CliError> {
 pub enum BenchTarget {
     /// Physics steps per second of the standing robot (one thread).
     Sim,
+    /// MPC solve times over a 200-solve receding-horizon trot at N = 10, 16, 20.
+    Mpc,
 }
 
 #[derive(Args, Debug)]
@@ -88,6 +90,24 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
                 "sim: {:.0} steps/s median over {} × {} steps (min {:.0}, max {:.0}), dt {} s → real-time factor {:.1}",
                 b.steps_per_s, b.repeats, b.steps, b.min_steps_per_s, b.max_steps_per_s, b.dt, b.rtf
             );
+        }
+        BenchTarget::Mpc => {
+            let model = experiments::quadgait_model::RobotModel::go2();
+            let results = [10, 16, 20]
+                .into_iter()
+                .map(|n| bench::bench_mpc(&model, n, 0.03, 50, 200))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| CliError::Run(e.to_string()))?;
+            if args.json {
+                return print_json(&results);
+            }
+            println!("MPC solve time over a 200-solve receding-horizon trot (dt_mpc 0.03 s, data update included):");
+            for r in results {
+                println!(
+                    "  N = {:>2}: median {:.3} ms, p95 {:.3} ms, p99 {:.3} ms, max {:.3} ms ({} iterations median, {} solvers set up)",
+                    r.horizon, r.median_ms, r.p95_ms, r.p99_ms, r.max_ms, r.median_iterations, r.setups
+                );
+            }
         }
     }
     Ok(())
