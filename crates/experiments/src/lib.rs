@@ -9,7 +9,9 @@
 pub mod bench;
 pub mod introspect;
 pub mod stand;
+pub mod trial;
 
 pub use gait_core;
 pub use quadgait_model;
 pub use sim_rapier;
+pub use control;

@@ -49,6 +49,32 @@ impl RobotModel {
         LegKinematics { foot, jacobian: Matrix3::from_columns(&columns) }
     }
 
+    /// The joint torques (hip, thigh, calf) that hold leg `leg`'s own bodies still against gravity, for
+    /// joint angles `q` and the gravity acceleration `gravity` expressed in the base frame (for an upright
+    /// base, (0, 0, −9.81)). Allocation-free.
+    pub fn leg_gravity_torques(&self, leg: usize, q: [f64; 3], gravity: &Vector3<f64>) -> Vector3<f64> {
+        let chain = &self.legs[leg];
+        let mut frame = Isometry3::identity();
+        let mut axes = [Vector3::zeros(); 3];
+        let mut origins = [Vector3::zeros(); 3];
+        let mut tau = Vector3::zeros();
+        for (k, &ji) in chain.joints.iter().enumerate() {
+            let joint = &self.joints[ji];
+            let at_joint = frame * joint.origin;
+            axes[k] = at_joint.rotation * joint.axis.into_inner();
+            origins[k] = at_joint.translation.vector;
+            frame = at_joint * joint_rotation(&joint.axis, q[k]);
+            // The body this joint moves: its weight loads this joint and every one above it.
+            let body = &self.bodies[joint.child];
+            let com = frame.transform_point(&body.com.into()).coords;
+            let weight = gravity * body.mass;
+            for j in 0..=k {
+                tau[j] -= axes[j].dot(&(com - origins[j]).cross(&weight));
+            }
+        }
+        tau
+    }
+
     /// The pose of every body in the world for a base pose and joint angles (canonical order); `out`
     /// must hold one pose per body.
     pub fn body_poses(&self, base: &Isometry3<f64>, q: &[f64; JOINT_COUNT], out: &mut [Isometry3<f64>]) {

@@ -124,3 +124,31 @@ fn a_collision_mesh_next_to_the_file_becomes_a_convex_hull() {
 fn the_embedded_model_is_the_file() {
     assert_eq!(RobotModel::go2().bodies, go2().bodies);
 }
+
+#[test]
+fn gravity_torques_hold_a_leg_still_by_virtual_work() {
+    // For a small joint motion δq, the work of the holding torques equals the rise in potential energy.
+    let m = go2();
+    let g = Vector3::new(0.3, -0.2, -9.81);
+    let q = [0.2, 0.8, -1.6];
+    for leg in 0..4 {
+        let tau = m.leg_gravity_torques(leg, q, &g);
+        let energy = |q: [f64; 3]| -> f64 {
+            let mut full = [0.0; 12];
+            full[3 * leg..3 * leg + 3].copy_from_slice(&q);
+            let mut poses = vec![quadgait_model::math::Isometry3::identity(); m.bodies.len()];
+            m.body_poses(&quadgait_model::math::Isometry3::identity(), &full, &mut poses);
+            m.legs[leg].joints.iter().map(|&j| {
+                let b = &m.bodies[m.joints[j].child];
+                -b.mass * g.dot(&poses[m.joints[j].child].transform_point(&b.com.into()).coords)
+            }).sum()
+        };
+        for k in 0..3 {
+            let (mut qp, mut qm) = (q, q);
+            qp[k] += 1e-6;
+            qm[k] -= 1e-6;
+            let d_energy = (energy(qp) - energy(qm)) / 2e-6;
+            assert!((tau[k] - d_energy).abs() < 1e-6, "leg {leg} joint {k}: {} vs {}", tau[k], d_energy);
+        }
+    }
+}

@@ -1,0 +1,188 @@
+//! Controller settings, each with its unit and default.
+
+use gait_core::{GaitId, GaitPeriods, SchedulerConfig};
+use mpc::{MpcConfig, MpcWeights};
+
+/// How each gait's stride period follows the commanded speed.
+///
+/// A stance foot sweeps v·β·T under the body; the period is the one that keeps that sweep at
+/// `stance_sweep`, bounded by the gait's longest and shortest period: T(v) = clamp(L / (β·v), T_min, T_max).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PeriodRule {
+    /// Target stance sweep L (m). Default 0.2.
+    pub stance_sweep: f64,
+    /// Longest period of each gait (s), used at low speed: walk 0.6, trot 0.4, bound 0.4, run 0.4, trot-run 0.4.
+    pub longest: [f64; 5],
+    /// Shortest period of each gait (s): walk 0.3, trot 0.17, bound 0.17, run 0.2, trot-run 0.2.
+    pub shortest: [f64; 5],
+}
+
+impl Default for PeriodRule {
+    fn default() -> Self {
+        PeriodRule { stance_sweep: 0.2, longest: [0.6, 0.4, 0.4, 0.4, 0.4], shortest: [0.3, 0.17, 0.17, 0.2, 0.2] }
+    }
+}
+
+impl PeriodRule {
+    /// The stride period of `gait` at forward speed `speed` (m/s).
+    pub fn period(&self, gait: GaitId, speed: f64) -> f64 {
+        let i = gait.index();
+        let beta = gait.duty_factor();
+        let ideal = self.stance_sweep / (beta * speed.abs().max(1e-3));
+        ideal.clamp(self.shortest[i], self.longest[i])
+    }
+
+    /// The periods at low speed, as a scheduler configuration.
+    pub fn base_periods(&self) -> GaitPeriods {
+        GaitPeriods::new(self.longest).expect("valid default periods")
+    }
+}
+
+/// Swing-leg settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SwingConfig {
+    /// Apex height of the foot above the straight line from lift-off to touch-down (m). Default 0.08.
+    pub apex_height: f64,
+    /// Cartesian stiffness of the swing foot (N/m), base-frame x, y, z. Default (800, 800, 800).
+    pub kp: [f64; 3],
+    /// Cartesian damping of the swing foot (N·s/m). Default (20, 20, 20).
+    pub kd: [f64; 3],
+    /// Raibert velocity-feedback gain k in foothold += k·(v − v_des) (s). Default 0.1.
+    pub velocity_feedback: f64,
+    /// Largest foothold offset from the hip along x and y (m). Default (0.12, 0.12): a Go2 foot placed
+    /// further ahead folds the knee until the calf meets the ground.
+    pub max_offset: [f64; 2],
+}
+
+impl Default for SwingConfig {
+    fn default() -> Self {
+        SwingConfig { apex_height: 0.08, kp: [800.0; 3], kd: [20.0; 3], velocity_feedback: 0.1, max_offset: [0.12, 0.12] }
+    }
+}
+
+/// Sensor noise added to the measured state (standard deviations); zero disables it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorNoise {
+    /// Joint angles (rad). Suggested 0.002.
+    pub joint_position: f64,
+    /// Joint velocities (rad/s). Suggested 0.05.
+    pub joint_velocity: f64,
+    /// Base roll and pitch (rad). Suggested 0.003.
+    pub orientation: f64,
+    /// Base angular velocity (rad/s). Suggested 0.02.
+    pub angular_velocity: f64,
+    /// Base linear velocity (m/s). Suggested 0.02.
+    pub linear_velocity: f64,
+}
+
+impl SensorNoise {
+    /// No noise.
+    pub const NONE: SensorNoise = SensorNoise { joint_position: 0.0, joint_velocity: 0.0, orientation: 0.0, angular_velocity: 0.0, linear_velocity: 0.0 };
+    /// The suggested levels above.
+    pub const TYPICAL: SensorNoise = SensorNoise { joint_position: 0.002, joint_velocity: 0.05, orientation: 0.003, angular_velocity: 0.02, linear_velocity: 0.02 };
+
+    /// True if every level is zero.
+    pub fn is_none(&self) -> bool {
+        *self == SensorNoise::NONE
+    }
+}
+
+/// Which rotational inertia the MPC's single rigid body gets (its mass is always the robot's total).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum InertiaModel {
+    /// The whole robot frozen in the home pose (controller.md's single rigid body). With the feet planted
+    /// the legs do not turn with the body, so this overstates the inertia the stance forces meet (about
+    /// 5× in roll on the Go2: the legs carry most of it) and the MPC overcorrects at its own rate.
+    Composite,
+    /// The base body (trunk, head, hip rotors) about the whole robot's COM, plus `leg_fraction` of the
+    /// legs' share of the composite inertia.
+    Trunk {
+        /// Fraction of the legs' contribution kept (0 = trunk only).
+        leg_fraction: f64,
+    },
+}
+
+impl InertiaModel {
+    /// The inertia about the COM in base axes for this choice.
+    pub fn inertia_about(&self, model: &quadgait_model::RobotModel, composite: &quadgait_model::CompositeInertia) -> nalgebra::Matrix3<f64> {
+        match *self {
+            InertiaModel::Composite => composite.inertia,
+            InertiaModel::Trunk { leg_fraction } => {
+                let base = &model.bodies[0];
+                let d = base.com - composite.com;
+                let trunk = base.inertia + base.mass * (nalgebra::Matrix3::identity() * d.norm_squared() - d * d.transpose());
+                trunk + (composite.inertia - trunk) * leg_fraction
+            }
+        }
+    }
+}
+
+/// Everything the locomotion controller needs to know.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControllerConfig {
+    /// Control period (s): one tick per simulator step. Default 0.001.
+    pub dt: f64,
+    /// The MPC (horizon, step). Default N = 10, dt_mpc = 0.03 s; dt_mpc must be a whole number of ticks.
+    pub mpc: MpcConfig,
+    /// MPC cost weights. Default Q = (25, 25, 10, 50, 50, 100, 0.5, 0.5, 0.5, 5, 5, 2) on (roll, pitch,
+    /// yaw, x, y, z, ω, v), α = 4e-5, regularised about the weight share. The MIT weights are far
+    /// softer: with them (and the position reference this controller integrates) the Go2 drifts sideways
+    /// and rolls over within seconds of standing.
+    pub weights: MpcWeights,
+    /// Friction coefficient the MPC plans with (below the ground's, for margin). Default 0.6.
+    pub mu: f64,
+    /// Largest normal force per stance foot (N). Default 220 (≈ 1.4 m·g for the Go2).
+    pub f_max: f64,
+    /// Gait transition duration T_s (s). Default 0.5.
+    pub transition_duration: f64,
+    /// Stride periods as a function of speed.
+    pub periods: PeriodRule,
+    /// Swing legs.
+    pub swing: SwingConfig,
+    /// Joint damping added on stance legs (N·m·s/rad). Default 0: the MPC does not know of it, and
+    /// 0.5 N·m·s/rad already costs ≈10 % of the commanded speed.
+    pub stance_damping: f64,
+    /// Height of the COM above the ground, along the ground normal (m). Default 0.32.
+    pub body_height: f64,
+    /// Largest forward acceleration of the speed command (m/s²). Default 1.0.
+    pub max_acceleration: f64,
+    /// Gravitational acceleration (m/s²). Default 9.81.
+    pub gravity: f64,
+    /// Sensor noise on the measured state. Default none.
+    pub noise: SensorNoise,
+    /// The MPC body's rotational inertia. Default: the trunk plus a quarter of the legs.
+    pub inertia: InertiaModel,
+}
+
+impl Default for ControllerConfig {
+    fn default() -> Self {
+        ControllerConfig {
+            dt: 0.001,
+            mpc: MpcConfig::default(),
+            weights: MpcWeights { state: [25.0, 25.0, 10.0, 50.0, 50.0, 100.0, 0.5, 0.5, 0.5, 5.0, 5.0, 2.0], ..MpcWeights::default() },
+            mu: 0.6,
+            f_max: 220.0,
+            transition_duration: 0.5,
+            periods: PeriodRule::default(),
+            swing: SwingConfig::default(),
+            stance_damping: 0.0,
+            body_height: 0.32,
+            max_acceleration: 1.0,
+            gravity: 9.81,
+            noise: SensorNoise::NONE,
+            inertia: InertiaModel::Trunk { leg_fraction: 0.25 },
+        }
+    }
+}
+
+impl ControllerConfig {
+    /// The gait scheduler's configuration.
+    pub fn scheduler(&self) -> SchedulerConfig {
+        SchedulerConfig { transition_duration: self.transition_duration, periods: self.periods.base_periods() }
+    }
+
+    /// Control ticks per MPC step.
+    pub fn ticks_per_mpc(&self) -> usize {
+        (self.mpc.dt / self.dt).round().max(1.0) as usize
+    }
+}

@@ -1,0 +1,307 @@
+//! One trial: the robot spawned standing at the start of a terrain, standing for a while, then
+//! accelerating to the commanded speed in its gait, settling, and an evaluation window at steady speed.
+
+use std::time::Instant;
+
+use control::{Command, ControllerConfig, LocomotionController, Measurement, Mode, SeededRng};
+use gait_core::GaitId;
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use quadgait_model::{RobotModel, Terrain, JOINT_COUNT};
+use serde::Serialize;
+use sim_rapier::{SimConfig, SimError, Simulator};
+
+use crate::stand::home_pose;
+
+/// When a trial counts as a fall (SPEC §5). Defaults: base origin below 0.12 m above the ground, roll or
+/// pitch relative to the ground beyond 45°, a body other than a foot on the ground, a non-finite state.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct FallThresholds {
+    /// Lowest allowed height of the base origin above the ground (m).
+    pub min_height: f64,
+    /// Largest allowed |roll| and |pitch − ground pitch| (rad).
+    pub max_tilt: f64,
+}
+
+impl Default for FallThresholds {
+    fn default() -> Self {
+        FallThresholds { min_height: 0.12, max_tilt: 45f64.to_radians() }
+    }
+}
+
+/// Seeded perturbations that make repetitions differ (SPEC §6). Defaults: joint angles ±0.02 rad, base
+/// position ±0.01 m in x and y, yaw ±0.02 rad, ground friction uniform in μ ± 0.05.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Perturbations {
+    /// Half-width of the uniform joint-angle perturbation (rad).
+    pub joint_angle: f64,
+    /// Half-width of the base x and y perturbation (m).
+    pub position: f64,
+    /// Half-width of the yaw perturbation (rad).
+    pub yaw: f64,
+    /// Half-width of the friction band around the nominal μ.
+    pub friction: f64,
+}
+
+impl Default for Perturbations {
+    fn default() -> Self {
+        Perturbations { joint_angle: 0.02, position: 0.01, yaw: 0.02, friction: 0.05 }
+    }
+}
+
+/// The timeline and setup of a trial.
+#[derive(Clone, Debug)]
+pub struct TrialConfig {
+    /// The gait.
+    pub gait: GaitId,
+    /// Commanded forward speed (m/s).
+    pub speed: f64,
+    /// Terrain spec.
+    pub terrain: String,
+    /// Length of the evaluation window at steady speed (s). Default 10.
+    pub duration: f64,
+    /// Standing time before the gait starts (s). Default 0.5.
+    pub stand_time: f64,
+    /// Time after the speed ramp before the evaluation window opens (s). Default 1.0.
+    pub settle_time: f64,
+    /// Seed of the perturbations and the sensor noise.
+    pub seed: u64,
+    /// Simulator settings; `friction` is the nominal μ the seed perturbs.
+    pub sim: SimConfig,
+    /// Controller settings.
+    pub controller: ControllerConfig,
+    /// Fall thresholds.
+    pub falls: FallThresholds,
+    /// Perturbations.
+    pub perturbations: Perturbations,
+}
+
+impl TrialConfig {
+    /// A trial of `gait` at `speed` on `terrain` with the defaults.
+    pub fn new(gait: GaitId, speed: f64, terrain: &str) -> TrialConfig {
+        TrialConfig {
+            gait,
+            speed,
+            terrain: terrain.to_string(),
+            duration: 10.0,
+            stand_time: 0.5,
+            settle_time: 1.0,
+            seed: 0,
+            sim: SimConfig::default(),
+            controller: ControllerConfig::default(),
+            falls: FallThresholds::default(),
+            perturbations: Perturbations::default(),
+        }
+    }
+
+    /// Time at which the evaluation window opens (s).
+    pub fn window_start(&self) -> f64 {
+        self.stand_time + self.speed.abs() / self.controller.max_acceleration + self.settle_time
+    }
+
+    /// Total simulated time (s).
+    pub fn total_time(&self) -> f64 {
+        self.window_start() + self.duration
+    }
+}
+
+/// Why a trial could not run (as opposed to a robot that fell, which is a result).
+#[derive(Debug, thiserror::Error)]
+pub enum TrialError {
+    /// Bad input.
+    #[error("{0}")]
+    Input(String),
+    /// The simulator refused.
+    #[error("{0}")]
+    Sim(#[from] SimError),
+    /// The controller refused.
+    #[error("{0}")]
+    Control(#[from] control::ControlError),
+}
+
+/// What happened in a trial.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrialOutcome {
+    /// True if the robot did not fall.
+    pub success: bool,
+    /// Why it fell, with the time.
+    pub fall_reason: Option<String>,
+    /// Mean forward speed along the ground over the evaluation window (m/s).
+    pub mean_speed: f64,
+    /// Distance travelled along the ground over the evaluation window (m).
+    pub distance: f64,
+    /// Distance travelled along the ground over the whole trial (m).
+    pub total_distance: f64,
+    /// Simulated time (s).
+    pub sim_time: f64,
+    /// Wall time (s).
+    pub wall_time: f64,
+    /// Real-time factor: simulated over wall seconds.
+    pub rtf: f64,
+    /// MPC solves and failures.
+    pub mpc_solves: u64,
+    /// MPC solves that failed.
+    pub mpc_failures: u64,
+    /// Median-free mean MPC solve time (ms).
+    pub mpc_mean_ms: f64,
+    /// Ticks with a torque at its limit.
+    pub saturated_ticks: u64,
+}
+
+/// The state the simulator reports, as the controller's measurement.
+pub fn measurement(sim: &Simulator) -> Measurement {
+    let s = sim.state();
+    Measurement {
+        time: s.time,
+        base_position: s.base_position,
+        base_orientation: s.base_orientation,
+        base_linear_velocity: s.base_linear_velocity,
+        base_angular_velocity: s.base_angular_velocity,
+        q: s.q,
+        qd: s.qd,
+    }
+}
+
+/// A fall, if the robot's state says so.
+pub fn fall_check(sim: &Simulator, falls: &FallThresholds) -> Option<String> {
+    let s = sim.state();
+    let t = sim.terrain();
+    let p = s.base_position;
+    let height = p.z - t.height(p.x, p.y);
+    if height < falls.min_height {
+        return Some(format!("base {height:.3} m above the ground at t = {:.2} s", s.time));
+    }
+    let (roll, pitch, _) = s.roll_pitch_yaw();
+    let relative_pitch = pitch - t.slope_pitch(p.x, p.y);
+    if roll.abs() > falls.max_tilt || relative_pitch.abs() > falls.max_tilt {
+        return Some(format!("tilted (roll {:.0}°, pitch {:.0}° from the ground) at t = {:.2} s", roll.to_degrees(), relative_pitch.to_degrees(), s.time));
+    }
+    sim.non_foot_ground_contact().map(|body| format!("'{body}' touched the ground at t = {:.2} s", s.time))
+}
+
+/// Velocity along the ground in the heading direction (m/s).
+pub fn forward_speed(sim: &Simulator) -> f64 {
+    let s = sim.state();
+    let p = s.base_position;
+    let yaw = s.roll_pitch_yaw().2;
+    let grade = sim.terrain().slope_angle(p.x, p.y).tan() * yaw.cos();
+    let along = Vector3::new(yaw.cos(), yaw.sin(), grade).normalize();
+    s.base_linear_velocity.dot(&along)
+}
+
+/// Everything a running trial holds, so that callers (recorders, transitions, strategies) can step it.
+pub struct TrialRun {
+    /// The simulator.
+    pub sim: Simulator,
+    /// The controller.
+    pub controller: LocomotionController,
+    /// The configuration.
+    pub config: TrialConfig,
+    started: Instant,
+    distance: f64,
+    window_distance: f64,
+    fall: Option<String>,
+}
+
+impl TrialRun {
+    /// Builds the simulator and controller of `config`, with the seed's perturbations, robot standing.
+    pub fn new(model: &RobotModel, config: TrialConfig) -> Result<TrialRun, TrialError> {
+        if !(config.speed.is_finite() && config.speed >= 0.0 && config.speed <= 5.0) {
+            return Err(TrialError::Input(format!("--speed: {} m/s is outside [0, 5]", config.speed)));
+        }
+        if !(config.duration.is_finite() && config.duration > 0.0) {
+            return Err(TrialError::Input(format!("--duration: {} s is not a finite positive number", config.duration)));
+        }
+        let terrain = Terrain::parse(&config.terrain).map_err(|e| TrialError::Input(format!("--terrain: {e}")))?;
+        let mut rng = SeededRng::new(config.seed);
+        let p = config.perturbations;
+        let mut sim_config = config.sim;
+        sim_config.friction = (config.sim.friction + rng.uniform(-p.friction, p.friction)).max(0.0);
+        let mut sim = Simulator::new(model, &terrain, sim_config)?;
+        let mut q: [f64; JOINT_COUNT] = home_pose();
+        for v in &mut q {
+            *v += rng.uniform(-p.joint_angle, p.joint_angle);
+        }
+        let (x, y) = (rng.uniform(-p.position, p.position), rng.uniform(-p.position, p.position));
+        sim.spawn_standing(&q, x, y)?;
+        let yaw = rng.uniform(-p.yaw, p.yaw);
+        if yaw != 0.0 {
+            let mut base: Isometry3<f64> = sim.state().base_pose();
+            base.rotation = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw) * base.rotation;
+            sim.spawn(&base, &q)?;
+        }
+        let controller = LocomotionController::new(model, &terrain, config.controller, config.gait, config.seed ^ 0x5eed)?;
+        Ok(TrialRun { sim, controller, config, started: Instant::now(), distance: 0.0, window_distance: 0.0, fall: None })
+    }
+
+    /// Advances one tick: stand, then locomote at the ramped speed. Returns false once the robot fell.
+    pub fn step(&mut self) -> Result<bool, TrialError> {
+        if self.fall.is_some() {
+            return Ok(false);
+        }
+        let t = self.sim.state().time;
+        if t >= self.config.stand_time && self.controller.mode() == Mode::Stand {
+            self.controller.set_mode(Mode::Locomote);
+            self.controller.set_command(Command::forward(self.config.speed));
+        }
+        let tau = self.controller.tick(&measurement(&self.sim))?;
+        match self.sim.step(&tau) {
+            Ok(_) => {}
+            Err(SimError::Diverged { time }) => {
+                self.fall = Some(format!("the simulation diverged at t = {time:.2} s"));
+                return Ok(false);
+            }
+            Err(e) => return Err(e.into()),
+        }
+        let v = forward_speed(&self.sim);
+        let d = v * self.sim.config().dt;
+        self.distance += d;
+        if self.sim.state().time > self.config.window_start() {
+            self.window_distance += d;
+        }
+        self.fall = fall_check(&self.sim, &self.config.falls);
+        Ok(self.fall.is_none())
+    }
+
+    /// The fall, if the robot fell.
+    pub fn fall(&self) -> Option<&str> {
+        self.fall.as_deref()
+    }
+
+    /// Runs to the end of the trial (or the fall) and summarises it.
+    pub fn run_to_end(mut self) -> Result<TrialOutcome, TrialError> {
+        let end = self.config.total_time();
+        while self.sim.state().time < end - 1e-9 {
+            if !self.step()? {
+                break;
+            }
+        }
+        Ok(self.outcome())
+    }
+
+    /// The summary so far.
+    pub fn outcome(&self) -> TrialOutcome {
+        let sim_time = self.sim.state().time;
+        let wall_time = self.started.elapsed().as_secs_f64();
+        let window = (sim_time - self.config.window_start()).max(0.0);
+        let stats = self.controller.stats();
+        TrialOutcome {
+            success: self.fall.is_none(),
+            fall_reason: self.fall.clone(),
+            mean_speed: if window > 0.0 { self.window_distance / window } else { 0.0 },
+            distance: self.window_distance,
+            total_distance: self.distance,
+            sim_time,
+            wall_time,
+            rtf: sim_time / wall_time.max(1e-9),
+            mpc_solves: stats.mpc_solves,
+            mpc_failures: stats.mpc_failures,
+            mpc_mean_ms: if stats.mpc_solves > 0 { stats.mpc_time.as_secs_f64() * 1e3 / stats.mpc_solves as f64 } else { 0.0 },
+            saturated_ticks: stats.saturated_ticks,
+        }
+    }
+}
+
+/// Runs one trial of `config` on `model`.
+pub fn run_trial(model: &RobotModel, config: TrialConfig) -> Result<TrialOutcome, TrialError> {
+    TrialRun::new(model, config)?.run_to_end()
+}
