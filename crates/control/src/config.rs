@@ -11,15 +11,16 @@ use mpc::{MpcConfig, MpcWeights};
 pub struct PeriodRule {
     /// Target stance sweep L (m). Default 0.2.
     pub stance_sweep: f64,
-    /// Longest period of each gait (s), used at low speed: walk 0.6, trot 0.4, bound 0.4, run 0.4, trot-run 0.4.
+    /// Longest period of each gait (s), used at low speed: walk 0.6, trot 0.4, bound 0.26, run 0.3,
+    /// trot-run 0.3 (a pair of feet cannot hold the body up for long).
     pub longest: [f64; 5],
-    /// Shortest period of each gait (s): walk 0.3, trot 0.17, bound 0.17, run 0.2, trot-run 0.2.
+    /// Shortest period of each gait (s): walk 0.3, trot 0.17, bound 0.2, run 0.2, trot-run 0.2.
     pub shortest: [f64; 5],
 }
 
 impl Default for PeriodRule {
     fn default() -> Self {
-        PeriodRule { stance_sweep: 0.2, longest: [0.6, 0.4, 0.4, 0.4, 0.4], shortest: [0.3, 0.17, 0.17, 0.2, 0.2] }
+        PeriodRule { stance_sweep: 0.2, longest: [0.6, 0.4, 0.26, 0.3, 0.3], shortest: [0.3, 0.17, 0.2, 0.2, 0.2] }
     }
 }
 
@@ -124,11 +125,14 @@ pub struct ControllerConfig {
     pub dt: f64,
     /// The MPC (horizon, step). Default N = 10, dt_mpc = 0.03 s; dt_mpc must be a whole number of ticks.
     pub mpc: MpcConfig,
-    /// MPC cost weights. Default Q = (25, 25, 10, 50, 50, 100, 0.5, 0.5, 0.5, 5, 5, 2) on (roll, pitch,
-    /// yaw, x, y, z, ω, v), α = 4e-5, regularised about the weight share. The MIT weights are far
-    /// softer: with them (and the position reference this controller integrates) the Go2 drifts sideways
-    /// and rolls over within seconds of standing.
-    pub weights: MpcWeights,
+    /// MPC cost weights per gait (index: gait id), α = 4e-5, regularised about the weight share.
+    /// Default Q on (roll, pitch, yaw, x, y, z, ω, v) = (25, 25, 10, 50, 50, 100, 0.5, 0.5, 0.5, 5, 5, 2)
+    /// for walk, trot and trot-run; bound and run have pitch 1 and ω_y 0: they carry the body on one
+    /// pair of feet at a time, which they can only do while pitching. During a transition the softer
+    /// of the two gaits' weights (elementwise) applies. The MIT weights are far softer still: with them
+    /// (and the position reference this controller integrates) the Go2 drifts sideways and rolls over
+    /// within seconds of standing.
+    pub weights: [MpcWeights; 5],
     /// Friction coefficient the MPC plans with (below the ground's, for margin). Default 0.6.
     pub mu: f64,
     /// Largest normal force per stance foot (N). Default 220 (≈ 1.4 m·g for the Go2).
@@ -154,12 +158,19 @@ pub struct ControllerConfig {
     pub inertia: InertiaModel,
 }
 
+fn default_weights() -> [MpcWeights; 5] {
+    let firm = MpcWeights { state: [25.0, 25.0, 10.0, 50.0, 50.0, 100.0, 0.5, 0.5, 0.5, 5.0, 5.0, 2.0], ..MpcWeights::default() };
+    let pitching = MpcWeights { state: [25.0, 1.0, 10.0, 50.0, 50.0, 100.0, 0.5, 0.0, 0.5, 5.0, 5.0, 2.0], ..firm };
+    // walk, trot, bound, run, trot-run
+    [firm, firm, pitching, pitching, firm]
+}
+
 impl Default for ControllerConfig {
     fn default() -> Self {
         ControllerConfig {
             dt: 0.001,
             mpc: MpcConfig::default(),
-            weights: MpcWeights { state: [25.0, 25.0, 10.0, 50.0, 50.0, 100.0, 0.5, 0.5, 0.5, 5.0, 5.0, 2.0], ..MpcWeights::default() },
+            weights: default_weights(),
             mu: 0.6,
             f_max: 220.0,
             transition_duration: 0.5,
@@ -179,6 +190,20 @@ impl ControllerConfig {
     /// The gait scheduler's configuration.
     pub fn scheduler(&self) -> SchedulerConfig {
         SchedulerConfig { transition_duration: self.transition_duration, periods: self.periods.base_periods() }
+    }
+
+    /// The MPC weights for the scheduler's state: the gait's own, or during a transition the softer of
+    /// the two gaits' weights, elementwise.
+    pub fn weights_for(&self, gait: GaitId, action: Option<gait_core::Action>) -> MpcWeights {
+        let mut w = self.weights[gait.index()];
+        if let Some(a) = action {
+            let other = self.weights[a.to().index()];
+            for i in 0..12 {
+                w.state[i] = w.state[i].min(other.state[i]);
+            }
+            w.force = w.force.min(other.force);
+        }
+        w
     }
 
     /// Control ticks per MPC step.

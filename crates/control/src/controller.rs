@@ -294,6 +294,7 @@ impl LocomotionController {
                 self.liftoff[leg] = self.feet_world[leg];
             }
         }
+        let previous_contacts = self.last_contacts;
         self.last_contacts = contacts;
 
         let velocity_command = self.velocity_command(&com, rotation.euler_angles().2);
@@ -315,7 +316,10 @@ impl LocomotionController {
             };
         }
 
-        if self.tick % self.config.ticks_per_mpc() as u64 == 0 {
+        // The MPC runs every dt_mpc, and at once whenever a foot lifts off or touches down, so that a
+        // stance never starts on forces planned for another contact pattern.
+        let contact_changed = contacts != previous_contacts;
+        if self.forces_age + 1 >= self.config.ticks_per_mpc() || contact_changed || self.tick == 0 {
             self.run_mpc(&m, &com, &com_velocity, &contacts, &velocity_command);
         } else {
             self.forces_age += 1;
@@ -429,9 +433,14 @@ impl LocomotionController {
         match self.mode {
             Mode::Stand => self.horizon.iter_mut().for_each(|h| *h = [Contact::Stance; 4]),
             Mode::Locomote => {
-                if self.scheduler.contact_horizon(dt, &mut self.horizon).is_err() {
+                // Step 0 uses the contacts now; later steps the contacts at their midpoints, so a step
+                // that a touch-down or lift-off splits gets the pattern of most of it.
+                let mut ahead = self.scheduler;
+                let sampled = ahead.step(0.5 * dt).and_then(|_| ahead.contact_horizon(dt, &mut self.horizon));
+                if sampled.is_err() {
                     self.horizon.iter_mut().for_each(|h| *h = *contacts);
                 }
+                self.horizon[0] = *contacts;
             }
         }
         for k in 0..n {
@@ -480,7 +489,7 @@ impl LocomotionController {
             mu: self.config.mu,
             f_min: 0.0,
             f_max: self.config.f_max,
-            weights: self.config.weights,
+            weights: self.config.weights_for(self.scheduler.gait(), self.scheduler.action()),
             gravity: self.config.gravity,
         };
         self.stats.mpc_solves += 1;

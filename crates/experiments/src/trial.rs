@@ -73,6 +73,10 @@ pub struct TrialConfig {
     pub falls: FallThresholds,
     /// Perturbations.
     pub perturbations: Perturbations,
+    /// The gait the robot starts stepping in when the stand ends; the trial's gait is then requested and
+    /// the FSM leads there. Default trot: a run or a trot-run begins with a flight phase, which a
+    /// standing robot cannot enter, and a bound from rest drops the unsupported end.
+    pub start_gait: GaitId,
 }
 
 impl TrialConfig {
@@ -90,12 +94,16 @@ impl TrialConfig {
             controller: ControllerConfig::default(),
             falls: FallThresholds::default(),
             perturbations: Perturbations::default(),
+            start_gait: GaitId::Trot,
         }
     }
 
-    /// Time at which the evaluation window opens (s).
+    /// Time at which the evaluation window opens (s): after the stand, the speed ramp or the transitions
+    /// from the start gait (whichever is longer), and the settling time.
     pub fn window_start(&self) -> f64 {
-        self.stand_time + self.speed.abs() / self.controller.max_acceleration + self.settle_time
+        let ramp = self.speed.abs() / self.controller.max_acceleration;
+        let transitions = gait_core::ActionPlan::between(self.start_gait, self.gait).len() as f64 * self.controller.transition_duration;
+        self.stand_time + ramp.max(transitions) + self.settle_time
     }
 
     /// Total simulated time (s).
@@ -229,7 +237,7 @@ impl TrialRun {
             base.rotation = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw) * base.rotation;
             sim.spawn(&base, &q)?;
         }
-        let controller = LocomotionController::new(model, &terrain, config.controller, config.gait, config.seed ^ 0x5eed)?;
+        let controller = LocomotionController::new(model, &terrain, config.controller, config.start_gait, config.seed ^ 0x5eed)?;
         Ok(TrialRun { sim, controller, config, started: Instant::now(), distance: 0.0, window_distance: 0.0, fall: None })
     }
 
@@ -242,6 +250,7 @@ impl TrialRun {
         if t >= self.config.stand_time && self.controller.mode() == Mode::Stand {
             self.controller.set_mode(Mode::Locomote);
             self.controller.set_command(Command::forward(self.config.speed));
+            self.controller.request_gait(self.config.gait)?;
         }
         let tau = self.controller.tick(&measurement(&self.sim))?;
         match self.sim.step(&tau) {
