@@ -50,14 +50,14 @@ pub struct SwingConfig {
     pub kd: [f64; 3],
     /// Raibert velocity-feedback gain k in foothold += k·(v − v_des) (s). Default 0.1.
     pub velocity_feedback: f64,
-    /// Largest foothold offset from the hip along x and y (m). Default (0.12, 0.12): a Go2 foot placed
+    /// Largest foothold offset from the hip along x and y (m). Default (0.1, 0.12): a Go2 foot placed
     /// further ahead folds the knee until the calf meets the ground.
     pub max_offset: [f64; 2],
 }
 
 impl Default for SwingConfig {
     fn default() -> Self {
-        SwingConfig { apex_height: 0.08, kp: [800.0; 3], kd: [20.0; 3], velocity_feedback: 0.1, max_offset: [0.12, 0.12] }
+        SwingConfig { apex_height: 0.08, kp: [800.0; 3], kd: [20.0; 3], velocity_feedback: 0.1, max_offset: [0.1, 0.12] }
     }
 }
 
@@ -146,7 +146,7 @@ pub struct ControllerConfig {
     /// Joint damping added on stance legs (N·m·s/rad). Default 0: the MPC does not know of it, and
     /// 0.5 N·m·s/rad already costs ≈10 % of the commanded speed.
     pub stance_damping: f64,
-    /// Height of the COM above the ground, along the ground normal (m). Default 0.32.
+    /// Height of the COM above the ground, along the ground normal (m). Default 0.34.
     pub body_height: f64,
     /// Largest forward acceleration of the speed command (m/s²). Default 1.0.
     pub max_acceleration: f64,
@@ -177,7 +177,7 @@ impl Default for ControllerConfig {
             periods: PeriodRule::default(),
             swing: SwingConfig::default(),
             stance_damping: 0.0,
-            body_height: 0.32,
+            body_height: 0.34,
             max_acceleration: 1.0,
             gravity: 9.81,
             noise: SensorNoise::NONE,
