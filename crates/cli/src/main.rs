@@ -26,6 +26,12 @@ enum Command {
     Stand(commands::sim::StandArgs),
     /// Benchmarks (medians over repeated runs).
     Bench(commands::sim::BenchArgs),
+    /// One trial: a gait at a speed on a terrain.
+    Run(commands::locomotion::RunArgs),
+    /// A sequence of gaits at constant speed, each held, through the FSM's transitions (the paper's Fig. 5).
+    Transition(commands::locomotion::TransitionArgs),
+    /// The locomotion acceptance matrix: successes per gait, speed and terrain over seeds.
+    Matrix(commands::locomotion::MatrixArgs),
 }
 
 /// A failure to report: bad input (exit 2) or a failed run (exit 1).
@@ -57,6 +63,9 @@ fn main() -> ExitCode {
         Command::Schedule(args) => commands::introspect::schedule(&args),
         Command::Stand(args) => commands::sim::stand(&args),
         Command::Bench(args) => commands::sim::bench(&args),
+        Command::Run(args) => commands::locomotion::run(&args),
+        Command::Transition(args) => commands::locomotion::transition(&args),
+        Command::Matrix(args) => commands::locomotion::matrix(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,9 +6,12 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod acceptance;
 pub mod bench;
 pub mod introspect;
+pub mod plot;
 pub mod stand;
+pub mod transition;
 pub mod trial;
 
 pub use gait_core;

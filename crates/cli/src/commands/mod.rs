@@ -1,6 +1,7 @@
 //! One module per group of subcommands.
 
 pub mod introspect;
+pub mod locomotion;
 pub mod sim;
 
 use crate::CliError;

@@ -1,0 +1,170 @@
+//! `quadgait run`, `quadgait transition`, `quadgait matrix`: the controller in the simulator.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use experiments::acceptance;
+use experiments::gait_core::GaitId;
+use experiments::quadgait_model::RobotModel;
+use experiments::transition::{run_transition, TransitionConfig};
+use experiments::trial::{run_trial, TrialConfig, TrialError};
+
+use super::introspect::parse_gait;
+use super::print_json;
+use crate::CliError;
+
+fn trial_error(e: TrialError) -> CliError {
+    match e {
+        TrialError::Input(msg) => CliError::Input(msg),
+        other => CliError::Run(other.to_string()),
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// The gait (walk, trot, bound, run, trot-run).
+    #[arg(long, value_parser = parse_gait, default_value = "trot")]
+    gait: GaitId,
+    /// Commanded forward speed (m/s).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    speed: f64,
+    /// Terrain: flat, slope:DEG, flat-slope, continuous-slope, up-down.
+    #[arg(long, default_value = "flat")]
+    terrain: String,
+    /// Length of the evaluation window at steady speed (s).
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+    duration: f64,
+    /// Seed of the trial's perturbations.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: &RunArgs) -> Result<(), CliError> {
+    let mut config = TrialConfig::new(args.gait, args.speed, &args.terrain);
+    config.duration = args.duration;
+    config.seed = args.seed;
+    let outcome = run_trial(&RobotModel::go2(), config).map_err(trial_error)?;
+    if args.json {
+        return print_json(&outcome);
+    }
+    println!("{} at {:.2} m/s on {} (seed {})", args.gait, args.speed, args.terrain, args.seed);
+    match &outcome.fall_reason {
+        None => println!("success      yes"),
+        Some(reason) => println!("success      no: {reason}"),
+    }
+    println!("mean speed   {:.3} m/s over the {:.1} s window", outcome.mean_speed, args.duration);
+    println!("distance     {:.2} m in the window ({:.2} m in all)", outcome.distance, outcome.total_distance);
+    println!("time         {:.1} s simulated in {:.2} s: real-time factor {:.1}", outcome.sim_time, outcome.wall_time, outcome.rtf);
+    println!("MPC          {} solves, {} failed, {:.3} ms mean", outcome.mpc_solves, outcome.mpc_failures, outcome.mpc_mean_ms);
+    Ok(())
+}
+
+#[derive(Args, Debug)]
+pub struct TransitionArgs {
+    /// Forward speed (m/s).
+    #[arg(long, default_value_t = 1.2, allow_negative_numbers = true)]
+    speed: f64,
+    /// The gaits in order, comma-separated.
+    #[arg(long, value_parser = parse_gait, value_delimiter = ',', default_value = "trot,walk,trot,trot-run")]
+    sequence: Vec<GaitId>,
+    /// Transition duration T_s (s).
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    ts: f64,
+    /// How long each gait is held once reached (s).
+    #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
+    hold: f64,
+    /// Seed of the perturbations.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Write the figure (foot heights and body roll/pitch, transitions shaded) to this .png or .svg.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn transition(args: &TransitionArgs) -> Result<(), CliError> {
+    if let Some(path) = &args.plot {
+        experiments::plot::check_output(path).map_err(|e| CliError::Input(format!("--plot: {e}")))?;
+    }
+    let mut config = TransitionConfig::new(args.sequence.clone(), args.speed);
+    config.ts = args.ts;
+    config.hold = args.hold;
+    config.trial.seed = args.seed;
+    let outcome = run_transition(&RobotModel::go2(), &config).map_err(trial_error)?;
+    if let Some(path) = &args.plot {
+        let names: Vec<&str> = args.sequence.iter().map(|g| g.name()).collect();
+        let title = format!("{} at {:.1} m/s, T_s = {} s", names.join(" → "), args.speed, args.ts);
+        experiments::plot::transition_figure(&outcome, path, &title).map_err(|e| CliError::Run(e.to_string()))?;
+    }
+    if args.json {
+        return print_json(&outcome);
+    }
+    println!("sequence     {} at {:.2} m/s", outcome.reached.join(" → "), args.speed);
+    match &outcome.fall_reason {
+        None if outcome.success => println!("success      yes"),
+        None => println!("success      no: the sequence was not completed"),
+        Some(reason) => println!("success      no: {reason}"),
+    }
+    for i in &outcome.intervals {
+        println!("  {:>6.2} – {:>6.2} s  {}", i.start, i.end, i.action);
+    }
+    println!("mean speed   {:.3} m/s after the ramp; {:.1} s simulated in {:.2} s", outcome.mean_speed, outcome.sim_time, outcome.wall_time);
+    if let Some(path) = &args.plot {
+        println!("figure       {}", path.display());
+    }
+    Ok(())
+}
+
+#[derive(Args, Debug)]
+pub struct MatrixArgs {
+    /// Seeds per cell.
+    #[arg(long, default_value_t = 5)]
+    seeds: u64,
+    /// Evaluation window per trial (s).
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+    duration: f64,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Run every gait at every speed on both terrains, not only the cells issue 5 requires.
+    #[arg(long)]
+    all: bool,
+    /// Write the Markdown tables to this file as well.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print the cells as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn matrix(args: &MatrixArgs) -> Result<(), CliError> {
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        return Err(CliError::Input(format!("--duration: {} s is not a finite positive number", args.duration)));
+    }
+    if args.seeds == 0 {
+        return Err(CliError::Input("--seeds: must be at least 1".into()));
+    }
+    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let cells = acceptance::run_matrix(&RobotModel::go2(), &GaitId::ALL, &["flat", "slope:12"], args.seeds, args.duration, jobs, !args.all)
+        .map_err(trial_error)?;
+    let text = acceptance::markdown(&cells, args.seeds, args.duration);
+    if let Some(path) = &args.out {
+        std::fs::write(path, &text).map_err(|e| CliError::Input(format!("--out: {}: {e}", path.display())))?;
+    }
+    if args.json {
+        return print_json(&cells);
+    }
+    println!("{text}");
+    let required: Vec<_> = cells.iter().filter(|c| c.required).collect();
+    let full = required.iter().filter(|c| c.successes == c.trials).count();
+    println!("required cells with every trial successful: {full} of {}", required.len());
+    for c in required.iter().filter(|c| c.successes < c.trials) {
+        println!("  {} {:.1} m/s on {}: {}/{} ({})", c.gait, c.speed, c.terrain, c.successes, c.trials, c.first_failure.as_deref().unwrap_or(""));
+    }
+    Ok(())
+}

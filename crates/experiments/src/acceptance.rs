@@ -1,0 +1,159 @@
+//! The locomotion acceptance matrix of issue 5: for each gait, speed and terrain, how many of the seeded
+//! trials succeed (no fall, and a mean speed within 10 % or 0.1 m/s of the command).
+
+use gait_core::GaitId;
+use quadgait_model::RobotModel;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::trial::{run_trial, TrialConfig, TrialError, TrialOutcome};
+
+/// The swept speeds, 0.3 … 2.7 m/s in steps of 0.2.
+pub fn swept_speeds() -> Vec<f64> {
+    (0..13).map(|i| ((3 + 2 * i) as f64) / 10.0).collect()
+}
+
+/// The speed range each gait must cover on each terrain (issue 5), `None` where nothing is required.
+pub fn required_range(gait: GaitId, terrain: &str) -> Option<(f64, f64)> {
+    match (terrain, gait) {
+        ("flat", GaitId::Trot) => Some((0.3, 2.7)),
+        ("flat", GaitId::Walk) => Some((0.3, 0.9)),
+        ("flat", GaitId::Bound) => Some((0.5, 2.1)),
+        ("flat", GaitId::Run) => Some((1.1, 2.7)),
+        ("flat", GaitId::TrotRun) => Some((0.9, 2.7)),
+        ("slope:12", GaitId::Trot) => Some((0.3, 2.3)),
+        ("slope:12", GaitId::TrotRun) => Some((1.1, 2.7)),
+        _ => None,
+    }
+}
+
+/// True if a trial counts as a success for the matrix: no fall and the speed tracked.
+pub fn tracked(outcome: &TrialOutcome, speed: f64) -> bool {
+    outcome.success && (outcome.mean_speed - speed).abs() <= (0.1f64).max(0.1 * speed)
+}
+
+/// One cell: a gait at a speed on a terrain, over the seeds.
+#[derive(Clone, Debug, Serialize)]
+pub struct Cell {
+    /// Gait name.
+    pub gait: &'static str,
+    /// Terrain spec.
+    pub terrain: String,
+    /// Commanded speed (m/s).
+    pub speed: f64,
+    /// Trials that succeeded and tracked the speed.
+    pub successes: usize,
+    /// Trials run.
+    pub trials: usize,
+    /// Mean of the trials' mean speeds (m/s).
+    pub mean_speed: f64,
+    /// True if issue 5 requires this cell.
+    pub required: bool,
+    /// The first failure's reason, if any.
+    pub first_failure: Option<String>,
+}
+
+/// Runs every (gait, speed, terrain) of `gaits` × [`swept_speeds`] × `terrains` for `seeds` seeds with
+/// evaluation windows of `duration` seconds on `jobs` threads; `required_only` keeps to issue 5's cells.
+pub fn run_matrix(
+    model: &RobotModel,
+    gaits: &[GaitId],
+    terrains: &[&str],
+    seeds: u64,
+    duration: f64,
+    jobs: usize,
+    required_only: bool,
+) -> Result<Vec<Cell>, TrialError> {
+    let mut cells = Vec::new();
+    for &terrain in terrains {
+        for &gait in gaits {
+            for speed in swept_speeds() {
+                let required = required_range(gait, terrain).is_some_and(|(lo, hi)| speed >= lo - 1e-9 && speed <= hi + 1e-9);
+                if required_only && !required {
+                    continue;
+                }
+                cells.push((gait, terrain.to_string(), speed, required));
+            }
+        }
+    }
+    let work: Vec<(usize, u64)> = (0..cells.len()).flat_map(|c| (0..seeds).map(move |s| (c, s))).collect();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().map_err(|e| TrialError::Input(format!("--jobs: {e}")))?;
+    let outcomes: Vec<Result<TrialOutcome, TrialError>> = pool.install(|| {
+        work.par_iter()
+            .map(|&(c, seed)| {
+                let (gait, terrain, speed, _) = &cells[c];
+                let mut config = TrialConfig::new(*gait, *speed, terrain);
+                config.duration = duration;
+                config.seed = seed;
+                run_trial(model, config)
+            })
+            .collect()
+    });
+    let mut results: Vec<Cell> = cells
+        .iter()
+        .map(|(gait, terrain, speed, required)| Cell {
+            gait: gait.name(),
+            terrain: terrain.clone(),
+            speed: *speed,
+            successes: 0,
+            trials: 0,
+            mean_speed: 0.0,
+            required: *required,
+            first_failure: None,
+        })
+        .collect();
+    for (&(c, _), outcome) in work.iter().zip(outcomes) {
+        let outcome = outcome?;
+        let cell = &mut results[c];
+        cell.trials += 1;
+        cell.mean_speed += outcome.mean_speed;
+        if tracked(&outcome, cell.speed) {
+            cell.successes += 1;
+        } else if cell.first_failure.is_none() {
+            cell.first_failure = Some(outcome.fall_reason.unwrap_or_else(|| format!("mean speed {:.2} m/s", outcome.mean_speed)));
+        }
+    }
+    for cell in &mut results {
+        cell.mean_speed /= cell.trials.max(1) as f64;
+    }
+    Ok(results)
+}
+
+/// The matrix as Markdown: one table per terrain, gaits by speed, each cell "successes/trials";
+/// required cells in bold, cells not run as "·".
+pub fn markdown(cells: &[Cell], seeds: u64, duration: f64) -> String {
+    let speeds = swept_speeds();
+    let mut out = String::new();
+    let mut terrains: Vec<&str> = Vec::new();
+    for c in cells {
+        if !terrains.contains(&c.terrain.as_str()) {
+            terrains.push(&c.terrain);
+        }
+    }
+    for terrain in terrains {
+        out.push_str(&format!("\n**{terrain}** — successes of {seeds} seeds, {duration} s windows (bold: required by issue 5)\n\n"));
+        out.push_str("| gait |");
+        for v in &speeds {
+            out.push_str(&format!(" {v:.1} |"));
+        }
+        out.push_str("\n|---|");
+        out.push_str(&"---|".repeat(speeds.len()));
+        out.push('\n');
+        for gait in GaitId::ALL {
+            let row: Vec<&Cell> = cells.iter().filter(|c| c.terrain == terrain && c.gait == gait.name()).collect();
+            if row.is_empty() {
+                continue;
+            }
+            out.push_str(&format!("| {} |", gait.name()));
+            for v in &speeds {
+                match row.iter().find(|c| (c.speed - v).abs() < 1e-9) {
+                    Some(c) if c.required => out.push_str(&format!(" **{}/{}** |", c.successes, c.trials)),
+                    Some(c) => out.push_str(&format!(" {}/{} |", c.successes, c.trials)),
+                    None => out.push_str(" · |"),
+                }
+            }
+            out.push('\n');
+        }
+    }
+    out
+}

@@ -1,0 +1,190 @@
+//! The gait-transition experiment (the paper's Fig. 5): a sequence of gaits at constant speed, each
+//! held for a while, with the foot heights and the body's roll and pitch recorded through every
+//! transition.
+
+use gait_core::GaitId;
+use quadgait_model::RobotModel;
+use serde::Serialize;
+
+use crate::trial::{TrialConfig, TrialError, TrialRun};
+
+/// A transition experiment.
+#[derive(Clone, Debug)]
+pub struct TransitionConfig {
+    /// The gaits in order; the first is held from the start.
+    pub sequence: Vec<GaitId>,
+    /// Forward speed (m/s).
+    pub speed: f64,
+    /// Transition duration T_s (s). Default 0.5.
+    pub ts: f64,
+    /// How long each gait is held once reached (s). Default 3.
+    pub hold: f64,
+    /// The trial setup (terrain, seed, simulator and controller settings); its gait, speed and
+    /// duration are set from the fields above.
+    pub trial: TrialConfig,
+}
+
+impl TransitionConfig {
+    /// The experiment of the paper's Fig. 5 for `sequence` at `speed` on flat ground.
+    pub fn new(sequence: Vec<GaitId>, speed: f64) -> TransitionConfig {
+        let first = sequence.first().copied().unwrap_or(GaitId::Trot);
+        TransitionConfig { sequence, speed, ts: 0.5, hold: 3.0, trial: TrialConfig::new(first, speed, "flat") }
+    }
+}
+
+/// One sample of the recording (every 5 ms).
+#[derive(Clone, Debug, Serialize)]
+pub struct TransitionSample {
+    /// Time (s).
+    pub t: f64,
+    /// Height of each foot's lowest point above the ground, FR FL RR RL (m).
+    pub foot_height: [f64; 4],
+    /// Base roll (rad).
+    pub roll: f64,
+    /// Base pitch (rad), positive nose down.
+    pub pitch: f64,
+    /// The last gait reached.
+    pub gait: &'static str,
+    /// True during a transition.
+    pub transition: bool,
+    /// Forward speed along the ground (m/s).
+    pub speed: f64,
+}
+
+/// One transition as it happened.
+#[derive(Clone, Debug, Serialize)]
+pub struct TransitionInterval {
+    /// Start (s).
+    pub start: f64,
+    /// End (s).
+    pub end: f64,
+    /// "trot→walk".
+    pub action: String,
+}
+
+/// The outcome of a transition experiment.
+#[derive(Clone, Debug, Serialize)]
+pub struct TransitionOutcome {
+    /// True if the robot reached every gait of the sequence without falling.
+    pub success: bool,
+    /// Why it fell, if it did.
+    pub fall_reason: Option<String>,
+    /// The gaits reached, in order.
+    pub reached: Vec<&'static str>,
+    /// Every transition action with its interval.
+    pub intervals: Vec<TransitionInterval>,
+    /// Mean forward speed over the whole run after the ramp (m/s).
+    pub mean_speed: f64,
+    /// Simulated time (s).
+    pub sim_time: f64,
+    /// Wall time (s).
+    pub wall_time: f64,
+    /// The recording.
+    #[serde(skip)]
+    pub samples: Vec<TransitionSample>,
+}
+
+/// Samples are recorded every this many control ticks.
+const SAMPLE_EVERY: u64 = 5;
+
+/// Runs the experiment of `config` on `model`.
+pub fn run_transition(model: &RobotModel, config: &TransitionConfig) -> Result<TransitionOutcome, TrialError> {
+    if config.sequence.is_empty() {
+        return Err(TrialError::Input("--sequence: give at least one gait".into()));
+    }
+    if !(config.ts.is_finite() && config.ts > 0.0) {
+        return Err(TrialError::Input(format!("--ts: {} s is not a finite positive number", config.ts)));
+    }
+    if !(config.hold.is_finite() && config.hold > 0.0) {
+        return Err(TrialError::Input(format!("--hold: {} s is not a finite positive number", config.hold)));
+    }
+    let mut trial = config.trial.clone();
+    trial.gait = config.sequence[0];
+    trial.start_gait = config.sequence[0];
+    trial.speed = config.speed;
+    trial.controller.transition_duration = config.ts;
+    let started = std::time::Instant::now();
+    let mut run = TrialRun::new(model, trial.clone())?;
+    let ramp_end = trial.stand_time + config.speed / trial.controller.max_acceleration;
+    let mut next = 1; // index of the next gait to request
+    let mut hold_from = ramp_end; // the current gait is held from this time
+    let mut samples = Vec::new();
+    let mut intervals: Vec<TransitionInterval> = Vec::new();
+    let mut reached = vec![config.sequence[0].name()];
+    let mut open: Option<(f64, String)> = None;
+    let (mut distance, mut moving_time) = (0.0, 0.0);
+    let dt = trial.sim.dt;
+    let mut ticks = 0u64;
+    loop {
+        let t = run.sim.state().time;
+        let scheduler = run.controller.scheduler();
+        let idle = scheduler.action().is_none();
+        if idle && t >= hold_from + config.hold {
+            if next == config.sequence.len() {
+                break;
+            }
+            run.controller.request_gait(config.sequence[next])?;
+            next += 1;
+            hold_from = f64::INFINITY;
+        }
+        if !run.step()? {
+            break;
+        }
+        ticks += 1;
+        let scheduler = run.controller.scheduler();
+        let t = run.sim.state().time;
+        // Transition intervals and the gaits reached.
+        match (scheduler.action(), &open) {
+            (Some(a), None) => open = Some((t, a.to_string())),
+            (Some(a), Some((_, label))) if *label != a.to_string() => {
+                let (start, label) = open.take().expect("open interval");
+                intervals.push(TransitionInterval { start, end: t, action: label });
+                open = Some((t, a.to_string()));
+            }
+            (None, Some(_)) => {
+                let (start, label) = open.take().expect("open interval");
+                intervals.push(TransitionInterval { start, end: t, action: label });
+                reached.push(scheduler.gait().name());
+                if scheduler.gait() == config.sequence[next - 1] {
+                    hold_from = t;
+                }
+            }
+            _ => {}
+        }
+        if t > ramp_end {
+            distance += crate::trial::forward_speed(&run.sim) * dt;
+            moving_time += dt;
+        }
+        if ticks % SAMPLE_EVERY == 0 {
+            let s = run.sim.state();
+            let (roll, pitch, _) = s.roll_pitch_yaw();
+            let tel = run.controller.telemetry();
+            let terrain = run.sim.terrain();
+            let foot_height = std::array::from_fn(|leg| {
+                let p = tel.feet[leg];
+                p.z - model.legs[leg].foot_radius - terrain.height(p.x, p.y)
+            });
+            samples.push(TransitionSample {
+                t,
+                foot_height,
+                roll,
+                pitch,
+                gait: scheduler.gait().name(),
+                transition: scheduler.action().is_some(),
+                speed: crate::trial::forward_speed(&run.sim),
+            });
+        }
+    }
+    let fall_reason = run.fall().map(str::to_string);
+    let all_reached = next == config.sequence.len() && run.controller.scheduler().gait() == *config.sequence.last().expect("non-empty");
+    Ok(TransitionOutcome {
+        success: fall_reason.is_none() && all_reached,
+        fall_reason,
+        reached,
+        intervals,
+        mean_speed: if moving_time > 0.0 { distance / moving_time } else { 0.0 },
+        sim_time: run.sim.state().time,
+        wall_time: started.elapsed().as_secs_f64(),
+        samples,
+    })
+}
