@@ -146,8 +146,12 @@ pub struct ControllerConfig {
     /// Joint damping added on stance legs (N·m·s/rad). Default 0: the MPC does not know of it, and
     /// 0.5 N·m·s/rad already costs ≈10 % of the commanded speed.
     pub stance_damping: f64,
-    /// Height of the COM above the ground, along the ground normal (m). Default 0.34.
+    /// Height of the COM above the ground, along the ground normal (m), on level ground. Default 0.34.
     pub body_height: f64,
+    /// How much lower the COM is carried per radian of incline (m/rad). Default 0.19 (0.04 m lower on a
+    /// 12° slope): pushing uphill needs less thigh torque from a lower body, and at 2.3 m/s up 12° the
+    /// Go2's 23.7 N·m thighs saturate at the level-ground height.
+    pub slope_height_drop: f64,
     /// Largest forward acceleration of the speed command (m/s²). Default 1.0.
     pub max_acceleration: f64,
     /// Gravitational acceleration (m/s²). Default 9.81.
@@ -178,6 +182,7 @@ impl Default for ControllerConfig {
             swing: SwingConfig::default(),
             stance_damping: 0.0,
             body_height: 0.34,
+            slope_height_drop: 0.19,
             max_acceleration: 1.0,
             gravity: 9.81,
             noise: SensorNoise::NONE,

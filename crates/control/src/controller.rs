@@ -144,6 +144,9 @@ impl LocomotionController {
         if ((config.mpc.dt / config.dt) - config.ticks_per_mpc() as f64).abs() > 1e-6 {
             return bad("mpc.dt", format!("{} s is not a whole number of {} s ticks", config.mpc.dt, config.dt));
         }
+        if !(config.slope_height_drop.is_finite() && config.slope_height_drop >= 0.0) {
+            return bad("slope_height_drop", format!("{} m/rad is not a non-negative number", config.slope_height_drop));
+        }
         for (field, v) in [("mu", config.mu), ("f_max", config.f_max), ("body_height", config.body_height), ("max_acceleration", config.max_acceleration)] {
             if !(v.is_finite() && v > 0.0) {
                 return bad(field, format!("{v} is not a positive number"));
@@ -457,7 +460,8 @@ impl LocomotionController {
             y += v.y * dt;
             yaw_k += yaw_rate * dt;
             let slope = self.terrain.slope_angle(x, y);
-            let z = self.terrain.height(x, y) + height / slope.cos();
+            let carried = height - self.config.slope_height_drop * slope.abs();
+            let z = self.terrain.height(x, y) + carried / slope.cos();
             let pitch_ref = self.terrain.slope_pitch(x, y) * yaw_k.cos();
             self.reference[k] = [0.0, pitch_ref, yaw_k, x, y, z, 0.0, 0.0, yaw_rate, v.x, v.y, v.z];
         }
@@ -493,12 +497,8 @@ impl LocomotionController {
             gravity: self.config.gravity,
         };
         self.stats.mpc_solves += 1;
-        if std::env::var("QG_MPCDBG").is_ok() && (self.tick % 300 == 0 || std::env::var("QG_MPCALL").is_ok()) {
-            eprintln!("MPC t={:.2} state x {:.3} vx {:.3} pitch {:.3} | ref0 x {:.3} vx {:.3} ref9 x {:.3} | contacts {:?}", m.time, com.x, com_velocity.x, pitch, self.reference[0][3], self.reference[0][9], self.reference[n - 1][3], self.contacts[0]);
-        }
         match self.mpc.solve(&input) {
             Ok(solution) => {
-                if std::env::var("QG_MPCALL").is_ok() { eprintln!("   Σfx {:.1} plan vx1 {:.3} vx9 {:.3}", solution.forces.iter().map(|f| f.x).sum::<f64>(), self.mpc.plan_states()[0][9], self.mpc.plan_states()[n-1][9]); }
                 self.forces = solution.forces;
                 self.forces_age = 0;
                 self.mpc_ok = true;

@@ -67,19 +67,10 @@ impl Problem {
             mu: self.mu,
             f_min: self.f_min,
             f_max: self.f_max,
-            weights: test_weights(),
+            weights: MpcWeights::default(),
             gravity: G,
         }
     }
-}
-
-fn test_weights() -> MpcWeights {
-    let mut w = MpcWeights::default();
-    if let Ok(q) = std::env::var("QG_Q") {
-        let v: Vec<f64> = q.split(',').map(|x| x.parse().unwrap()).collect();
-        w.state.copy_from_slice(&v);
-    }
-    w
 }
 
 fn mpc() -> ConvexMpc {
@@ -281,8 +272,14 @@ fn bad_and_infeasible_inputs_are_reported() {
     assert!(m.solve(&Problem::stand().input()).is_ok());
 }
 
-#[test]
-fn in_closed_loop_on_its_own_model_the_stand_recovers_from_a_tilt() {
+/// The weights the locomotion controller uses for a stand (the MIT weights, far softer on position and
+/// orientation, let a standing body drift sideways: see the test below).
+fn firm() -> MpcWeights {
+    MpcWeights { state: [25.0, 25.0, 10.0, 50.0, 50.0, 100.0, 0.5, 0.5, 0.5, 5.0, 5.0, 2.0], ..MpcWeights::default() }
+}
+
+/// Closed loop on the MPC's own model: 100 steps from a tilted, turning stand; returns the final state.
+fn closed_loop_stand(weights: MpcWeights) -> SVector<f64, 12> {
     let mut p = Problem::stand();
     p.state.orientation = Vector3::new(0.15, -0.1, 0.05);
     p.state.angular_velocity = Vector3::new(0.5, 0.3, 0.0);
@@ -299,17 +296,32 @@ fn in_closed_loop_on_its_own_model_the_stand_recovers_from_a_tilt() {
         let rel: [Vector3<f64>; 4] = std::array::from_fn(|i| world_feet[i] - p.state.position);
         p.feet = vec![rel; N];
         p.reference = reference(&BodyState { position: Vector3::new(0.0, 0.0, 0.27), ..p.state }, Vector3::zeros(), 0.03);
-        let s = m.solve(&p.input()).unwrap();
+        let mut input = p.input();
+        input.weights = weights;
+        let s = m.solve(&input).unwrap();
         let d = discrete_dynamics(0.03, MASS, &inertia(), (x[0], x[1], x[2]), &rel, G);
         let mut next = d.a * x + d.c;
         for leg in 0..4 {
             next += d.b[leg] * s.forces[leg];
         }
         x = next;
-        if std::env::var("QG_DEBUG").is_ok() { let mo: Vector3<f64> = (0..4).map(|l| rel[l].cross(&s.forces[l])).sum(); eprintln!("roll {:.4} x {:.4} y {:.4} wx {:.3} wy {:.3} vy {:.3} M {:.3} {:.3} {:.3}", x[0], x[3], x[4], x[6], x[7], x[10], mo.x, mo.y, mo.z); }
     }
+    x
+}
+
+#[test]
+fn in_closed_loop_on_its_own_model_the_stand_recovers_from_a_tilt() {
+    let x = closed_loop_stand(firm());
     assert!(x[0].abs() < 0.01 && x[1].abs() < 0.01, "roll {} pitch {}", x[0], x[1]);
     assert!((x[5] - 0.27).abs() < 0.01, "height {}", x[5]);
+    assert!(x[4].abs() < 0.01, "lateral drift {}", x[4]);
+}
+
+#[test]
+fn with_the_mit_weights_a_standing_body_drifts_sideways() {
+    // Pinned because it decided the controller's weights: the lateral mode is barely controlled.
+    let x = closed_loop_stand(MpcWeights::default());
+    assert!(x[4].abs() > 0.1, "lateral drift {}", x[4]);
 }
 
 #[test]
@@ -321,23 +333,6 @@ fn a_lateral_drift_gets_a_restoring_lateral_force() {
     let mut m = mpc();
     let s = m.solve(&p.input()).unwrap();
     let fy: f64 = s.forces.iter().map(|f| f.y).sum();
-    if std::env::var("QG_DEBUG").is_ok() {
-        for (k, st) in m.plan_states().iter().enumerate() { eprintln!("k {k} roll {:.4} y {:.4} vy {:.4} fy {:.2}", st[0], st[4], st[10], m.plan_forces()[k].iter().map(|f| f.y).sum::<f64>()); }
-    }
     assert!(fy > 0.5, "Σfy = {fy}");
 }
 
-#[test]
-fn probe_position_lag() {
-    if std::env::var("QG_PROBE").is_err() { return; }
-    let mut p = Problem::trot();
-    p.state.linear_velocity.x = 0.9;
-    let v = Vector3::new(1.0, 0.0, 0.0);
-    p.reference = reference(&BodyState { position: Vector3::new(0.13, 0.0, 0.27), ..p.state }, v, 0.03);
-    let mut input = p.input();
-    input.inertia = Matrix3::new(0.045, 0.0, 0.0, 0.0, 0.15, 0.0, 0.0, 0.0, 0.17);
-    let mut m = mpc();
-    let s = m.solve(&input).unwrap();
-    for (k, st) in m.plan_states().iter().enumerate() { eprintln!("k {k} pitch {:.4} x {:.4} vx {:.4} Σfx {:.2} f {:?}", st[1], st[3], st[9], m.plan_forces()[k].iter().map(|f| f.x).sum::<f64>(), m.plan_forces()[k].map(|f| (f.x.round(), f.z.round()))); }
-    let _ = s;
-}

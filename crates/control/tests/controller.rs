@@ -1,0 +1,65 @@
+//! The controller on its own, without a simulator: bad input, torque limits, and stance torques that
+//! carry the robot's weight.
+
+use control::{ControlError, ControllerConfig, LocomotionController, Measurement, NOMINAL_LEG};
+use gait_core::GaitId;
+use nalgebra::{UnitQuaternion, Vector3};
+use quadgait_model::{RobotModel, Terrain};
+
+fn standing() -> Measurement {
+    let q: [f64; 12] = std::array::from_fn(|i| NOMINAL_LEG[i % 3]);
+    Measurement {
+        time: 0.0,
+        base_position: Vector3::new(0.0, 0.0, 0.29),
+        base_orientation: UnitQuaternion::identity(),
+        base_linear_velocity: Vector3::zeros(),
+        base_angular_velocity: Vector3::zeros(),
+        q,
+        qd: [0.0; 12],
+    }
+}
+
+#[test]
+fn a_non_finite_measurement_is_refused() {
+    let model = RobotModel::go2();
+    let mut c = LocomotionController::new(&model, &Terrain::flat(), ControllerConfig::default(), GaitId::Trot, 0).unwrap();
+    let mut m = standing();
+    m.qd[4] = f64::NAN;
+    assert!(matches!(c.tick(&m), Err(ControlError::NonFiniteMeasurement(_))));
+}
+
+#[test]
+fn settings_that_cannot_work_are_refused() {
+    let model = RobotModel::go2();
+    let mut config = ControllerConfig::default();
+    config.mpc.dt = 0.0255; // not a whole number of 1 ms ticks
+    assert!(matches!(LocomotionController::new(&model, &Terrain::flat(), config, GaitId::Trot, 0), Err(ControlError::Config { field: "mpc.dt", .. })));
+    let config = ControllerConfig { f_max: -1.0, ..ControllerConfig::default() };
+    assert!(matches!(LocomotionController::new(&model, &Terrain::flat(), config, GaitId::Trot, 0), Err(ControlError::Config { field: "f_max", .. })));
+}
+
+#[test]
+fn standing_torques_carry_the_weight_within_the_limits() {
+    let model = RobotModel::go2();
+    let m = standing();
+    // Ask for the height the robot stands at, so the MPC only has to hold it.
+    let com_height = m.base_position.z + model.composite_inertia(&m.q).com.z;
+    let config = ControllerConfig { body_height: com_height, ..ControllerConfig::default() };
+    let mut c = LocomotionController::new(&model, &Terrain::flat(), config, GaitId::Trot, 0).unwrap();
+    let tau = c.tick(&m).unwrap();
+    for (t, limit) in tau.iter().zip(model.effort_limits()) {
+        assert!(t.abs() <= limit);
+    }
+    // Recover each foot's force from its torques: τ − τ_gravity = −Jᵀ f.
+    let g = Vector3::new(0.0, 0.0, -9.81);
+    let mut total = Vector3::zeros();
+    for leg in 0..4 {
+        let k = model.leg_kinematics(leg, m.leg_q(leg));
+        let t = Vector3::new(tau[3 * leg], tau[3 * leg + 1], tau[3 * leg + 2]) - model.leg_gravity_torques(leg, m.leg_q(leg), &g);
+        let f = -(k.jacobian.transpose().try_inverse().unwrap() * t);
+        assert!(f.z > 10.0, "leg {leg} pushes down on the ground: {f}");
+        total += f;
+    }
+    let weight = model.total_mass() * 9.81;
+    assert!((total.z - weight).abs() / weight < 0.05, "the feet carry {:.1} N of {:.1} N", total.z, weight);
+}
