@@ -84,3 +84,18 @@ fn the_same_seed_gives_the_same_trial_bit_for_bit() {
     };
     assert_eq!(run(), run());
 }
+
+#[test]
+fn trots_with_seeded_sensor_noise_repeatably() {
+    let run = || {
+        let mut config = TrialConfig::new(GaitId::Trot, 1.0, "flat");
+        config.duration = 4.0;
+        config.seed = 5;
+        config.controller.noise = experiments::control::SensorNoise::TYPICAL;
+        run_trial(&RobotModel::go2(), config).unwrap()
+    };
+    let (a, b) = (run(), run());
+    assert!(a.success, "{:?}", a.fall_reason);
+    assert!((a.mean_speed - 1.0).abs() <= 0.1, "{}", a.mean_speed);
+    assert_eq!(a.distance.to_bits(), b.distance.to_bits());
+}

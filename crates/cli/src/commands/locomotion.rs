@@ -34,9 +34,13 @@ pub struct RunArgs {
     /// Length of the evaluation window at steady speed (s).
     #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
     duration: f64,
-    /// Seed of the trial's perturbations.
+    /// Seed of the trial's perturbations (and of the sensor noise).
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// Add seeded sensor noise to the measured state (joint angles 0.002 rad, joint velocities 0.05 rad/s,
+    /// roll and pitch 0.003 rad, angular velocity 0.02 rad/s, linear velocity 0.02 m/s; standard deviations).
+    #[arg(long)]
+    noise: bool,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -46,6 +50,9 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let mut config = TrialConfig::new(args.gait, args.speed, &args.terrain);
     config.duration = args.duration;
     config.seed = args.seed;
+    if args.noise {
+        config.controller.noise = experiments::control::SensorNoise::TYPICAL;
+    }
     let outcome = run_trial(&RobotModel::go2(), config).map_err(trial_error)?;
     if args.json {
         return print_json(&outcome);
