@@ -32,6 +32,10 @@ enum Command {
     Transition(commands::locomotion::TransitionArgs),
     /// The locomotion acceptance matrix: successes per gait, speed and terrain over seeds.
     Matrix(commands::locomotion::MatrixArgs),
+    /// Sweep gaits × speeds × terrains × repetitions (the paper's Fig. 6 data); resumable.
+    Sweep(commands::sweep::SweepArgs),
+    /// Build the velocity-gait maps (Fig. 7) from a sweep, and its figures.
+    Map(commands::sweep::MapArgs),
 }
 
 /// A failure to report: bad input (exit 2) or a failed run (exit 1).
@@ -41,6 +45,8 @@ pub enum CliError {
     Input(String),
     /// The work itself failed.
     Run(String),
+    /// Stopped by SIGINT or SIGTERM; what finished is saved (exit 130).
+    Interrupted(String),
 }
 
 impl CliError {
@@ -48,6 +54,7 @@ impl CliError {
         match self {
             CliError::Input(_) => ExitCode::from(2),
             CliError::Run(_) => ExitCode::from(1),
+            CliError::Interrupted(_) => ExitCode::from(130),
         }
     }
 }
@@ -66,11 +73,13 @@ fn main() -> ExitCode {
         Command::Run(args) => commands::locomotion::run(&args),
         Command::Transition(args) => commands::locomotion::transition(&args),
         Command::Matrix(args) => commands::locomotion::matrix(&args),
+        Command::Sweep(args) => commands::sweep::sweep(&args),
+        Command::Map(args) => commands::sweep::map(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            let (CliError::Input(msg) | CliError::Run(msg)) = &e;
+            let (CliError::Input(msg) | CliError::Run(msg) | CliError::Interrupted(msg)) = &e;
             eprintln!("error: {msg}");
             e.exit_code()
         }

@@ -9,8 +9,10 @@
 pub mod acceptance;
 pub mod bench;
 pub mod introspect;
+pub mod maps;
 pub mod plot;
 pub mod stand;
+pub mod sweep;
 pub mod transition;
 pub mod trial;
 

@@ -4,6 +4,7 @@
 use std::time::Instant;
 
 use control::{Command, ControllerConfig, LocomotionController, Measurement, Mode, SeededRng};
+use metrics::{MeterSample, TrialMeter, TrialMetrics};
 use gait_core::GaitId;
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use quadgait_model::{RobotModel, Terrain, JOINT_COUNT};
@@ -153,6 +154,16 @@ pub struct TrialOutcome {
     pub mpc_mean_ms: f64,
     /// Ticks with a torque at its limit.
     pub saturated_ticks: u64,
+    /// Cost of transport over the window (1.25 for a fall).
+    pub cot: f64,
+    /// Mean stability index over the window (1.36 for a fall).
+    pub stb: f64,
+    /// Positive mechanical energy over the window (J).
+    pub energy: f64,
+    /// Median CoT of the window's complete strides (NaN if none completed).
+    pub stride_cot_median: f64,
+    /// Complete strides in the window.
+    pub strides: usize,
 }
 
 /// The state the simulator reports, as the controller's measurement.
@@ -208,6 +219,8 @@ pub struct TrialRun {
     distance: f64,
     window_distance: f64,
     fall: Option<String>,
+    meter: TrialMeter,
+    last_clock: f64,
 }
 
 impl TrialRun {
@@ -238,7 +251,8 @@ impl TrialRun {
             sim.spawn(&base, &q)?;
         }
         let controller = LocomotionController::new(model, &terrain, config.controller, config.start_gait, config.seed ^ 0x5eed)?;
-        Ok(TrialRun { sim, controller, config, started: Instant::now(), distance: 0.0, window_distance: 0.0, fall: None })
+        let meter = TrialMeter::new(model.total_mass(), config.sim.gravity);
+        Ok(TrialRun { sim, controller, config, started: Instant::now(), distance: 0.0, window_distance: 0.0, fall: None, meter, last_clock: 0.0 })
     }
 
     /// Advances one tick: stand, then locomote at the ramped speed. Returns false once the robot fell.
@@ -262,10 +276,27 @@ impl TrialRun {
             Err(e) => return Err(e.into()),
         }
         let v = forward_speed(&self.sim);
-        let d = v * self.sim.config().dt;
+        let dt = self.sim.config().dt;
+        let d = v * dt;
         self.distance += d;
+        let clock = self.controller.scheduler().clock();
+        let stride_start = clock < self.last_clock;
+        self.last_clock = clock;
         if self.sim.state().time > self.config.window_start() {
             self.window_distance += d;
+            let s = *self.sim.state();
+            let ground = self.sim.terrain();
+            self.meter.add(&MeterSample {
+                dt,
+                torques: self.sim.applied_torques(),
+                joint_velocities: &s.qd,
+                velocity: s.base_linear_velocity,
+                angular_velocity: s.base_angular_velocity,
+                orientation: s.roll_pitch_yaw(),
+                ground_normal: ground.normal(s.base_position.x, s.base_position.y),
+                ground_pitch: ground.slope_pitch(s.base_position.x, s.base_position.y),
+                stride_start,
+            });
         }
         self.fall = fall_check(&self.sim, &self.config.falls);
         Ok(self.fall.is_none())
@@ -277,18 +308,37 @@ impl TrialRun {
     }
 
     /// Runs to the end of the trial (or the fall) and summarises it.
-    pub fn run_to_end(mut self) -> Result<TrialOutcome, TrialError> {
+    pub fn run_to_end(self) -> Result<TrialOutcome, TrialError> {
+        let never = std::sync::atomic::AtomicBool::new(false);
+        Ok(self.run_until_stopped(&never)?.expect("never stopped"))
+    }
+
+    /// Runs to the end of the trial (or the fall), checking `stop` every 50 ticks; `None` if stopped.
+    pub fn run_until_stopped(mut self, stop: &std::sync::atomic::AtomicBool) -> Result<Option<TrialOutcome>, TrialError> {
         let end = self.config.total_time();
+        let mut ticks = 0u64;
         while self.sim.state().time < end - 1e-9 {
+            if ticks % 50 == 0 && stop.load(std::sync::atomic::Ordering::Relaxed) {
+                return Ok(None);
+            }
+            ticks += 1;
             if !self.step()? {
                 break;
             }
         }
-        Ok(self.outcome())
+        Ok(Some(self.outcome()))
+    }
+
+    /// The window's metrics so far (with the caps if the robot fell).
+    pub fn metrics(&self) -> TrialMetrics {
+        self.meter.finish(self.fall.is_some())
     }
 
     /// The summary so far.
     pub fn outcome(&self) -> TrialOutcome {
+        let metrics = self.metrics();
+        let mut strides = metrics.stride_cot.clone();
+        let stride_cot_median = crate::bench::median(&mut strides);
         let sim_time = self.sim.state().time;
         let wall_time = self.started.elapsed().as_secs_f64();
         let window = (sim_time - self.config.window_start()).max(0.0);
@@ -306,6 +356,11 @@ impl TrialRun {
             mpc_failures: stats.mpc_failures,
             mpc_mean_ms: if stats.mpc_solves > 0 { stats.mpc_time.as_secs_f64() * 1e3 / stats.mpc_solves as f64 } else { 0.0 },
             saturated_ticks: stats.saturated_ticks,
+            cot: metrics.cot,
+            stb: metrics.stb,
+            energy: metrics.energy,
+            stride_cot_median,
+            strides: metrics.stride_cot.len(),
         }
     }
 }

@@ -3,6 +3,7 @@
 pub mod introspect;
 pub mod locomotion;
 pub mod sim;
+pub mod sweep;
 
 use crate::CliError;
 

@@ -1,0 +1,123 @@
+//! `quadgait sweep` and `quadgait map`: the paper's Fig. 6 and 7.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use clap::Args;
+use experiments::maps::{maps_of_sweep, MapsError};
+use experiments::quadgait_model::RobotModel;
+use experiments::sweep::{run_sweep, SweepConfig, SweepError, SweepOptions};
+
+use super::print_json;
+use crate::CliError;
+
+/// A flag set by the first SIGINT or SIGTERM; a second one exits at once (status 130).
+pub fn stop_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let handler_flag = flag.clone();
+    // A handler can only be installed once per process; later calls keep the first flag.
+    let _ = ctrlc::set_handler(move || {
+        if handler_flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!("\nstopping: finished trials are saved (again to quit at once)");
+    });
+    flag
+}
+
+fn sweep_error(e: SweepError) -> CliError {
+    match e {
+        SweepError::Config(m) => CliError::Input(m),
+        SweepError::Output(m) => CliError::Input(m),
+        SweepError::Results(r) => CliError::Input(r.to_string()),
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// A TOML file with the grid (speeds, gaits, terrains, repetitions, duration, seed).
+    #[arg(long, conflicts_with = "quick")]
+    config: Option<PathBuf>,
+    /// The small CI subset (trot and trot-run at 0.5 and 1.5 m/s on flat, 1 repetition, 2 s).
+    #[arg(long)]
+    quick: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Continue the sweep in --out, running only the trials it lacks.
+    #[arg(long)]
+    resume: bool,
+    /// Folder for the results (results.jsonl).
+    #[arg(long)]
+    out: PathBuf,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
+    let config = match (&args.config, args.quick) {
+        (Some(path), _) => SweepConfig::from_toml_file(path).map_err(|e| CliError::Input(e.to_string()))?,
+        (None, true) => SweepConfig::quick(),
+        (None, false) => SweepConfig::default(),
+    };
+    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if jobs == 0 {
+        return Err(CliError::Input("--jobs: must be at least 1".into()));
+    }
+    let options = SweepOptions { jobs, resume: args.resume, progress: !args.json, stop: stop_flag() };
+    let report = run_sweep(&RobotModel::go2(), &config, &args.out, &options).map_err(sweep_error)?;
+    if args.json {
+        print_json(&report)?;
+    } else {
+        println!(
+            "{} of {} trials done ({} this run, {} before), {} failed, {:.1} s; results in {}",
+            report.already_done + report.ran,
+            report.total,
+            report.ran,
+            report.already_done,
+            report.failures,
+            report.wall_time,
+            report.results.display()
+        );
+    }
+    if report.interrupted {
+        return Err(CliError::Interrupted(format!("interrupted: continue with --resume --out {}", args.out.display())));
+    }
+    Ok(())
+}
+
+#[derive(Args, Debug)]
+pub struct MapArgs {
+    /// The sweep folder (with results.jsonl).
+    #[arg(long)]
+    sweep: PathBuf,
+    /// Where to write the map (JSON, loadable by gait-core).
+    #[arg(long)]
+    out: PathBuf,
+    /// Folder for the figures: fig6 (CoT, STB against speed) and fig7 (the maps), PNG and SVG.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+pub fn map(args: &MapArgs) -> Result<(), CliError> {
+    let (map, cells) = maps_of_sweep(&args.sweep).map_err(|e: MapsError| CliError::Input(e.to_string()))?;
+    let text = serde_json::to_string_pretty(&map).map_err(|e| CliError::Run(e.to_string()))?;
+    std::fs::write(&args.out, text + "\n").map_err(|e| CliError::Input(format!("--out: {}: {e}", args.out.display())))?;
+    println!("map of {} cells written to {}", cells.len(), args.out.display());
+    for terrain in map.terrains() {
+        for c in map.coefficients(terrain) {
+            let row = map.row(terrain, c).map_err(|e| CliError::Run(e.to_string()))?;
+            let names: Vec<&str> = row.iter().map(|g| g.name()).collect();
+            println!("  {terrain:<5} c = {c:.1}: {}", names.join(" "));
+        }
+    }
+    if let Some(dir) = &args.plot {
+        let written = experiments::plot::sweep_figures(&cells, &map, dir).map_err(|e| CliError::Input(format!("--plot: {e}")))?;
+        for p in written {
+            println!("figure       {}", p.display());
+        }
+    }
+    Ok(())
+}

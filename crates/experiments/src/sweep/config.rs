@@ -1,0 +1,284 @@
+//! What a sweep covers, read from TOML (unknown fields are rejected, not ignored).
+
+use gait_core::{GaitId, TerrainClass};
+use serde::{Deserialize, Serialize};
+
+/// A sweep's grid and trial settings.
+///
+/// ```toml
+/// speeds = [0.3, 0.5, 0.7]           # m/s, or: speed_min = 0.3, speed_max = 2.7, speed_step = 0.2
+/// gaits = ["walk", "trot", "bound", "run", "trot-run"]
+/// terrains = ["flat", "slope:12"]
+/// repetitions = 5
+/// duration = 5.0                     # evaluation window per trial (s)
+/// seed = 0                           # base seed; each trial's seed derives from it and its key
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepConfig {
+    /// Swept forward speeds (m/s). Default 0.3, 0.5, …, 2.7.
+    #[serde(default = "default_speeds")]
+    pub speeds: Vec<f64>,
+    /// Gaits. Default all five.
+    #[serde(default = "default_gaits")]
+    pub gaits: Vec<GaitId>,
+    /// Terrain specs. Default flat and slope:12.
+    #[serde(default = "default_terrains")]
+    pub terrains: Vec<String>,
+    /// Repetitions per cell. Default 5.
+    #[serde(default = "default_repetitions")]
+    pub repetitions: u32,
+    /// Evaluation window per trial (s). Default 5.
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+    /// Base seed. Default 0.
+    #[serde(default)]
+    pub seed: u64,
+}
+
+fn default_speeds() -> Vec<f64> {
+    (0..13).map(|i| ((3 + 2 * i) as f64) / 10.0).collect()
+}
+fn default_gaits() -> Vec<GaitId> {
+    GaitId::ALL.to_vec()
+}
+fn default_terrains() -> Vec<String> {
+    vec!["flat".into(), "slope:12".into()]
+}
+fn default_repetitions() -> u32 {
+    5
+}
+fn default_duration() -> f64 {
+    5.0
+}
+
+impl Default for SweepConfig {
+    /// SPEC §6: 13 speeds × 5 gaits × {flat, slope 12°} × 5 repetitions = 650 trials.
+    fn default() -> Self {
+        SweepConfig {
+            speeds: default_speeds(),
+            gaits: default_gaits(),
+            terrains: default_terrains(),
+            repetitions: default_repetitions(),
+            duration: default_duration(),
+            seed: 0,
+        }
+    }
+}
+
+/// A bad sweep configuration: the file, the field and the reason.
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: {reason}")]
+pub struct SweepConfigError {
+    /// The file (or "--quick" / "defaults").
+    pub file: String,
+    /// What is wrong, naming the field.
+    pub reason: String,
+}
+
+/// Raw form accepting either a speed list or a range.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweepConfig {
+    speeds: Option<Vec<f64>>,
+    speed_min: Option<f64>,
+    speed_max: Option<f64>,
+    speed_step: Option<f64>,
+    gaits: Option<Vec<GaitId>>,
+    terrains: Option<Vec<String>>,
+    repetitions: Option<u32>,
+    duration: Option<f64>,
+    seed: Option<u64>,
+}
+
+impl SweepConfig {
+    /// The CI subset: trot and trot-run at 0.5 and 1.5 m/s on flat ground, one repetition, 2 s windows.
+    pub fn quick() -> SweepConfig {
+        SweepConfig {
+            speeds: vec![0.5, 1.5],
+            gaits: vec![GaitId::Trot, GaitId::TrotRun],
+            terrains: vec!["flat".into()],
+            repetitions: 1,
+            duration: 2.0,
+            seed: 0,
+        }
+    }
+
+    /// Reads and checks a TOML file.
+    pub fn from_toml_file(path: &std::path::Path) -> Result<SweepConfig, SweepConfigError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| SweepConfigError { file: file.clone(), reason: format!("cannot read: {e}") })?;
+        SweepConfig::from_toml_str(&text, &file)
+    }
+
+    /// Parses and checks TOML text; `file` names it in errors.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<SweepConfig, SweepConfigError> {
+        let err = |reason: String| SweepConfigError { file: file.to_string(), reason };
+        let raw: RawSweepConfig = toml::from_str(text).map_err(|e| err(e.to_string().trim().replace('\n', " ")))?;
+        let speeds = match (raw.speeds, raw.speed_min, raw.speed_max, raw.speed_step) {
+            (Some(list), None, None, None) => list,
+            (None, Some(lo), Some(hi), Some(step)) => {
+                if !(step.is_finite() && step > 0.0 && lo.is_finite() && hi.is_finite() && hi >= lo) {
+                    return Err(err(format!("speed_min/speed_max/speed_step: {lo} … {hi} by {step} is not a range")));
+                }
+                let n = ((hi - lo) / step + 1e-9).floor() as usize;
+                (0..=n).map(|i| ((lo + step * i as f64) * 1e9).round() / 1e9).collect()
+            }
+            (None, None, None, None) => default_speeds(),
+            _ => return Err(err("give either speeds = [...] or all of speed_min, speed_max, speed_step".into())),
+        };
+        let config = SweepConfig {
+            speeds,
+            gaits: raw.gaits.unwrap_or_else(default_gaits),
+            terrains: raw.terrains.unwrap_or_else(default_terrains),
+            repetitions: raw.repetitions.unwrap_or_else(default_repetitions),
+            duration: raw.duration.unwrap_or_else(default_duration),
+            seed: raw.seed.unwrap_or(0),
+        };
+        config.validate().map_err(err)?;
+        Ok(config)
+    }
+
+    /// Checks every field; the message names it.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.speeds.is_empty() {
+            return Err("speeds: the list is empty".into());
+        }
+        for (i, v) in self.speeds.iter().enumerate() {
+            if !(v.is_finite() && *v > 0.0 && *v <= 5.0) {
+                return Err(format!("speeds[{i}]: {v} m/s is outside (0, 5]"));
+            }
+        }
+        if self.gaits.is_empty() {
+            return Err("gaits: the list is empty".into());
+        }
+        if self.terrains.is_empty() {
+            return Err("terrains: the list is empty".into());
+        }
+        for (i, t) in self.terrains.iter().enumerate() {
+            quadgait_model::Terrain::parse(t).map_err(|e| format!("terrains[{i}]: {e}"))?;
+        }
+        if self.repetitions == 0 {
+            return Err("repetitions: must be at least 1".into());
+        }
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return Err(format!("duration: {} s is not a finite positive number", self.duration));
+        }
+        Ok(())
+    }
+
+    /// Every trial of the sweep, in a fixed order.
+    pub fn trials(&self) -> Vec<TrialKey> {
+        let mut keys = Vec::new();
+        for terrain in &self.terrains {
+            for &gait in &self.gaits {
+                for (speed_index, &speed) in self.speeds.iter().enumerate() {
+                    for rep in 0..self.repetitions {
+                        keys.push(TrialKey { gait, terrain: terrain.clone(), speed, speed_index, rep, seed: self.trial_seed(gait, terrain, speed_index, rep) });
+                    }
+                }
+            }
+        }
+        keys
+    }
+
+    /// The seed of one trial: the base seed mixed with the trial's key (splitmix64), so it does not
+    /// depend on the order trials run in or on how many run at once.
+    pub fn trial_seed(&self, gait: GaitId, terrain: &str, speed_index: usize, rep: u32) -> u64 {
+        let mut h = self.seed ^ 0x9e37_79b9_7f4a_7c15;
+        let mut mix = |v: u64| {
+            h = h.wrapping_add(v).wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = h;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            h = z ^ (z >> 31);
+        };
+        mix(gait.index() as u64);
+        for b in terrain.bytes() {
+            mix(u64::from(b));
+        }
+        mix(speed_index as u64);
+        mix(u64::from(rep));
+        h
+    }
+}
+
+/// One trial of a sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrialKey {
+    /// Gait.
+    pub gait: GaitId,
+    /// Terrain spec.
+    pub terrain: String,
+    /// Commanded speed (m/s).
+    pub speed: f64,
+    /// Index of the speed in the grid.
+    pub speed_index: usize,
+    /// Repetition number.
+    pub rep: u32,
+    /// The trial's seed.
+    pub seed: u64,
+}
+
+impl TrialKey {
+    /// The map's terrain class of this trial's terrain: flat, or a slope.
+    pub fn terrain_class(&self) -> TerrainClass {
+        terrain_class(&self.terrain)
+    }
+
+    /// True if `other` is the same trial.
+    pub fn same(&self, other: &TrialKey) -> bool {
+        self.gait == other.gait && self.terrain == other.terrain && self.speed_index == other.speed_index && self.rep == other.rep
+    }
+}
+
+/// Flat for level terrains, slope for the rest.
+pub fn terrain_class(spec: &str) -> TerrainClass {
+    match quadgait_model::Terrain::parse(spec) {
+        Ok(t) if t.segments().iter().all(|s| s.angle == 0.0) => TerrainClass::Flat,
+        _ => TerrainClass::Slope,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_sweep_is_650_trials() {
+        assert_eq!(SweepConfig::default().trials().len(), 650);
+    }
+
+    #[test]
+    fn toml_with_an_unknown_field_is_rejected() {
+        let e = SweepConfig::from_toml_str("speeds = [0.5]\nrepetitons = 3\n", "s.toml").unwrap_err().to_string();
+        assert!(e.starts_with("s.toml: ") && e.contains("repetitons"), "{e}");
+    }
+
+    #[test]
+    fn bad_values_name_their_field() {
+        let bad = |t: &str| SweepConfig::from_toml_str(t, "s.toml").unwrap_err().to_string();
+        assert!(bad("speeds = [0.5, -1.0]").contains("speeds[1]"));
+        assert!(bad("gaits = [\"gallop\"]").contains("gallop"));
+        assert!(bad("terrains = [\"mud\"]").contains("terrains[0]"));
+        assert!(bad("duration = 0.0").contains("duration"));
+        assert!(bad("repetitions = 0").contains("repetitions"));
+        assert!(bad("speeds = [0.5]\nspeed_min = 0.3").contains("either"));
+    }
+
+    #[test]
+    fn a_speed_range_expands() {
+        let c = SweepConfig::from_toml_str("speed_min = 0.3\nspeed_max = 0.9\nspeed_step = 0.2\ngaits = [\"trot\"]", "s.toml").unwrap();
+        assert_eq!(c.speeds, vec![0.3, 0.5, 0.7, 0.9]);
+    }
+
+    #[test]
+    fn seeds_depend_on_the_key_only() {
+        let c = SweepConfig::default();
+        let a = c.trial_seed(GaitId::Trot, "flat", 3, 1);
+        assert_eq!(a, c.trial_seed(GaitId::Trot, "flat", 3, 1));
+        assert_ne!(a, c.trial_seed(GaitId::Trot, "flat", 3, 2));
+        assert_ne!(a, c.trial_seed(GaitId::Run, "flat", 3, 1));
+        assert_ne!(a, SweepConfig { seed: 1, ..c.clone() }.trial_seed(GaitId::Trot, "flat", 3, 1));
+    }
+}

@@ -1,0 +1,11 @@
+//! Sweeps (SPEC §6): every gait at every speed on every terrain, repeated, in parallel, each trial
+//! deterministic from its own seed; results appended to a file trial by trial so that an interrupted
+//! sweep keeps everything it finished and `--resume` runs only the rest.
+
+mod config;
+mod results;
+mod runner;
+
+pub use config::{SweepConfig, SweepConfigError, TrialKey};
+pub use results::{read_results, ResultsError, SweepHeader, SweepRow, RESULTS_FILE};
+pub use runner::{run_sweep, SweepError, SweepOptions, SweepReport};

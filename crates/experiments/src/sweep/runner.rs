@@ -1,0 +1,203 @@
+//! Running a sweep: in parallel, appending each finished trial, resumable, interruptible.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+use std::sync::Arc;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use quadgait_model::RobotModel;
+use rayon::prelude::*;
+
+use super::config::{SweepConfig, TrialKey};
+use super::results::{read_results, ResultsError, ResultsWriter, SweepHeader, SweepRow, RESULTS_FILE};
+use crate::trial::{TrialConfig, TrialRun};
+
+/// How to run a sweep.
+#[derive(Clone, Debug)]
+pub struct SweepOptions {
+    /// Worker threads.
+    pub jobs: usize,
+    /// Continue the sweep already in the folder (run only its missing trials).
+    pub resume: bool,
+    /// Show a progress bar on stderr.
+    pub progress: bool,
+    /// Set to stop: running trials are abandoned, finished ones are already saved.
+    pub stop: Arc<AtomicBool>,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        SweepOptions { jobs: 1, resume: false, progress: false, stop: Arc::new(AtomicBool::new(false)) }
+    }
+}
+
+/// What a sweep run did.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SweepReport {
+    /// Trials in the sweep.
+    pub total: usize,
+    /// Trials already in the results file before this run.
+    pub already_done: usize,
+    /// Trials finished by this run.
+    pub ran: usize,
+    /// Trials (of all finished) that fell or ended in an error.
+    pub failures: usize,
+    /// True if the run was stopped before every trial finished.
+    pub interrupted: bool,
+    /// Wall time of this run (s).
+    pub wall_time: f64,
+    /// The results file.
+    pub results: PathBuf,
+}
+
+/// Why a sweep could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// A bad configuration.
+    #[error("{0}")]
+    Config(String),
+    /// The output folder cannot be used.
+    #[error("--out: {0}")]
+    Output(String),
+    /// The results file cannot be used.
+    #[error("{0}")]
+    Results(#[from] ResultsError),
+}
+
+/// Runs one trial of a sweep, turning errors and panics into failed rows.
+fn run_one(model: &RobotModel, config: &SweepConfig, key: &TrialKey, stop: &AtomicBool) -> Option<SweepRow> {
+    let started = Instant::now();
+    let failed_row = |reason: String| SweepRow {
+        key: key.clone(),
+        success: false,
+        fall_reason: Some(reason),
+        mean_speed: 0.0,
+        distance: 0.0,
+        cot: metrics::FAILED_COT,
+        stb: metrics::FAILED_STB,
+        energy: 0.0,
+        stride_cot_median: None,
+        strides: 0,
+        sim_time: 0.0,
+        wall_time: started.elapsed().as_secs_f64(),
+        mpc_failures: 0,
+        saturated_ticks: 0,
+    };
+    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let mut trial = TrialConfig::new(key.gait, key.speed, &key.terrain);
+        trial.duration = config.duration;
+        trial.seed = key.seed;
+        TrialRun::new(model, trial)?.run_until_stopped(stop)
+    }));
+    match run {
+        Ok(Ok(Some(o))) => Some(SweepRow {
+            key: key.clone(),
+            success: o.success,
+            fall_reason: o.fall_reason,
+            mean_speed: o.mean_speed,
+            distance: o.distance,
+            cot: o.cot,
+            stb: o.stb,
+            energy: o.energy,
+            stride_cot_median: o.stride_cot_median.is_finite().then_some(o.stride_cot_median),
+            strides: o.strides,
+            sim_time: o.sim_time,
+            wall_time: o.wall_time,
+            mpc_failures: o.mpc_failures,
+            saturated_ticks: o.saturated_ticks,
+        }),
+        Ok(Ok(None)) => None,
+        Ok(Err(e)) => Some(failed_row(format!("error: {e}"))),
+        Err(panic) => {
+            let message = panic.downcast_ref::<String>().cloned().or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_else(|| "unknown".into());
+            Some(failed_row(format!("panic: {message}")))
+        }
+    }
+}
+
+/// Runs the sweep of `config` into folder `out` (results in `out/results.jsonl`).
+pub fn run_sweep(model: &RobotModel, config: &SweepConfig, out: &Path, options: &SweepOptions) -> Result<SweepReport, SweepError> {
+    config.validate().map_err(SweepError::Config)?;
+    let started = Instant::now();
+    std::fs::create_dir_all(out).map_err(|e| SweepError::Output(format!("cannot create {}: {e}", out.display())))?;
+    let path = out.join(RESULTS_FILE);
+    let header = SweepHeader::new(config);
+    let (mut writer, done) = if path.exists() {
+        if !options.resume {
+            return Err(SweepError::Output(format!(
+                "{} already holds a sweep ({RESULTS_FILE}); continue it with --resume or choose another folder",
+                out.display()
+            )));
+        }
+        let existing = read_results(&path)?;
+        if existing.header.config != *config {
+            return Err(SweepError::Output(format!(
+                "--resume: the sweep in {} was run with a different configuration",
+                out.display()
+            )));
+        }
+        (ResultsWriter::append_to(&path, existing.valid_len)?, existing.rows)
+    } else {
+        (ResultsWriter::create(&path, &header)?, Vec::new())
+    };
+    let all = config.trials();
+    let pending: Vec<TrialKey> = all.iter().filter(|k| !done.iter().any(|r| r.key.same(k))).cloned().collect();
+    let mut failures = done.iter().filter(|r| !r.success).count();
+
+    let bar = ProgressBar::with_draw_target(Some(all.len() as u64), if options.progress { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() });
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {msg}, {elapsed} elapsed, ETA {eta}")
+            .expect("a valid template")
+            .progress_chars("█▉ "),
+    );
+    bar.set_position(done.len() as u64);
+    bar.set_message(format!("{failures} failed"));
+
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(options.jobs.max(1)).build().map_err(|e| SweepError::Config(format!("--jobs: {e}")))?;
+    let (sender, receiver) = mpsc::channel::<SweepRow>();
+    let stop = &options.stop;
+    let mut ran = 0;
+    let mut write_error = None;
+    std::thread::scope(|scope| {
+        let pending = &pending;
+        scope.spawn(move || {
+            pool.install(|| {
+                pending.par_iter().for_each_with(sender, |tx, key| {
+                    if stop.load(Ordering::Relaxed) {
+                        return;
+                    }
+                    if let Some(row) = run_one(model, config, key, stop) {
+                        let _ = tx.send(row);
+                    }
+                });
+            });
+        });
+        for row in receiver {
+            if let Err(e) = writer.append(&row) {
+                // Keep draining so the workers end; report the first write failure.
+                stop.store(true, Ordering::Relaxed);
+                write_error.get_or_insert(e);
+                continue;
+            }
+            ran += 1;
+            failures += usize::from(!row.success);
+            bar.inc(1);
+            bar.set_message(format!("{failures} failed"));
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(e) = write_error {
+        return Err(e.into());
+    }
+    Ok(SweepReport {
+        total: all.len(),
+        already_done: done.len(),
+        ran,
+        failures,
+        interrupted: done.len() + ran < all.len(),
+        wall_time: started.elapsed().as_secs_f64(),
+        results: path,
+    })
+}

@@ -1,0 +1,24 @@
+//! # metrics
+//!
+//! The indices of SPEC §5 and the map building of SPEC §6, from plain signals (no simulator):
+//!
+//! - [`TrialMeter`]: accumulates, tick by tick, the positive mechanical energy W = ∫ Σ max(τ_i ω_i, 0) dt,
+//!   the distance along the ground Δs (the base velocity projected on the ground's tangent plane,
+//!   integrated as a path length), the cost of transport CoT = W / (m g Δs) over the window and per stride,
+//!   and the stability index STB averaged over time.
+//! - [`stability_index`]: the instantaneous STB = 0.7·|v_n|/max(|v_b|, 0.05) + |θ_b − θ_t| + |φ_b| +
+//!   0.3·(|θ̇_b| + |φ̇_b|).
+//! - [`combined_index`]: J_e = c·STB + (1 − c)·CoT, and [`FAILED_COT`], [`FAILED_STB`]: the caps a fallen
+//!   trial scores.
+//! - [`build_map`]: per terrain class and c, the gait of lowest mean J_e at each swept speed, as gait-core's
+//!   [`GaitMap`](gait_core::GaitMap).
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod indices;
+mod map;
+mod meter;
+
+pub use indices::{combined_index, euler_rates, stability_index, FAILED_COT, FAILED_STB, STB_SPEED_FLOOR};
+pub use map::{build_map, cell_means, CellMean, MapBuildError, TrialRecord, MAP_COEFFICIENTS};
+pub use meter::{MeterSample, TrialMeter, TrialMetrics};

@@ -1,0 +1,126 @@
+//! Accumulating a trial's energy, distance, CoT and STB tick by tick.
+
+use nalgebra::Vector3;
+use serde::Serialize;
+
+use crate::indices::{euler_rates, stability_index, FAILED_COT, FAILED_STB};
+
+/// What the meter needs from one control tick.
+#[derive(Clone, Copy, Debug)]
+pub struct MeterSample<'a> {
+    /// Tick length (s).
+    pub dt: f64,
+    /// Joint torques applied (N·m).
+    pub torques: &'a [f64],
+    /// Joint velocities (rad/s).
+    pub joint_velocities: &'a [f64],
+    /// Base velocity, world frame (m/s).
+    pub velocity: Vector3<f64>,
+    /// Base angular velocity, world frame (rad/s).
+    pub angular_velocity: Vector3<f64>,
+    /// Base (roll, pitch, yaw), ZYX, pitch positive nose down (rad).
+    pub orientation: (f64, f64, f64),
+    /// The ground's unit normal under the base.
+    pub ground_normal: Vector3<f64>,
+    /// The ground's pitch under the base (SPEC convention).
+    pub ground_pitch: f64,
+    /// True when a new stride starts on this tick (the gait clock wrapped).
+    pub stride_start: bool,
+}
+
+/// Accumulates the SPEC §5 metrics over an evaluation window.
+#[derive(Clone, Debug)]
+pub struct TrialMeter {
+    mass: f64,
+    gravity: f64,
+    energy: f64,
+    distance: f64,
+    stb_integral: f64,
+    time: f64,
+    stride_energy: f64,
+    stride_distance: f64,
+    strides_started: bool,
+    stride_cots: Vec<f64>,
+}
+
+/// The metrics of a window.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TrialMetrics {
+    /// Positive mechanical energy W (J).
+    pub energy: f64,
+    /// Distance along the ground Δs (m).
+    pub distance: f64,
+    /// Window length (s).
+    pub duration: f64,
+    /// CoT = W / (m g Δs) over the window, or the cap for a fall.
+    pub cot: f64,
+    /// Mean STB over the window, or the cap for a fall.
+    pub stb: f64,
+    /// CoT of each complete stride in the window.
+    pub stride_cot: Vec<f64>,
+    /// True if the trial fell (the caps apply).
+    pub failed: bool,
+}
+
+impl TrialMeter {
+    /// A meter for a robot of `mass` (kg) under `gravity` (m/s²).
+    pub fn new(mass: f64, gravity: f64) -> TrialMeter {
+        TrialMeter {
+            mass,
+            gravity,
+            energy: 0.0,
+            distance: 0.0,
+            stb_integral: 0.0,
+            time: 0.0,
+            stride_energy: 0.0,
+            stride_distance: 0.0,
+            strides_started: false,
+            stride_cots: Vec::new(),
+        }
+    }
+
+    /// Adds one tick. Allocation-free except when a stride completes (its CoT is stored).
+    pub fn add(&mut self, s: &MeterSample<'_>) {
+        if s.stride_start {
+            if self.strides_started && self.stride_distance > 0.0 {
+                self.stride_cots.push(self.stride_energy / (self.mass * self.gravity * self.stride_distance));
+            }
+            self.strides_started = true;
+            self.stride_energy = 0.0;
+            self.stride_distance = 0.0;
+        }
+        let power: f64 = s.torques.iter().zip(s.joint_velocities).map(|(t, w)| (t * w).max(0.0)).sum();
+        let n = s.ground_normal;
+        let along = s.velocity - n * s.velocity.dot(&n);
+        let step = along.norm() * s.dt;
+        let (roll, pitch, yaw) = s.orientation;
+        let rates = euler_rates(roll, pitch, yaw, &s.angular_velocity);
+        let stb = stability_index(&s.velocity, &n, roll, pitch, s.ground_pitch, rates.x, rates.y);
+        self.energy += power * s.dt;
+        self.distance += step;
+        self.stb_integral += stb * s.dt;
+        self.time += s.dt;
+        self.stride_energy += power * s.dt;
+        self.stride_distance += step;
+    }
+
+    /// Positive mechanical energy so far (J).
+    pub fn energy(&self) -> f64 {
+        self.energy
+    }
+
+    /// The window's metrics; `failed` applies the caps.
+    pub fn finish(&self, failed: bool) -> TrialMetrics {
+        let cot = if self.distance > 0.0 { self.energy / (self.mass * self.gravity * self.distance) } else { f64::INFINITY };
+        let stb = if self.time > 0.0 { self.stb_integral / self.time } else { 0.0 };
+        TrialMetrics {
+            energy: self.energy,
+            distance: self.distance,
+            duration: self.time,
+            cot: if failed { FAILED_COT } else { cot },
+            stb: if failed { FAILED_STB } else { stb },
+            stride_cot: self.stride_cots.clone(),
+            failed,
+        }
+    }
+}
