@@ -8,6 +8,7 @@
 
 pub mod acceptance;
 pub mod bench;
+pub mod findings;
 pub mod introspect;
 pub mod maps;
 pub mod plot;

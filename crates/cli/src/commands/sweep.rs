@@ -27,11 +27,8 @@ pub fn stop_flag() -> Arc<AtomicBool> {
 }
 
 fn sweep_error(e: SweepError) -> CliError {
-    match e {
-        SweepError::Config(m) => CliError::Input(m),
-        SweepError::Output(m) => CliError::Input(m),
-        SweepError::Results(r) => CliError::Input(r.to_string()),
-    }
+    // Every sweep error is about its input: the configuration, the output folder or its results file.
+    CliError::Input(e.to_string())
 }
 
 #[derive(Args, Debug)]
@@ -113,6 +110,8 @@ pub fn map(args: &MapArgs) -> Result<(), CliError> {
             println!("  {terrain:<5} c = {c:.1}: {}", names.join(" "));
         }
     }
+    println!("the paper's findings (SPEC §8) in this sweep:");
+    print!("{}", experiments::findings::findings_markdown(&experiments::findings::sweep_findings(&cells, &map)));
     if let Some(dir) = &args.plot {
         let written = experiments::plot::sweep_figures(&cells, &map, dir).map_err(|e| CliError::Input(format!("--plot: {e}")))?;
         for p in written {
