@@ -10,8 +10,9 @@ use clap::{Parser, Subcommand};
 #[derive(Parser, Debug)]
 #[command(name = "quadgait", version, about = "Quadruped gait selection and locomotion on the simulated Unitree Go2")]
 struct Cli {
+    /// Without a subcommand: `reproduce` (the whole paper into out/reproduce).
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -36,6 +37,10 @@ enum Command {
     Sweep(commands::sweep::SweepArgs),
     /// Build the velocity-gait maps (Fig. 7) from a sweep, and its figures.
     Map(commands::sweep::MapArgs),
+    /// The multi-gait strategy against its baselines on a course (Table I, Fig. 8).
+    Strategy(commands::strategy::StrategyArgs),
+    /// The whole paper (Fig. 5–8, Table I) into one folder with a report; resumes an interrupted run.
+    Reproduce(commands::reproduce::ReproduceArgs),
 }
 
 /// A failure to report: bad input (exit 2) or a failed run (exit 1).
@@ -64,7 +69,8 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) => return report_clap_error(e),
     };
-    let result = match cli.command {
+    let command = cli.command.unwrap_or(Command::Reproduce(commands::reproduce::ReproduceArgs::default()));
+    let result = match command {
         Command::Gaits(args) => commands::introspect::gaits(&args),
         Command::Fsm(args) => commands::introspect::fsm(&args),
         Command::Schedule(args) => commands::introspect::schedule(&args),
@@ -75,6 +81,8 @@ fn main() -> ExitCode {
         Command::Matrix(args) => commands::locomotion::matrix(&args),
         Command::Sweep(args) => commands::sweep::sweep(&args),
         Command::Map(args) => commands::sweep::map(&args),
+        Command::Strategy(args) => commands::strategy::strategy(&args),
+        Command::Reproduce(args) => commands::reproduce::reproduce(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

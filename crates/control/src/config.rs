@@ -158,6 +158,13 @@ pub struct ControllerConfig {
     pub gravity: f64,
     /// Sensor noise on the measured state. Default none.
     pub noise: SensorNoise,
+    /// Integral action on the body pitch: the MPC's pitch reference is offset by −k·∫(θ − θ_ref) dt
+    /// (1/s). Default 2. Swinging legs and the feet's distance below the modelled contact point leave a
+    /// steady nose-down moment the single rigid body does not see: without it the Go2 pitches 6° nose
+    /// down trotting at 1.2 m/s and 10–14° in a fast trot-run.
+    pub pitch_integral_gain: f64,
+    /// Largest pitch offset the integral may apply (rad). Default 0.2.
+    pub pitch_integral_limit: f64,
     /// The MPC body's rotational inertia. Default: the trunk plus a quarter of the legs.
     pub inertia: InertiaModel,
 }
@@ -186,6 +193,8 @@ impl Default for ControllerConfig {
             max_acceleration: 1.0,
             gravity: 9.81,
             noise: SensorNoise::NONE,
+            pitch_integral_gain: 2.0,
+            pitch_integral_limit: 0.2,
             inertia: InertiaModel::Trunk { leg_fraction: 0.25 },
         }
     }

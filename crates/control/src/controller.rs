@@ -109,6 +109,8 @@ pub struct LocomotionController {
     /// Where the COM should be in the ground plane: integrated from the command, kept within
     /// `MAX_POSITION_LAG` of the COM. It gives the MPC's position weights integral action on speed.
     desired_xy: Option<[f64; 2]>,
+    /// ∫(θ − θ_ref) dt, bounded so that k times it stays within the configured limit.
+    pitch_error_integral: f64,
     liftoff: [Vector3<f64>; LEG_COUNT],
     targets: [Vector3<f64>; LEG_COUNT],
     last_contacts: LegContacts,
@@ -175,6 +177,7 @@ impl LocomotionController {
             command: Command::STAND,
             speed: 0.0,
             desired_xy: None,
+            pitch_error_integral: 0.0,
             liftoff: [Vector3::zeros(); LEG_COUNT],
             targets: [Vector3::zeros(); LEG_COUNT],
             last_contacts: [Contact::Stance; LEG_COUNT],
@@ -311,6 +314,12 @@ impl LocomotionController {
             dy = com.y + ey * MAX_POSITION_LAG / lag;
         }
         self.desired_xy = Some([dx, dy]);
+        if self.mode == Mode::Locomote && self.config.pitch_integral_gain > 0.0 {
+            let (_, pitch, yaw) = rotation.euler_angles();
+            let pitch_ref = self.terrain.slope_pitch(com.x, com.y) * yaw.cos();
+            let bound = self.config.pitch_integral_limit / self.config.pitch_integral_gain;
+            self.pitch_error_integral = (self.pitch_error_integral + (pitch - pitch_ref) * dt).clamp(-bound, bound);
+        }
         // Footholds of the swing legs (updated every tick from the latest velocity).
         for leg in 0..LEG_COUNT {
             self.targets[leg] = match contacts[leg] {
@@ -462,7 +471,7 @@ impl LocomotionController {
             let slope = self.terrain.slope_angle(x, y);
             let carried = height - self.config.slope_height_drop * slope.abs();
             let z = self.terrain.height(x, y) + carried / slope.cos();
-            let pitch_ref = self.terrain.slope_pitch(x, y) * yaw_k.cos();
+            let pitch_ref = self.terrain.slope_pitch(x, y) * yaw_k.cos() - self.config.pitch_integral_gain * self.pitch_error_integral;
             self.reference[k] = [0.0, pitch_ref, yaw_k, x, y, z, 0.0, 0.0, yaw_rate, v.x, v.y, v.z];
         }
         // Lever arms: the feet (stance feet where they are, swing feet at their footholds) from where the

@@ -52,7 +52,7 @@ pub struct TransitionSample {
 }
 
 /// One transition as it happened.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct TransitionInterval {
     /// Start (s).
     pub start: f64,
@@ -62,15 +62,15 @@ pub struct TransitionInterval {
     pub action: String,
 }
 
-/// The outcome of a transition experiment.
-#[derive(Clone, Debug, Serialize)]
+/// The outcome of a transition experiment (the recording is not serialised).
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct TransitionOutcome {
     /// True if the robot reached every gait of the sequence without falling.
     pub success: bool,
     /// Why it fell, if it did.
     pub fall_reason: Option<String>,
     /// The gaits reached, in order.
-    pub reached: Vec<&'static str>,
+    pub reached: Vec<String>,
     /// Every transition action with its interval.
     pub intervals: Vec<TransitionInterval>,
     /// Mean forward speed over the whole run after the ramp (m/s).
@@ -80,7 +80,7 @@ pub struct TransitionOutcome {
     /// Wall time (s).
     pub wall_time: f64,
     /// The recording.
-    #[serde(skip)]
+    #[serde(skip, default)]
     pub samples: Vec<TransitionSample>,
 }
 
@@ -110,7 +110,7 @@ pub fn run_transition(model: &RobotModel, config: &TransitionConfig) -> Result<T
     let mut hold_from = ramp_end; // the current gait is held from this time
     let mut samples = Vec::new();
     let mut intervals: Vec<TransitionInterval> = Vec::new();
-    let mut reached = vec![config.sequence[0].name()];
+    let mut reached = vec![config.sequence[0].name().to_string()];
     let mut open: Option<(f64, String)> = None;
     let (mut distance, mut moving_time) = (0.0, 0.0);
     let dt = trial.sim.dt;
@@ -144,7 +144,7 @@ pub fn run_transition(model: &RobotModel, config: &TransitionConfig) -> Result<T
             (None, Some(_)) => {
                 let (start, label) = open.take().expect("open interval");
                 intervals.push(TransitionInterval { start, end: t, action: label });
-                reached.push(scheduler.gait().name());
+                reached.push(scheduler.gait().name().to_string());
                 if scheduler.gait() == config.sequence[next - 1] {
                     hold_from = t;
                 }

@@ -334,6 +334,12 @@ impl TrialRun {
         self.meter.finish(self.fall.is_some())
     }
 
+    /// The window's metrics so far, with the caps applied if `failed` (for runs that fail otherwise
+    /// than by falling, such as a timeout).
+    pub fn meter_metrics(&self, failed: bool) -> TrialMetrics {
+        self.meter.finish(failed)
+    }
+
     /// The summary so far.
     pub fn outcome(&self) -> TrialOutcome {
         let metrics = self.metrics();

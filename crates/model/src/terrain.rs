@@ -129,7 +129,7 @@ impl Terrain {
             }
             "flat-slope" => {
                 let p = parse_params(spec, params, &["flat", "length", "deg"])?;
-                Ok(Terrain::profile(spec, length(&p, "flat", 4.0, 0.0)?, &[(length(&p, "length", 8.0, 0.5)?, angle(get(&p, "deg", 12.0))?)]))
+                Ok(Terrain::profile(spec, length(&p, "flat", 8.0, 0.0)?, &[(length(&p, "length", 8.0, 0.5)?, angle(get(&p, "deg", 12.0))?)]))
             }
             "continuous-slope" => {
                 let p = parse_params(spec, params, &["flat", "length"])?;

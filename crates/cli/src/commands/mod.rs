@@ -1,8 +1,10 @@
 //! One module per group of subcommands.
 
 pub mod introspect;
+pub mod reproduce;
 pub mod locomotion;
 pub mod sim;
+pub mod strategy;
 pub mod sweep;
 
 use crate::CliError;

@@ -1,9 +1,11 @@
 //! Figures (PNG or SVG by the file's extension), drawn with plotters and the DejaVu Sans font the
 //! project ships in `assets/fonts` (no system font library is needed).
 
+mod strategy;
 mod sweep;
 mod transition;
 
+pub use strategy::course_figure;
 pub use sweep::sweep_figures;
 pub use transition::transition_figure;
 

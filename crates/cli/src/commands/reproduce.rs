@@ -1,0 +1,46 @@
+//! `quadgait reproduce`: the whole paper into one folder with a report.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use experiments::quadgait_model::RobotModel;
+use experiments::reproduce::{reproduce as run, ReproduceConfig, ReproduceError};
+
+use super::print_json;
+use super::sweep::stop_flag;
+use crate::CliError;
+
+#[derive(Args, Debug, Default)]
+pub struct ReproduceArgs {
+    /// The small variant (about a minute): a 24-trial sweep, 3 runs per method and course.
+    #[arg(long)]
+    quick: bool,
+    /// The output folder (default out/reproduce, or out/reproduce-quick with --quick).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn reproduce(args: &ReproduceArgs) -> Result<(), CliError> {
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from(if args.quick { "out/reproduce-quick" } else { "out/reproduce" }));
+    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if jobs == 0 {
+        return Err(CliError::Input("--jobs: must be at least 1".into()));
+    }
+    let config = ReproduceConfig { quick: args.quick, out: out.clone(), jobs, progress: !args.json };
+    let stop = stop_flag();
+    let report = run(&RobotModel::go2(), &config, &stop).map_err(|e| match e {
+        ReproduceError::Interrupted => CliError::Interrupted(format!("interrupted: run the same command again to resume into {}", out.display())),
+        other => CliError::Run(other.to_string()),
+    })?;
+    if args.json {
+        return print_json(&report);
+    }
+    println!("{} of {} findings hold; report in {} ({:.0} s)", report.findings_holding, report.findings, report.report.display(), report.wall_time);
+    Ok(())
+}

@@ -1,0 +1,74 @@
+//! `quadgait strategy`: the multi-gait strategy against its baselines (the paper's Table I, Fig. 8).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use experiments::gait_core::GaitMap;
+use experiments::quadgait_model::RobotModel;
+use experiments::strategy::{strategy_experiment, StrategyMaps, TerrainSensing, COURSES};
+
+use super::print_json;
+use super::sweep::stop_flag;
+use crate::CliError;
+
+#[derive(Args, Debug)]
+pub struct StrategyArgs {
+    /// The velocity-gait map (from `quadgait map`).
+    #[arg(long)]
+    map: PathBuf,
+    /// The sweep the map came from, for Wang's terrain-agnostic map (default: the map's c = 0.5 rows).
+    #[arg(long)]
+    sweep: Option<PathBuf>,
+    /// The course: flat-slope, continuous-slope, up-down (or any terrain spec with a course end).
+    #[arg(long, default_value = "flat-slope")]
+    course: String,
+    /// Runs per method.
+    #[arg(long, default_value_t = 30)]
+    runs: usize,
+    /// Seed of the speeds and perturbations.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Estimate the terrain class from the stance feet instead of the simulator's ground truth.
+    #[arg(long)]
+    estimate_terrain: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Folder for the table (Markdown, CSV, JSON) and the figure.
+    #[arg(long, default_value = "out/strategy")]
+    out: PathBuf,
+    /// Print the result as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
+    if args.runs == 0 {
+        return Err(CliError::Input("--runs: must be at least 1".into()));
+    }
+    if !COURSES.contains(&args.course.as_str()) && experiments::quadgait_model::Terrain::parse(&args.course).map_or(true, |t| t.course_end().is_none()) {
+        return Err(CliError::Input(format!("--course: '{}' is not a course; valid: {}", args.course, COURSES.join(", "))));
+    }
+    let text = std::fs::read_to_string(&args.map).map_err(|e| CliError::Input(format!("--map: {}: {e}", args.map.display())))?;
+    let map: GaitMap = serde_json::from_str(&text).map_err(|e| CliError::Input(format!("--map: {}: {e}", args.map.display())))?;
+    let maps = match &args.sweep {
+        Some(dir) => {
+            let (_, cells) = experiments::maps::maps_of_sweep(dir).map_err(|e| CliError::Input(format!("--sweep: {e}")))?;
+            StrategyMaps::from_cells(map, &cells)
+        }
+        None => StrategyMaps::from_map(map),
+    };
+    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let sensing = if args.estimate_terrain { TerrainSensing::StanceFeet } else { TerrainSensing::GroundTruth };
+    let stop = stop_flag();
+    let result = strategy_experiment(&RobotModel::go2(), &maps, &args.course, args.runs, args.seed, sensing, jobs, &args.out, &stop).map_err(|e| {
+        if stop.load(std::sync::atomic::Ordering::Relaxed) { CliError::Interrupted("interrupted".into()) } else { CliError::Input(e.to_string()) }
+    })?;
+    if args.json {
+        return print_json(&result);
+    }
+    println!("{} runs per method on {}, speeds from [0.3, 2.7] m/s (seed {}):", args.runs, args.course, args.seed);
+    print!("{}", experiments::strategy::table_markdown(&result.table, (args.course == "flat-slope").then_some(&experiments::strategy::PAPER_TABLE[..])));
+    println!("written to {}", args.out.display());
+    Ok(())
+}
