@@ -118,13 +118,14 @@ pub fn table_orderings(rows: &[TableRow]) -> Vec<Finding> {
         out.push(Finding { claim: "CoT rises with c", holds: ours.windows(2).all(|w| w[1].cot >= w[0].cot - 1e-9), evidence: format!("ours c = 0.1 … 0.9: {}", cots.join(", ")) });
         out.push(Finding { claim: "STB falls with c", holds: ours.windows(2).all(|w| w[1].stb <= w[0].stb + 1e-9), evidence: format!("ours c = 0.1 … 0.9: {}", stbs.join(", ")) });
     }
-    if let Some(best) = rows.iter().min_by(|a, b| a.cot.total_cmp(&b.cot)) {
-        out.push(Finding { claim: "ours c=0.1 is the most efficient", holds: best.method == "ours c=0.1", evidence: format!("lowest CoT: {} {:.3}", best.method, best.cot) });
+    if let (Some(best), Some(c1)) = (rows.iter().min_by(|a, b| a.cot.total_cmp(&b.cot)), get("ours c=0.1")) {
+        // Ties count: the claim holds if nothing is strictly more efficient.
+        out.push(Finding { claim: "ours c=0.1 is the most efficient", holds: c1.cot <= best.cot + 1e-9, evidence: format!("lowest CoT: {} {:.3}; ours c=0.1 {:.3}", best.method, best.cot, c1.cot) });
     }
     let high: Vec<&TableRow> = rows.iter().filter(|r| ["ours c=0.5", "ours c=0.7", "ours c=0.9"].contains(&r.method.as_str())).collect();
     if let Some(most_stable) = rows.iter().min_by(|a, b| a.stb.total_cmp(&b.stb)) {
         let never_fail = high.iter().all(|r| r.successes == r.runs);
-        let stable = high.iter().any(|r| r.method == most_stable.method);
+        let stable = high.iter().any(|r| r.stb <= most_stable.stb + 1e-9);
         let succ: Vec<String> = high.iter().map(|r| format!("{} {}/{}", r.method, r.successes, r.runs)).collect();
         out.push(Finding {
             claim: "ours with c ≥ 0.5 is the most stable and never fails",
@@ -134,10 +135,15 @@ pub fn table_orderings(rows: &[TableRow]) -> Vec<Finding> {
     }
     if let Some(worst) = rows.iter().min_by_key(|r| r.successes) {
         let tied: Vec<&str> = rows.iter().filter(|r| r.successes == worst.successes).map(|r| r.method.as_str()).collect();
+        let any_failed = worst.successes < worst.runs;
         out.push(Finding {
             claim: "fixed trot-run fails most",
-            holds: tied.contains(&"trot-run"),
-            evidence: format!("fewest successes ({}/{}): {}", worst.successes, worst.runs, tied.join(", ")),
+            holds: any_failed && tied.contains(&"trot-run"),
+            evidence: if any_failed {
+                format!("fewest successes ({}/{}): {}", worst.successes, worst.runs, tied.join(", "))
+            } else {
+                format!("no method failed ({}/{} each)", worst.successes, worst.runs)
+            },
         });
     }
     out

@@ -45,19 +45,10 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, terrain: &Terrain, ru
     let mut bands = ChartBuilder::on(&areas[1])
         .margin(8)
         .x_label_area_size(25)
-        .y_label_area_size(110)
+        .y_label_area_size(55)
         .build_cartesian_2d(x_start..x_end, 0.0..runs.len() as f64)
         .map_err(|e| e.to_string())?;
-    let names: Vec<String> = runs.iter().map(|r| r.method.clone()).collect();
-    bands
-        .configure_mesh()
-        .x_desc("distance x [m]")
-        .y_labels(runs.len())
-        .y_label_formatter(&|y| names.get(*y as usize).cloned().unwrap_or_default())
-        .disable_y_mesh()
-        .label_style(("sans-serif", 12))
-        .draw()
-        .map_err(|e| e.to_string())?;
+    bands.configure_mesh().x_desc("distance x [m]").y_labels(0).disable_y_mesh().label_style(("sans-serif", 12)).draw().map_err(|e| e.to_string())?;
     for (row, run) in runs.iter().enumerate() {
         for w in run.samples.windows(2) {
             let color = GAIT_COLORS[w[0].gait.index()];
@@ -66,6 +57,10 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, terrain: &Terrain, ru
                 .map_err(|e| e.to_string())?;
         }
     }
+    // Each band's method, written on its left end.
+    bands
+        .draw_series(runs.iter().enumerate().map(|(row, r)| Text::new(r.method.clone(), (x_start + 0.05, row as f64 + 0.62), ("sans-serif", 13).into_font().color(&BLACK))))
+        .map_err(|e| e.to_string())?;
     for gait in GaitId::ALL {
         let color = GAIT_COLORS[gait.index()];
         bands.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>()).map_err(|e| e.to_string())?.label(gait.name()).legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], color.filled()));

@@ -1,0 +1,58 @@
+//! The strategy comparison: every method runs on the same speeds; the table has one row per method.
+
+use std::sync::atomic::AtomicBool;
+
+use experiments::gait_core::{GaitId, GaitMap, TerrainClass};
+use experiments::quadgait_model::RobotModel;
+use experiments::strategy::{run_course, run_strategy, strategy_speeds, table, CourseConfig, Method, StrategyMaps, TerrainSensing};
+
+/// A hand-made map: on flat, trot below 1 m/s and trot-run above; on slopes, trot.
+fn maps() -> StrategyMaps {
+    let mut map = GaitMap::new(&[0.5, 1.5]).unwrap();
+    for c in [0.1, 0.3, 0.5, 0.7, 0.9] {
+        map.insert(TerrainClass::Flat, c, &[GaitId::Trot, GaitId::TrotRun]).unwrap();
+        map.insert(TerrainClass::Slope, c, &[GaitId::Trot, GaitId::Trot]).unwrap();
+    }
+    StrategyMaps::from_map(map)
+}
+
+const SHORT_COURSE: &str = "flat-slope:flat=2,length=1.5";
+
+#[test]
+fn every_method_runs_on_the_same_speeds_and_the_table_has_one_row_each() {
+    let model = RobotModel::go2();
+    let methods = Method::all();
+    let speeds = strategy_speeds(2, 7);
+    assert_eq!(speeds, strategy_speeds(2, 7), "the speeds are seeded");
+    assert!(speeds.iter().all(|v| (0.3..=2.7).contains(v)));
+    let runs = run_strategy(&model, &maps(), &methods, SHORT_COURSE, &speeds, 7, TerrainSensing::GroundTruth, 2, &AtomicBool::new(false)).unwrap();
+    assert_eq!(runs.len(), methods.len() * speeds.len());
+    for m in &methods {
+        let mine: Vec<f64> = runs.iter().filter(|r| r.method == m.name()).map(|r| r.speed).collect();
+        assert_eq!(mine, speeds, "{} ran on other speeds", m.name());
+    }
+    let rows = table(&methods, &runs);
+    let names: Vec<&str> = rows.iter().map(|r| r.method.as_str()).collect();
+    assert_eq!(names, ["trot", "trot-run", "Wang's method", "ours c=0.1", "ours c=0.3", "ours c=0.5", "ours c=0.7", "ours c=0.9"]);
+    for r in &rows {
+        assert_eq!(r.runs, 2);
+        assert!(r.cot > 0.0 && r.cot <= 1.25 + 1e-9 && r.stb >= 0.0 && r.stb <= 1.36 + 1e-9, "{r:?}");
+    }
+}
+
+#[test]
+fn ours_switches_gait_where_the_terrain_changes_and_the_others_do_not() {
+    let model = RobotModel::go2();
+    let run = |method| run_course(&model, &maps(), &CourseConfig { method, course: SHORT_COURSE.into(), speed: 1.5, seed: 1, sensing: TerrainSensing::GroundTruth }).unwrap();
+    let ours = run(Method::Ours(0.5));
+    assert!(ours.success, "{:?}", ours.fall_reason);
+    assert_eq!(ours.switches, 1, "trot-run on flat, trot on the slope");
+    let on_slope: Vec<_> = ours.samples.iter().filter(|s| s.x > 3.0).collect();
+    assert!(on_slope.last().is_some_and(|s| s.gait == GaitId::Trot));
+    assert!(ours.samples.iter().any(|s| s.gait == GaitId::TrotRun && s.x < 2.0));
+    let fixed = run(Method::FixedTrotRun);
+    assert_eq!(fixed.switches, 0);
+    let estimated = run_course(&model, &maps(), &CourseConfig { method: Method::Ours(0.5), course: SHORT_COURSE.into(), speed: 1.5, seed: 1, sensing: TerrainSensing::StanceFeet }).unwrap();
+    assert!(estimated.success, "{:?}", estimated.fall_reason);
+    assert_eq!(estimated.switches, 1, "the stance feet see the slope too");
+}
