@@ -211,6 +211,12 @@ impl FootSlopeEstimator {
 
 /// Runs one course run.
 pub fn run_course(model: &RobotModel, maps: &StrategyMaps, config: &CourseConfig) -> Result<CourseOutcome, TrialError> {
+    run_course_observed(model, maps, config, &mut |_, _| {})
+}
+
+/// Runs one course run, calling `observe(run, last)` after every tick (for a recording), with `last`
+/// true on the final one.
+pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &CourseConfig, observe: &mut dyn FnMut(&TrialRun, bool)) -> Result<CourseOutcome, TrialError> {
     let terrain = quadgait_model::Terrain::parse(&config.course).map_err(|e| TrialError::Input(format!("--course: {e}")))?;
     let end = terrain.course_end().ok_or_else(|| TrialError::Input(format!("--course: '{}' is not a course (it has no end)", config.course)))?;
     if !(config.speed.is_finite() && config.speed > 0.0) {
@@ -239,11 +245,13 @@ pub fn run_course(model: &RobotModel, maps: &StrategyMaps, config: &CourseConfig
     let dt = trial.sim.dt;
     let mut reached = false;
     loop {
-        if !run.step()? {
-            break;
-        }
+        let alive = run.step()?;
         ticks += 1;
         let s = *run.sim.state();
+        observe(&run, !alive || s.base_position.x >= end || s.time > timeout);
+        if !alive {
+            break;
+        }
         if s.base_position.x >= end {
             reached = true;
             break;

@@ -89,6 +89,12 @@ const SAMPLE_EVERY: u64 = 5;
 
 /// Runs the experiment of `config` on `model`.
 pub fn run_transition(model: &RobotModel, config: &TransitionConfig) -> Result<TransitionOutcome, TrialError> {
+    run_transition_observed(model, config, &mut |_, _| {})
+}
+
+/// Runs the experiment, calling `observe(run, last)` after every tick (for a recording), with `last`
+/// true on the final one.
+pub fn run_transition_observed(model: &RobotModel, config: &TransitionConfig, observe: &mut dyn FnMut(&TrialRun, bool)) -> Result<TransitionOutcome, TrialError> {
     if config.sequence.is_empty() {
         return Err(TrialError::Input("--sequence: give at least one gait".into()));
     }
@@ -128,6 +134,7 @@ pub fn run_transition(model: &RobotModel, config: &TransitionConfig) -> Result<T
             hold_from = f64::INFINITY;
         }
         if !run.step()? {
+            observe(&run, true);
             break;
         }
         ticks += 1;
@@ -174,6 +181,9 @@ pub fn run_transition(model: &RobotModel, config: &TransitionConfig) -> Result<T
                 speed: crate::trial::forward_speed(&run.sim),
             });
         }
+        // The loop ends at the top of the next pass exactly when this holds.
+        let finished = next == config.sequence.len() && run.controller.scheduler().action().is_none() && t >= hold_from + config.hold;
+        observe(&run, finished);
     }
     let fall_reason = run.fall().map(str::to_string);
     let all_reached = next == config.sequence.len() && run.controller.scheduler().gait() == *config.sequence.last().expect("non-empty");

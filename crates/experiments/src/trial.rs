@@ -164,6 +164,8 @@ pub struct TrialOutcome {
     pub stride_cot_median: f64,
     /// Complete strides in the window.
     pub strides: usize,
+    /// Base position at the end (m).
+    pub final_position: [f64; 3],
 }
 
 /// The state the simulator reports, as the controller's measurement.
@@ -314,19 +316,33 @@ impl TrialRun {
     }
 
     /// Runs to the end of the trial (or the fall), checking `stop` every 50 ticks; `None` if stopped.
-    pub fn run_until_stopped(mut self, stop: &std::sync::atomic::AtomicBool) -> Result<Option<TrialOutcome>, TrialError> {
+    pub fn run_until_stopped(self, stop: &std::sync::atomic::AtomicBool) -> Result<Option<TrialOutcome>, TrialError> {
+        let (outcome, stopped) = self.run_observed(stop, &mut |_, _| {})?;
+        Ok((!stopped).then_some(outcome))
+    }
+
+    /// Runs to the end (or the fall, or `stop`), calling `observe(run, last)` after every tick, with
+    /// `last` true on the final one. Returns the outcome so far and whether `stop` ended it.
+    pub fn run_observed(mut self, stop: &std::sync::atomic::AtomicBool, observe: &mut dyn FnMut(&TrialRun, bool)) -> Result<(TrialOutcome, bool), TrialError> {
         let end = self.config.total_time();
         let mut ticks = 0u64;
+        if stop.load(std::sync::atomic::Ordering::Relaxed) {
+            return Ok((self.outcome(), true));
+        }
         while self.sim.state().time < end - 1e-9 {
-            if ticks % 50 == 0 && stop.load(std::sync::atomic::Ordering::Relaxed) {
-                return Ok(None);
-            }
             ticks += 1;
-            if !self.step()? {
+            let alive = self.step()?;
+            let stopped = ticks % 50 == 0 && stop.load(std::sync::atomic::Ordering::Relaxed);
+            let over = !alive || self.sim.state().time >= end - 1e-9;
+            observe(&self, over || stopped);
+            if over {
                 break;
             }
+            if stopped {
+                return Ok((self.outcome(), true));
+            }
         }
-        Ok(Some(self.outcome()))
+        Ok((self.outcome(), false))
     }
 
     /// The window's metrics so far (with the caps if the robot fell).
@@ -367,6 +383,7 @@ impl TrialRun {
             energy: metrics.energy,
             stride_cot_median,
             strides: metrics.stride_cot.len(),
+            final_position: self.sim.state().base_position.into(),
         }
     }
 }

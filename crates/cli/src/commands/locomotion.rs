@@ -6,8 +6,9 @@ use clap::Args;
 use experiments::acceptance;
 use experiments::gait_core::GaitId;
 use experiments::quadgait_model::RobotModel;
-use experiments::transition::{run_transition, TransitionConfig};
-use experiments::trial::{run_trial, TrialConfig, TrialError};
+use experiments::record::{LiveServer, Pacer, Recorder, RecorderOptions};
+use experiments::transition::{run_transition_observed, TransitionConfig};
+use experiments::trial::{TrialConfig, TrialError, TrialRun};
 
 use super::introspect::parse_gait;
 use super::print_json;
@@ -41,9 +42,32 @@ pub struct RunArgs {
     /// roll and pitch 0.003 rad, angular velocity 0.02 rad/s, linear velocity 0.02 m/s; standard deviations).
     #[arg(long)]
     noise: bool,
+    /// Record every channel to this MCAP file (open it in Foxglove; see the README).
+    #[arg(long)]
+    record: Option<PathBuf>,
+    /// Serve the channels live over the Foxglove WebSocket protocol on 127.0.0.1 while the run is paced
+    /// to real time (or --rate).
+    #[arg(long)]
+    live: bool,
+    /// Port of the live server.
+    #[arg(long, default_value_t = 8765, requires = "live")]
+    port: u16,
+    /// Pace of the live run: simulated seconds per wall second.
+    #[arg(long, default_value_t = 1.0, requires = "live", allow_negative_numbers = true)]
+    rate: f64,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
+}
+
+/// A recorder for --record FILE (and/or --live), ready before the run starts.
+pub fn recorder_for(record: Option<&std::path::Path>, live: bool, model: &RobotModel) -> Result<Option<Recorder>, CliError> {
+    let options = RecorderOptions::default();
+    match record {
+        Some(path) => Recorder::to_file(path, model, options).map(Some).map_err(|e| CliError::Input(e.to_string())),
+        None if live => Recorder::new(experiments::foxglove::Context::new(), model, options, 0).map(Some).map_err(|e| CliError::Input(e.to_string())),
+        None => Ok(None),
+    }
 }
 
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
@@ -53,7 +77,38 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     if args.noise {
         config.controller.noise = experiments::control::SensorNoise::TYPICAL;
     }
-    let outcome = run_trial(&RobotModel::go2(), config).map_err(trial_error)?;
+    if args.live && !(args.rate.is_finite() && args.rate > 0.0) {
+        return Err(CliError::Input(format!("--rate: {} is not a positive number", args.rate)));
+    }
+    let model = RobotModel::go2();
+    let mut recorder = recorder_for(args.record.as_deref(), args.live, &model)?;
+    let server = match (&recorder, args.live) {
+        (Some(r), true) => Some(LiveServer::start(r.context(), args.port).map_err(|e| CliError::Input(e.to_string()))?),
+        _ => None,
+    };
+    if let Some(s) = &server {
+        eprintln!("live: ws://127.0.0.1:{} (Foxglove: Open connection → Foxglove WebSocket)", s.port());
+    }
+    let pacer = args.live.then(|| Pacer::new(args.rate));
+    let stop = super::sweep::stop_flag();
+    let run = TrialRun::new(&model, config).map_err(trial_error)?;
+    let (outcome, stopped) = run
+        .run_observed(&stop, &mut |r, last| {
+            if let Some(rec) = recorder.as_mut() {
+                rec.tick(r, last);
+            }
+            if let Some(p) = &pacer {
+                p.wait(r.sim.state().time);
+            }
+        })
+        .map_err(trial_error)?;
+    if let Some(rec) = recorder {
+        rec.finish(outcome.sim_time, &outcome).map_err(|e| CliError::Run(e.to_string()))?;
+    }
+    drop(server);
+    if stopped {
+        return Err(CliError::Interrupted(format!("interrupted at t = {:.2} s{}", outcome.sim_time, args.record.as_ref().map(|p| format!("; {} is complete up to there", p.display())).unwrap_or_default())));
+    }
     if args.json {
         return print_json(&outcome);
     }
@@ -89,6 +144,9 @@ pub struct TransitionArgs {
     /// Write the figure (foot heights and body roll/pitch, transitions shaded) to this .png or .svg.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Record every channel to this MCAP file.
+    #[arg(long)]
+    record: Option<PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -102,7 +160,17 @@ pub fn transition(args: &TransitionArgs) -> Result<(), CliError> {
     config.ts = args.ts;
     config.hold = args.hold;
     config.trial.seed = args.seed;
-    let outcome = run_transition(&RobotModel::go2(), &config).map_err(trial_error)?;
+    let model = RobotModel::go2();
+    let mut recorder = recorder_for(args.record.as_deref(), false, &model)?;
+    let outcome = run_transition_observed(&model, &config, &mut |r, last| {
+        if let Some(rec) = recorder.as_mut() {
+            rec.tick(r, last);
+        }
+    })
+    .map_err(trial_error)?;
+    if let Some(rec) = recorder {
+        rec.finish(outcome.sim_time, &outcome).map_err(|e| CliError::Run(e.to_string()))?;
+    }
     if let Some(path) = &args.plot {
         let names: Vec<&str> = args.sequence.iter().map(|g| g.name()).collect();
         let title = format!("{} at {:.1} m/s, T_s = {} s", names.join(" → "), args.speed, args.ts);
