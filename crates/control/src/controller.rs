@@ -427,7 +427,7 @@ impl LocomotionController {
     }
 
     fn update_periods(&mut self) -> Result<(), ControlError> {
-        if self.tick % self.config.ticks_per_mpc() as u64 != 0 {
+        if !self.tick.is_multiple_of(self.config.ticks_per_mpc() as u64) {
             return Ok(());
         }
         for gait in GaitId::ALL {

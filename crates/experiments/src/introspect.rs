@@ -115,11 +115,10 @@ pub fn contact_schedule(config: &SchedulerConfig, request: &ScheduleRequest) -> 
     if !(dt.is_finite() && dt > 0.0) {
         return Err(ScheduleRequestError::Dt(dt));
     }
-    if let Some((_, at)) = switch {
-        if !(at.is_finite() && (0.0..=duration).contains(&at)) {
+    if let Some((_, at)) = switch
+        && !(at.is_finite() && (0.0..=duration).contains(&at)) {
             return Err(ScheduleRequestError::SwitchTime { at, duration });
         }
-    }
     let mut scheduler = GaitScheduler::new(*config, gait)?;
     let samples = (duration / dt + 1e-9).floor() as usize;
     let mut rows = Vec::with_capacity(samples + 1);
@@ -146,12 +145,11 @@ fn advance_to(
     pending: &mut Option<(GaitId, f64)>,
 ) -> Result<(), gait_core::ScheduleError> {
     loop {
-        if let Some((target, at)) = *pending {
-            if at <= scheduler.time() + 1e-12 {
+        if let Some((target, at)) = *pending
+            && at <= scheduler.time() + 1e-12 {
                 scheduler.request(target)?;
                 *pending = None;
             }
-        }
         let left = t - scheduler.time();
         if left <= 1e-12 {
             return Ok(());

@@ -41,6 +41,21 @@ impl Method {
             Method::Wang => "Wang's method".into(),
         }
     }
+
+    /// The method of a Table I name ("trot", "trot-run", "wang", "ours c=0.5"; case and spaces aside).
+    pub fn parse(name: &str) -> Result<Method, String> {
+        let key: String = name.chars().filter(|c| !c.is_whitespace()).collect::<String>().to_lowercase();
+        match key.as_str() {
+            "trot" => return Ok(Method::FixedTrot),
+            "trot-run" => return Ok(Method::FixedTrotRun),
+            "wang" | "wang'smethod" => return Ok(Method::Wang),
+            _ => {}
+        }
+        Method::all()
+            .into_iter()
+            .find(|m| m.name().replace(' ', "") == key)
+            .ok_or_else(|| format!("'{name}' is not a method; valid: {}", Method::all().iter().map(Method::name).collect::<Vec<_>>().join(", ")))
+    }
 }
 
 /// Where the terrain class under the robot comes from.
@@ -178,7 +193,7 @@ pub struct CourseOutcome {
     pub sim_time: f64,
     /// Gait switches requested.
     pub switches: usize,
-    /// The recording.
+    /// Samples every 20 ms, for the figure (not serialised).
     #[serde(skip)]
     pub samples: Vec<CourseSample>,
 }
@@ -275,7 +290,7 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
                 switches += 1;
             }
         }
-        if ticks % 20 == 0 {
+        if ticks.is_multiple_of(20) {
             let m = run.metrics();
             samples.push(CourseSample {
                 t: s.time,
@@ -409,7 +424,7 @@ pub fn run_strategy(
                     return None;
                 }
                 // Every method meets the same speed and the same perturbations at run s.
-                let config = CourseConfig { method: methods[m], course: course.to_string(), speed: speeds[s], seed: seed.wrapping_add(s as u64), sensing };
+                let config = course_config(methods[m], course, speeds, s, seed, sensing);
                 Some(run_course(model, maps, &config))
             })
             .collect()
@@ -418,6 +433,16 @@ pub fn run_strategy(
         return Err(TrialError::Input("interrupted".into()));
     }
     results.into_iter().map(|r| r.expect("checked")).collect()
+}
+
+/// The run (index into the speeds) the figure shows: the speed nearest 1.5 m/s.
+pub fn figure_run(speeds: &[f64]) -> usize {
+    (0..speeds.len()).min_by(|&a, &b| (speeds[a] - 1.5).abs().total_cmp(&(speeds[b] - 1.5).abs())).unwrap_or(0)
+}
+
+/// The configuration of run `index` of a method in [`run_strategy`] (the same speed and seed for every method).
+pub fn course_config(method: Method, course: &str, speeds: &[f64], index: usize, seed: u64, sensing: TerrainSensing) -> CourseConfig {
+    CourseConfig { method, course: course.to_string(), speed: speeds[index], seed: seed.wrapping_add(index as u64), sensing }
 }
 
 /// A strategy experiment's results on one course.
@@ -463,7 +488,7 @@ pub fn strategy_experiment(
     let result = StrategyResult { course: course.to_string(), speeds: speeds.clone(), table: rows, runs: outcomes };
     std::fs::write(out.join(format!("{course}.json")), serde_json::to_string_pretty(&result).expect("serialisable") + "\n").map_err(io)?;
     // The figure: every method's run at the speed nearest 1.5 m/s.
-    let pick = (0..speeds.len()).min_by(|&a, &b| (speeds[a] - 1.5).abs().total_cmp(&(speeds[b] - 1.5).abs())).unwrap_or(0);
+    let pick = figure_run(&speeds);
     let chosen: Vec<&CourseOutcome> = methods.iter().map(|m| &result.runs[methods.iter().position(|x| x == m).expect("method") * speeds.len() + pick]).collect();
     for ext in ["png", "svg"] {
         let title = format!("{course} at {:.2} m/s", speeds[pick]);

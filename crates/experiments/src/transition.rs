@@ -162,7 +162,7 @@ pub fn run_transition_observed(model: &RobotModel, config: &TransitionConfig, ob
             distance += crate::trial::forward_speed(&run.sim) * dt;
             moving_time += dt;
         }
-        if ticks % SAMPLE_EVERY == 0 {
+        if ticks.is_multiple_of(SAMPLE_EVERY) {
             let s = run.sim.state();
             let (roll, pitch, _) = s.roll_pitch_yaw();
             let tel = run.controller.telemetry();

@@ -332,7 +332,7 @@ impl TrialRun {
         while self.sim.state().time < end - 1e-9 {
             ticks += 1;
             let alive = self.step()?;
-            let stopped = ticks % 50 == 0 && stop.load(std::sync::atomic::Ordering::Relaxed);
+            let stopped = ticks.is_multiple_of(50) && stop.load(std::sync::atomic::Ordering::Relaxed);
             let over = !alive || self.sim.state().time >= end - 1e-9;
             observe(&self, over || stopped);
             if over {

@@ -53,8 +53,8 @@ fn sequence(gaits: &[GaitId], speed: f64) {
     let o = run_transition(&RobotModel::go2(), &config).unwrap();
     assert!(o.success, "{gaits:?} at {speed}: {:?}, reached {:?}", o.fall_reason, o.reached);
     let names: Vec<&str> = gaits.iter().map(|g| g.name()).collect();
-    assert_eq!(o.reached.first(), names.first());
-    assert_eq!(o.reached.last(), names.last());
+    assert_eq!(o.reached.first().map(String::as_str), names.first().copied());
+    assert_eq!(o.reached.last().map(String::as_str), names.last().copied());
     assert!((o.mean_speed - speed).abs() <= 0.1 * speed, "mean speed {:.3}", o.mean_speed);
     // Every transition lasted T_s and the foot heights were recorded throughout.
     for i in &o.intervals {

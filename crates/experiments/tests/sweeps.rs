@@ -25,7 +25,7 @@ fn comparable(mut rows: Vec<SweepRow>) -> Vec<SweepRow> {
     for r in &mut rows {
         r.wall_time = 0.0;
     }
-    rows.sort_by(|a, b| (a.key.gait, a.key.speed_index, a.key.rep).cmp(&(b.key.gait, b.key.speed_index, b.key.rep)));
+    rows.sort_by_key(|a| (a.key.gait, a.key.speed_index, a.key.rep));
     rows
 }
 

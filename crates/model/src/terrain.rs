@@ -8,7 +8,7 @@
 //! |---|---|
 //! | `flat` | level ground |
 //! | `slope:DEG` | a uniform incline of DEG (uphill along +x; negative is downhill), through x = 0 |
-//! | `flat-slope[:flat=4,length=8,deg=12]` | level to x = flat, then the incline for `length`, then level |
+//! | `flat-slope[:flat=8,length=8,deg=12]` | level to x = flat, then the incline for `length`, then level |
 //! | `continuous-slope[:flat=2,length=4]` | level, then 8°, 12° and 18° inclines of `length` each, then level |
 //! | `up-down[:flat=2,up=5,down=5,deg=12]` | level, up `deg` for `up`, down `deg` for `down`, then level |
 //!
@@ -242,10 +242,10 @@ mod tests {
         assert!((s.height(1.0, 0.0) - t.tan()).abs() < 1e-12);
         assert!((s.slope_pitch(5.0, 0.0) + t).abs() < 1e-12, "uphill along +x pitches the nose up (negative)");
         let fs = Terrain::parse("flat-slope").unwrap();
-        assert_eq!(fs.height(3.9, 0.0), 0.0);
-        assert!((fs.height(12.0, 0.0) - 8.0 * t.tan()).abs() < 1e-12);
+        assert_eq!(fs.height(7.9, 0.0), 0.0, "8 m of level ground first");
+        assert!((fs.height(12.0, 0.0) - 4.0 * t.tan()).abs() < 1e-12);
         assert!((fs.height(50.0, 0.0) - 8.0 * t.tan()).abs() < 1e-12, "level on top");
-        assert_eq!(fs.course_end(), Some(12.0));
+        assert_eq!(fs.course_end(), Some(16.0));
         let cs = Terrain::parse("continuous-slope").unwrap();
         assert_eq!(cs.segments().len(), 5);
         assert!((cs.slope_angle(11.0, 0.0) - 18f64.to_radians()).abs() < 1e-12);

@@ -253,7 +253,7 @@ fn load(text: &str, base_dir: &Path) -> Result<RobotModel, K> {
             ref other => return check(format!("type {other:?} is not supported (revolute, continuous or fixed)")),
         }
         let axis = vec3(&j.axis.xyz);
-        if !all_finite(&axis.as_slice().to_vec()) || axis.norm() < 1e-9 {
+        if !all_finite(axis.as_slice()) || axis.norm() < 1e-9 {
             return check(format!("axis {:?} is not a direction", j.axis.xyz.0));
         }
         let l = &j.limit;
@@ -271,11 +271,10 @@ fn load(text: &str, base_dir: &Path) -> Result<RobotModel, K> {
         if !(l.velocity.is_finite() && l.velocity > 0.0) {
             return check(format!("velocity limit {} must be positive (rad/s)", l.velocity));
         }
-        if let Some(d) = &j.dynamics {
-            if !(d.damping.is_finite() && d.damping >= 0.0 && d.friction.is_finite() && d.friction >= 0.0) {
+        if let Some(d) = &j.dynamics
+            && !(d.damping.is_finite() && d.damping >= 0.0 && d.friction.is_finite() && d.friction >= 0.0) {
                 return check("dynamics damping and friction must be finite and non-negative".into());
             }
-        }
     }
 
     // Children of each link, for a depth-first walk that puts parents before children.

@@ -65,7 +65,12 @@ pub fn recorder_for(record: Option<&std::path::Path>, live: bool, model: &RobotM
     let options = RecorderOptions::default();
     match record {
         Some(path) => Recorder::to_file(path, model, options).map(Some).map_err(|e| CliError::Input(e.to_string())),
-        None if live => Recorder::new(experiments::foxglove::Context::new(), model, options, 0).map(Some).map_err(|e| CliError::Input(e.to_string())),
+        None if live => {
+            // Live only: stamp with the wall clock, as Foxglove expects of a live source (a file is
+            // stamped with simulated time from 0, also when it is served live at the same time).
+            let now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos() as u64);
+            Recorder::new(experiments::foxglove::Context::new(), model, options, now).map(Some).map_err(|e| CliError::Input(e.to_string()))
+        }
         None => Ok(None),
     }
 }

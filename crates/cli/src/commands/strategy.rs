@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use experiments::gait_core::GaitMap;
 use experiments::quadgait_model::RobotModel;
-use experiments::strategy::{strategy_experiment, StrategyMaps, TerrainSensing, COURSES};
+use experiments::strategy::{course_config, figure_run, run_course_observed, strategy_experiment, Method, StrategyMaps, TerrainSensing, COURSES};
 
 use super::print_json;
 use super::sweep::stop_flag;
@@ -37,6 +37,12 @@ pub struct StrategyArgs {
     /// Folder for the table (Markdown, CSV, JSON) and the figure.
     #[arg(long, default_value = "out/strategy")]
     out: PathBuf,
+    /// Record the figure run (the speed nearest 1.5 m/s) of --record-method to this MCAP file.
+    #[arg(long)]
+    record: Option<PathBuf>,
+    /// The method whose figure run --record records (a Table I name: trot, trot-run, wang, "ours c=0.5").
+    #[arg(long, default_value = "ours c=0.5", requires = "record")]
+    record_method: String,
     /// Print the result as JSON.
     #[arg(long)]
     json: bool,
@@ -58,12 +64,23 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
         }
         None => StrategyMaps::from_map(map),
     };
+    let record_method = Method::parse(&args.record_method).map_err(|e| CliError::Input(format!("--record-method: {e}")))?;
+    let model = RobotModel::go2();
+    // Refuse a bad --record before the long experiment, not after it.
+    let recorder = super::locomotion::recorder_for(args.record.as_deref(), false, &model)?;
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let sensing = if args.estimate_terrain { TerrainSensing::StanceFeet } else { TerrainSensing::GroundTruth };
     let stop = stop_flag();
-    let result = strategy_experiment(&RobotModel::go2(), &maps, &args.course, args.runs, args.seed, sensing, jobs, &args.out, &stop).map_err(|e| {
+    let result = strategy_experiment(&model, &maps, &args.course, args.runs, args.seed, sensing, jobs, &args.out, &stop).map_err(|e| {
         if stop.load(std::sync::atomic::Ordering::Relaxed) { CliError::Interrupted("interrupted".into()) } else { CliError::Input(e.to_string()) }
     })?;
+    if let Some(mut rec) = recorder {
+        // Runs are deterministic: this is the very run of the table and the figure.
+        let config = course_config(record_method, &args.course, &result.speeds, figure_run(&result.speeds), args.seed, sensing);
+        let outcome = run_course_observed(&model, &maps, &config, &mut |r, last| rec.tick(r, last)).map_err(|e| CliError::Run(e.to_string()))?;
+        rec.finish(outcome.sim_time, &outcome).map_err(|e| CliError::Run(e.to_string()))?;
+        eprintln!("recorded {} at {:.2} m/s to {}", outcome.method, outcome.speed, args.record.as_ref().expect("recording").display());
+    }
     if args.json {
         return print_json(&result);
     }

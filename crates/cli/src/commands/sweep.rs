@@ -21,7 +21,7 @@ pub fn stop_flag() -> Arc<AtomicBool> {
         if handler_flag.swap(true, Ordering::SeqCst) {
             std::process::exit(130);
         }
-        eprintln!("\nstopping: finished trials are saved (again to quit at once)");
+        eprintln!("\nstopping: what is finished is saved (again to quit at once)");
     });
     flag
 }

@@ -89,6 +89,7 @@ pub struct Recorder {
     last_action: Option<String>,
     mpc_solves: u64,
     terrain_logged: bool,
+    fall_logged: bool,
 }
 
 impl Recorder {
@@ -132,6 +133,7 @@ impl Recorder {
             last_action: None,
             mpc_solves: 0,
             terrain_logged: false,
+            fall_logged: false,
         })
     }
 
@@ -219,6 +221,10 @@ impl Recorder {
             }
             self.last_action = action.clone();
         }
+        if let (Some(fall), false) = (run.fall(), self.fall_logged) {
+            self.event(t, &format!("fall: {fall}"));
+            self.fall_logged = true;
+        }
         let stats = run.controller.stats();
         if stats.mpc_solves != self.mpc_solves {
             self.mpc_solves = stats.mpc_solves;
@@ -226,7 +232,7 @@ impl Recorder {
             self.json(&self.mpc, t, json!({"solve_time_ms": tel.mpc_time.as_secs_f64() * 1e3, "ok": tel.mpc_ok, "solves": stats.mpc_solves, "failures": stats.mpc_failures}));
         }
         self.ticks += 1;
-        if (self.ticks - 1) % self.every != 0 && !last {
+        if !(self.ticks - 1).is_multiple_of(self.every) && !last {
             return;
         }
         let poses = run.sim.body_poses();
