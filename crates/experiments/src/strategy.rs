@@ -458,6 +458,24 @@ pub struct StrategyResult {
     pub runs: Vec<CourseOutcome>,
 }
 
+/// Runs the comparison of every method of Table I on `course` at `runs` seeded speeds.
+#[allow(clippy::too_many_arguments)]
+pub fn strategy_result(
+    model: &RobotModel,
+    maps: &StrategyMaps,
+    course: &str,
+    runs: usize,
+    seed: u64,
+    sensing: TerrainSensing,
+    jobs: usize,
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<StrategyResult, TrialError> {
+    let methods = Method::all();
+    let speeds = strategy_speeds(runs, seed);
+    let outcomes = run_strategy(model, maps, &methods, course, &speeds, seed, sensing, jobs, stop)?;
+    Ok(StrategyResult { course: course.to_string(), speeds, table: table(&methods, &outcomes), runs: outcomes })
+}
+
 /// Runs the comparison on `course` and writes, into `out`, `<course>.md`, `.csv`, `.json` (the table and
 /// every run) and `<course>.png`/`.svg` (one run per method at the speed nearest 1.5 m/s).
 #[allow(clippy::too_many_arguments)]
@@ -474,24 +492,20 @@ pub fn strategy_experiment(
 ) -> Result<StrategyResult, TrialError> {
     let io = |e: std::io::Error| TrialError::Input(format!("--out: {}: {e}", out.display()));
     std::fs::create_dir_all(out).map_err(io)?;
-    let methods = Method::all();
-    let speeds = strategy_speeds(runs, seed);
-    let outcomes = run_strategy(model, maps, &methods, course, &speeds, seed, sensing, jobs, stop)?;
-    let rows = table(&methods, &outcomes);
+    let result = strategy_result(model, maps, course, runs, seed, sensing, jobs, stop)?;
     let paper = (course == "flat-slope").then_some(&PAPER_TABLE[..]);
-    std::fs::write(out.join(format!("{course}.md")), table_markdown(&rows, paper)).map_err(io)?;
+    std::fs::write(out.join(format!("{course}.md")), table_markdown(&result.table, paper)).map_err(io)?;
     let mut csv = String::from("method,cot,stb,successes,runs\n");
-    for r in &rows {
+    for r in &result.table {
         csv.push_str(&format!("{},{:.6},{:.6},{},{}\n", r.method, r.cot, r.stb, r.successes, r.runs));
     }
     std::fs::write(out.join(format!("{course}.csv")), csv).map_err(io)?;
-    let result = StrategyResult { course: course.to_string(), speeds: speeds.clone(), table: rows, runs: outcomes };
     std::fs::write(out.join(format!("{course}.json")), serde_json::to_string_pretty(&result).expect("serialisable") + "\n").map_err(io)?;
-    // The figure: every method's run at the speed nearest 1.5 m/s.
-    let pick = figure_run(&speeds);
-    let chosen: Vec<&CourseOutcome> = methods.iter().map(|m| &result.runs[methods.iter().position(|x| x == m).expect("method") * speeds.len() + pick]).collect();
+    // The figure: every method's run at the speed nearest 1.5 m/s (runs are ordered by method, then speed).
+    let pick = figure_run(&result.speeds);
+    let chosen: Vec<&CourseOutcome> = (0..Method::all().len()).map(|m| &result.runs[m * result.speeds.len() + pick]).collect();
     for ext in ["png", "svg"] {
-        let title = format!("{course} at {:.2} m/s", speeds[pick]);
+        let title = format!("{course} at {:.2} m/s", result.speeds[pick]);
         crate::plot::course_figure(course, &chosen, &out.join(format!("{course}.{ext}")), &title).map_err(|e| TrialError::Input(e.to_string()))?;
     }
     Ok(result)

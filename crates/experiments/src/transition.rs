@@ -165,10 +165,10 @@ pub fn run_transition_observed(model: &RobotModel, config: &TransitionConfig, ob
         if ticks.is_multiple_of(SAMPLE_EVERY) {
             let s = run.sim.state();
             let (roll, pitch, _) = s.roll_pitch_yaw();
-            let tel = run.controller.telemetry();
+            let feet = run.sim.foot_positions();
             let terrain = run.sim.terrain();
             let foot_height = std::array::from_fn(|leg| {
-                let p = tel.feet[leg];
+                let p = feet[leg];
                 p.z - model.legs[leg].foot_radius - terrain.height(p.x, p.y)
             });
             samples.push(TransitionSample {

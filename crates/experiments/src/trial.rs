@@ -168,6 +168,23 @@ pub struct TrialOutcome {
     pub final_position: [f64; 3],
 }
 
+/// The metrics' view of the simulator's last step.
+fn meter_sample(sim: &Simulator, stride_start: bool) -> MeterSample<'_> {
+    let s = sim.state();
+    let ground = sim.terrain();
+    MeterSample {
+        dt: sim.config().dt,
+        torques: sim.applied_torques(),
+        joint_velocities: &s.qd,
+        velocity: s.base_linear_velocity,
+        angular_velocity: s.base_angular_velocity,
+        orientation: s.roll_pitch_yaw(),
+        ground_normal: ground.normal(s.base_position.x, s.base_position.y),
+        ground_pitch: ground.slope_pitch(s.base_position.x, s.base_position.y),
+        stride_start,
+    }
+}
+
 /// The state the simulator reports, as the controller's measurement.
 pub fn measurement(sim: &Simulator) -> Measurement {
     let s = sim.state();
@@ -286,22 +303,16 @@ impl TrialRun {
         self.last_clock = clock;
         if self.sim.state().time > self.config.window_start() {
             self.window_distance += d;
-            let s = *self.sim.state();
-            let ground = self.sim.terrain();
-            self.meter.add(&MeterSample {
-                dt,
-                torques: self.sim.applied_torques(),
-                joint_velocities: &s.qd,
-                velocity: s.base_linear_velocity,
-                angular_velocity: s.base_angular_velocity,
-                orientation: s.roll_pitch_yaw(),
-                ground_normal: ground.normal(s.base_position.x, s.base_position.y),
-                ground_pitch: ground.slope_pitch(s.base_position.x, s.base_position.y),
-                stride_start,
-            });
+            let sample = meter_sample(&self.sim, stride_start);
+            self.meter.add(&sample);
         }
         self.fall = fall_check(&self.sim, &self.config.falls);
         Ok(self.fall.is_none())
+    }
+
+    /// The instantaneous STB of the current state (SPEC §5).
+    pub fn stability(&self) -> f64 {
+        meter_sample(&self.sim, false).stability()
     }
 
     /// The fall, if the robot fell.

@@ -28,6 +28,15 @@ pub struct MeterSample<'a> {
     pub stride_start: bool,
 }
 
+impl MeterSample<'_> {
+    /// The tick's instantaneous STB (SPEC §5).
+    pub fn stability(&self) -> f64 {
+        let (roll, pitch, yaw) = self.orientation;
+        let rates = euler_rates(roll, pitch, yaw, &self.angular_velocity);
+        stability_index(&self.velocity, &self.ground_normal, roll, pitch, self.ground_pitch, rates.x, rates.y)
+    }
+}
+
 /// Accumulates the SPEC §5 metrics over an evaluation window.
 #[derive(Clone, Debug)]
 pub struct TrialMeter {
@@ -93,9 +102,7 @@ impl TrialMeter {
         let n = s.ground_normal;
         let along = s.velocity - n * s.velocity.dot(&n);
         let step = along.norm() * s.dt;
-        let (roll, pitch, yaw) = s.orientation;
-        let rates = euler_rates(roll, pitch, yaw, &s.angular_velocity);
-        let stb = stability_index(&s.velocity, &n, roll, pitch, s.ground_pitch, rates.x, rates.y);
+        let stb = s.stability();
         self.energy += power * s.dt;
         self.distance += step;
         self.stb_integral += stb * s.dt;

@@ -266,10 +266,15 @@ impl Simulator {
     }
 
     /// Places the robot at `base` (pose of the base link in the world) with joint angles `q`, at rest,
-    /// and resets the clock to 0.
+    /// and resets the clock to 0. The physics world is rebuilt, so nothing of an earlier run (contact
+    /// caches, warm starts) carries over: the same spawn and torques give the same run, bit for bit.
     pub fn spawn(&mut self, base: &Isometry3<f64>, q: &[f64; JOINT_COUNT]) -> Result<(), SimError> {
         if !q.iter().all(|v| v.is_finite()) || !base.translation.vector.iter().all(|v| v.is_finite()) {
             return Err(SimError::Spawn("the base pose and the joint angles must be finite".into()));
+        }
+        if self.steps > 0 {
+            self.world = build(&self.model, &self.terrain, &self.config)?;
+            self.limits_active = 0;
         }
         let mut poses = vec![Isometry3::identity(); self.model.bodies.len()];
         self.model.body_poses(base, q, &mut poses);
@@ -296,14 +301,18 @@ impl Simulator {
         let pitch = self.terrain.slope_pitch(x, y);
         let rotation = UnitQuaternion::from_euler_angles(0.0, pitch, 0.0);
         let mut base = Isometry3::from_parts(Translation3::new(x, y, 0.0), rotation);
-        let gap = (0..LEG_COUNT)
+        // Lower the base by the smallest clearance between a foot sphere and the ground along the
+        // ground's normal (converted to a vertical drop), so that foot touches without penetrating.
+        let drop = (0..LEG_COUNT)
             .map(|leg| {
                 let k = self.model.leg_kinematics(leg, [q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]]);
                 let foot = base.transform_point(&k.foot.into());
-                foot.z - self.model.legs[leg].foot_radius - self.terrain.height(foot.x, foot.y)
+                let n = self.terrain.normal(foot.x, foot.y);
+                let clearance = (foot.z - self.terrain.height(foot.x, foot.y)) * n.z - self.model.legs[leg].foot_radius;
+                clearance / n.z
             })
             .fold(f64::INFINITY, f64::min);
-        base.translation.vector.z -= gap;
+        base.translation.vector.z -= drop;
         self.spawn(&base, q)
     }
 
@@ -380,6 +389,18 @@ impl Simulator {
             }
             let normal = if normal_force > 0.0 { weighted.normalize() } else { Vector3::zeros() };
             FootContact { in_contact: normal_force > 0.0, normal_force, normal }
+        })
+    }
+
+    /// World position of each foot's centre (FR FL RR RL): the centre of its contact sphere.
+    pub fn foot_positions(&self) -> [Vector3<f64>; LEG_COUNT] {
+        // From the parent body's pose (a collider's own pose is only refreshed by a step, not by a spawn).
+        let physics = &self.world.physics;
+        self.world.feet.map(|foot| {
+            let collider = &physics.colliders[foot];
+            let body = collider.parent().map_or_else(Isometry3::identity, |h| pose_from_rapier(physics.bodies[h].position()));
+            let local = collider.position_wrt_parent().map_or_else(Isometry3::identity, |p| pose_from_rapier(p));
+            (body * local).translation.vector
         })
     }
 

@@ -60,6 +60,9 @@ fn standing_feet_carry_the_weight_on_flat_and_on_a_slope() {
     for (terrain, angle) in [("flat", 0.0f64), ("slope:12", 12f64.to_radians())] {
         let mut sim = Simulator::new(&model, &Terrain::parse(terrain).unwrap(), SimConfig::default()).unwrap();
         sim.spawn_standing(&HOME, 0.0, 0.0).unwrap();
+        // Right after the spawn the lowest foot touches the ground.
+        let lowest = sim.foot_positions().iter().enumerate().map(|(l, p)| (p.z - sim.terrain().height(p.x, p.y)) * angle.cos() - model.legs[l].foot_radius).fold(f64::INFINITY, f64::min);
+        assert!(lowest.abs() < 1e-9, "{terrain}: after the spawn the lowest foot is {lowest} m off the ground");
         pd_stand(&mut sim, &HOME, 3.0);
         let sum: f64 = sim.foot_contacts().iter().map(|c| c.normal_force).sum();
         let expected = weight * angle.cos();
@@ -70,6 +73,16 @@ fn standing_feet_carry_the_weight_on_flat_and_on_a_slope() {
             assert!((c.normal - n).norm() < 1e-6, "{terrain}: normal {} vs {}", c.normal, n);
         }
         assert!(sim.foot_contacts().iter().all(|c| c.in_contact));
+        // The feet rest on the ground: their centres one foot radius above it, where kinematics puts them.
+        let s = *sim.state();
+        for (leg, p) in sim.foot_positions().iter().enumerate() {
+            let r = model.legs[leg].foot_radius;
+            let gap = (p.z - sim.terrain().height(p.x, p.y)) * angle.cos() - r;
+            assert!(gap.abs() < 4e-3, "{terrain}: foot {leg} is {gap:.4} m off the ground (beyond the contact solver's penetration)");
+            let k = model.leg_kinematics(leg, [s.q[3 * leg], s.q[3 * leg + 1], s.q[3 * leg + 2]]);
+            let off = (s.base_pose() * nalgebra::Point3::from(k.foot) - nalgebra::Point3::from(*p)).norm();
+            assert!(off < 1e-4, "{terrain}: foot {leg} is {off} m from its kinematic position (the joints hold to 0.1 mm)");
+        }
     }
 }
 
@@ -169,6 +182,23 @@ fn the_same_start_gives_a_bit_identical_state_after_ten_seconds() {
     };
     assert_eq!(run(7), run(7));
     assert_ne!(run(7), run(8), "different seeds must differ");
+}
+
+#[test]
+fn a_respawn_forgets_the_earlier_run() {
+    let model = go2();
+    let stand = |sim: &mut Simulator| {
+        sim.spawn_standing(&HOME, 0.0, 0.0).unwrap();
+        pd_stand(sim, &HOME, 1.0);
+        *sim.state()
+    };
+    let mut sim = Simulator::new(&model, &Terrain::flat(), SimConfig::default()).unwrap();
+    let first = stand(&mut sim);
+    // Run something else, then the same stand again: the same state, bit for bit.
+    for _ in 0..300 {
+        sim.step(&[3.0; 12]).unwrap();
+    }
+    assert_eq!(stand(&mut sim), first);
 }
 
 #[test]

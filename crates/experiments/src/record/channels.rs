@@ -260,6 +260,7 @@ impl Recorder {
         self.tf.log_with_meta(&FrameTransforms { transforms }, self.meta(t));
 
         let contacts = run.sim.foot_contacts();
+        let feet = run.sim.foot_positions();
         let tel = run.controller.telemetry();
         let model = run.sim.model();
         let terrain = run.sim.terrain();
@@ -267,7 +268,7 @@ impl Recorder {
             .filter(|&leg| contacts[leg].in_contact)
             .map(|leg| {
                 let c = contacts[leg];
-                let foot = tel.feet[leg] - c.normal * model.legs[leg].foot_radius;
+                let foot = feet[leg] - c.normal * model.legs[leg].foot_radius;
                 let rotation = UnitQuaternion::rotation_between(&Vector3::x(), &c.normal).unwrap_or_else(UnitQuaternion::identity);
                 ArrowPrimitive {
                     pose: Some(fox_pose(&Isometry3::from_parts(foot.into(), rotation))),
@@ -293,7 +294,7 @@ impl Recorder {
             "angular_velocity": [s.base_angular_velocity.x, s.base_angular_velocity.y, s.base_angular_velocity.z],
             "roll": roll, "pitch": pitch, "yaw": yaw, "roll_rate": rates.x, "pitch_rate": rates.y,
         }));
-        let heights: Vec<f64> = (0..4).map(|l| tel.feet[l].z - model.legs[l].foot_radius - terrain.height(tel.feet[l].x, tel.feet[l].y)).collect();
+        let heights: Vec<f64> = (0..4).map(|l| feet[l].z - model.legs[l].foot_radius - terrain.height(feet[l].x, feet[l].y)).collect();
         self.json(&self.feet, t, json!({
             "height": heights,
             "scheduled_stance": tel.contacts.map(|c| c.is_stance()),

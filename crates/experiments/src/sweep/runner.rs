@@ -66,8 +66,10 @@ pub enum SweepError {
     Results(#[from] ResultsError),
 }
 
-/// Runs one trial of a sweep, turning errors and panics into failed rows.
-fn run_one(model: &RobotModel, config: &SweepConfig, key: &TrialKey, stop: &AtomicBool) -> Option<SweepRow> {
+/// Runs one trial of a sweep (`key` from [`SweepConfig::trials`]), turning errors and panics into failed
+/// rows; `None` if `stop` ended it. The row depends only on the configuration and the key, so trials can
+/// run anywhere (other threads, other processes, other machines) and give the same rows.
+pub fn run_sweep_trial(model: &RobotModel, config: &SweepConfig, key: &TrialKey, stop: &AtomicBool) -> Option<SweepRow> {
     let started = Instant::now();
     let failed_row = |reason: String| SweepRow {
         key: key.clone(),
@@ -168,7 +170,7 @@ pub fn run_sweep(model: &RobotModel, config: &SweepConfig, out: &Path, options: 
                     if stop.load(Ordering::Relaxed) {
                         return;
                     }
-                    if let Some(row) = run_one(model, config, key, stop) {
+                    if let Some(row) = run_sweep_trial(model, config, key, stop) {
                         let _ = tx.send(row);
                     }
                 });
@@ -200,4 +202,14 @@ pub fn run_sweep(model: &RobotModel, config: &SweepConfig, out: &Path, options: 
         wall_time: started.elapsed().as_secs_f64(),
         results: path,
     })
+}
+
+/// Runs every trial of `config` on `jobs` threads and returns the rows in the order of
+/// [`SweepConfig::trials`], without a results file; `None` if `stop` was set before all finished.
+pub fn sweep_rows(model: &RobotModel, config: &SweepConfig, jobs: usize, stop: &AtomicBool) -> Result<Option<Vec<SweepRow>>, SweepError> {
+    config.validate().map_err(SweepError::Config)?;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().map_err(|e| SweepError::Config(format!("jobs: {e}")))?;
+    let keys = config.trials();
+    let rows: Vec<Option<SweepRow>> = pool.install(|| keys.par_iter().map(|key| if stop.load(Ordering::Relaxed) { None } else { run_sweep_trial(model, config, key, stop) }).collect());
+    Ok(rows.into_iter().collect())
 }

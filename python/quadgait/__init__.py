@@ -1,0 +1,246 @@
+"""quadgait: gait selection for a simulated Unitree Go2, from Python.
+
+Five gaits (walk, trot, bound, run, trot-run), trials of the locomotion controller (convex MPC on a
+Rapier simulation), the bare simulator for your own controller, sweeps (locally or on a Dask cluster),
+velocity-gait maps and the multi-gait strategy. Everything runs in Rust with the GIL released; Ctrl-C
+interrupts a long call with KeyboardInterrupt.
+
+>>> import quadgait
+>>> r = quadgait.run_trial(gait="trot", speed=1.0, duration=2.0)
+>>> r.success, r.timeseries["q"].shape[1]
+(True, 12)
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _native
+from ._native import GaitMap, Sim, fsm_path, gaits
+
+__version__: str = _native.__version__
+
+__all__ = [
+    "GaitMap",
+    "Sim",
+    "TrialResult",
+    "build_map",
+    "fsm_path",
+    "gaits",
+    "run_trial",
+    "strategy",
+    "sweep",
+    "sweep_trials",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def _count(argument: str, value: Any, minimum: int = 0) -> int:
+    """An integer argument of at least ``minimum``, or ValueError naming it."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{argument}: {value!r} is not an integer")
+    if value < minimum:
+        raise ValueError(f"{argument}: {value} is below {minimum}")
+    return int(value)
+
+
+class TrialResult:
+    """The outcome of :func:`run_trial`.
+
+    Every field of the summary is an attribute (``success``, ``fall_reason``, ``mean_speed``,
+    ``distance``, ``cot``, ``stb``, ``energy``, ``sim_time``, ``wall_time``, ``rtf``, ``final_position``,
+    ...); ``summary`` is the whole dict and ``timeseries`` a dict of numpy arrays, one row per sample:
+    ``time`` (T,), ``base_position`` (T, 3), ``base_orientation`` (T, 4: qx, qy, qz, qw),
+    ``base_linear_velocity`` and ``base_angular_velocity`` (T, 3, world frame), ``rpy`` (T, 3: roll,
+    pitch, yaw), ``forward_speed`` (T,), ``q``, ``qd``, ``tau`` (T, 12), ``foot_height``, ``foot_force``
+    (T, 4), ``contact`` and ``scheduled_stance`` (T, 4, bool), ``gait_id`` (T,: index into
+    :func:`gaits`), ``transition`` (T, bool) and ``stb`` (T,: the instantaneous stability index).
+    """
+
+    def __init__(self, summary: Dict[str, Any], timeseries: Dict[str, np.ndarray]) -> None:
+        self.summary = summary
+        self.timeseries = timeseries
+
+    def __getattr__(self, name: str) -> Any:
+        summary = self.__dict__.get("summary", {})
+        if name in summary:
+            return summary[name]
+        raise AttributeError(f"TrialResult has no field {name!r}; fields: {', '.join(summary)}")
+
+    def __dir__(self) -> List[str]:
+        return sorted(set(super().__dir__()) | set(self.summary))
+
+    def __repr__(self) -> str:
+        s = self.summary
+        state = "ok" if s["success"] else f"fell: {s['fall_reason']}"
+        return f"TrialResult({state}, mean_speed={s['mean_speed']:.3f} m/s, cot={s['cot']:.3f}, stb={s['stb']:.3f}, {len(self.timeseries['time'])} samples)"
+
+
+def run_trial(
+    gait: str = "trot",
+    speed: float = 1.0,
+    terrain: str = "flat",
+    duration: float = 10.0,
+    seed: int = 0,
+    record: Optional[PathLike] = None,
+    noise: bool = False,
+    rate: Optional[float] = None,
+) -> TrialResult:
+    """Runs one trial: stand, ramp up to ``speed`` (m/s) in ``gait`` on ``terrain``, then ``duration``
+    seconds of evaluation window.
+
+    ``terrain`` is a spec such as ``"flat"``, ``"slope:12"``, ``"flat-slope"``; ``seed`` sets the
+    perturbations (and the sensor noise, with ``noise=True``); ``record`` writes every channel to a new
+    MCAP file; ``rate`` (Hz) samples the time series (default: every 1 ms control tick). The same
+    arguments give the same result, bit for bit.
+
+    Raises ValueError for bad arguments, FileExistsError if ``record`` exists, KeyboardInterrupt on
+    Ctrl-C (a recording is then complete up to the interruption).
+    """
+    summary, series = _native.run_trial(gait, float(speed), terrain, float(duration), _count("seed", seed), None if record is None else os.fspath(record), bool(noise), rate)
+    return TrialResult(json.loads(summary), series)
+
+
+def _sweep_config(
+    speeds: Optional[Iterable[float]],
+    gaits: Optional[Iterable[str]],
+    terrains: Optional[Iterable[str]],
+    reps: int,
+    duration: float,
+    seed: int,
+) -> str:
+    config: Dict[str, Any] = {"repetitions": _count("reps", reps, 1), "duration": float(duration), "seed": _count("seed", seed)}
+    if speeds is not None:
+        config["speeds"] = [float(v) for v in speeds]
+    if gaits is not None:
+        config["gaits"] = [str(g) for g in ([gaits] if isinstance(gaits, str) else gaits)]
+    if terrains is not None:
+        config["terrains"] = [str(t) for t in ([terrains] if isinstance(terrains, str) else terrains)]
+    return json.dumps(config)
+
+
+def sweep_trials(
+    speeds: Optional[Iterable[float]] = None,
+    gaits: Optional[Iterable[str]] = None,
+    terrains: Optional[Iterable[str]] = None,
+    reps: int = 5,
+    duration: float = 5.0,
+    seed: int = 0,
+) -> "pandas.DataFrame":  # noqa: F821
+    """The trials a :func:`sweep` with these arguments runs (gait, terrain, speed, speed_index, rep, seed)."""
+    import pandas as pd
+
+    config = _sweep_config(speeds, gaits, terrains, reps, duration, seed)
+    return pd.DataFrame([json.loads(k) for k in _native.sweep_trials(config)])
+
+
+def _dask_trial(config_json: str, key_json: str) -> str:
+    """One sweep trial as a Dask task (runs in the worker's process)."""
+    from quadgait import _native as native
+
+    return native.run_sweep_trial(config_json, key_json)
+
+
+def _frame(rows: Sequence[Dict[str, Any]]) -> "pandas.DataFrame":  # noqa: F821
+    import pandas as pd
+
+    return pd.DataFrame(list(rows))
+
+
+def sweep(
+    speeds: Optional[Iterable[float]] = None,
+    gaits: Optional[Iterable[str]] = None,
+    terrains: Optional[Iterable[str]] = None,
+    reps: int = 5,
+    duration: float = 5.0,
+    seed: int = 0,
+    jobs: Optional[int] = None,
+    client: Any = None,
+    out: Optional[PathLike] = None,
+    resume: bool = False,
+) -> "pandas.DataFrame":  # noqa: F821
+    """Runs every gait at every speed on every terrain, ``reps`` times, and returns a pandas DataFrame
+    with one row per trial, in a fixed order (terrain, gait, speed, rep).
+
+    Defaults are those of the paper (SPEC §6): speeds 0.3, 0.5, ..., 2.7 m/s, all five gaits, ``flat``
+    and ``slope:12``, 5 repetitions, a 5 s window. Each trial's seed derives from ``seed`` and the trial,
+    so the rows do not depend on where or how many at once the trials run.
+
+    - ``jobs``: threads for a local sweep (default: all cores).
+    - ``client``: a ``dask.distributed.Client``; each trial then runs as a Dask task on whatever cluster
+      it reaches (the workers need ``quadgait`` installed). The rows equal a local run's.
+    - ``out``: a folder; finished trials are appended to ``out/results.jsonl`` as they finish (as
+      ``quadgait sweep --out`` does), so an interrupted sweep keeps them and ``resume=True`` runs the
+      rest. Local only.
+
+    Columns: gait, terrain, speed, speed_index, rep, seed, success, fall_reason, mean_speed, distance,
+    cot, stb, energy, stride_cot_median, strides, sim_time, wall_time, mpc_failures, saturated_ticks.
+    """
+    config = _sweep_config(speeds, gaits, terrains, reps, duration, seed)
+    if client is not None:
+        if out is not None:
+            raise ValueError("out: a results folder is for local sweeps; with a Dask client the rows come back to you")
+        keys = _native.sweep_trials(config)
+        futures = client.map(_dask_trial, [config] * len(keys), keys, pure=False)
+        try:
+            rows = client.gather(futures)
+        except BaseException:
+            client.cancel(futures)
+            raise
+        return _frame([json.loads(r) for r in rows])
+    rows = _native.run_sweep(config, None if jobs is None else _count("jobs", jobs, 1), None if out is None else os.fspath(out), bool(resume))
+    return _frame([json.loads(r) for r in rows])
+
+
+_MAP_COLUMNS = ["terrain", "gait", "speed", "cot", "stb", "success"]
+
+
+def _records_json(df: Any, argument: str) -> str:
+    missing = [c for c in _MAP_COLUMNS if c not in getattr(df, "columns", [])]
+    if missing:
+        raise ValueError(f"{argument}: a sweep DataFrame needs the columns {', '.join(_MAP_COLUMNS)}; missing: {', '.join(missing)}")
+    records = df[_MAP_COLUMNS].to_dict(orient="records")
+    for r in records:
+        r["speed"], r["cot"], r["stb"], r["success"] = float(r["speed"]), float(r["cot"]), float(r["stb"]), bool(r["success"])
+    return json.dumps(records)
+
+
+def build_map(df: "pandas.DataFrame", coefficients: Optional[Sequence[float]] = None) -> GaitMap:  # noqa: F821
+    """The velocity-gait map of a sweep's DataFrame: for each terrain class and stability weight c
+    (default 0.1, 0.3, 0.5, 0.7, 0.9), the gait of lowest mean J_e = c·STB + (1 − c)·CoT at each speed."""
+    return _native.build_map(_records_json(df, "df"), None if coefficients is None else [float(c) for c in coefficients])
+
+
+def strategy(
+    map: GaitMap,
+    course: str = "flat-slope",
+    runs: int = 30,
+    seed: int = 0,
+    sweep: Optional["pandas.DataFrame"] = None,  # noqa: F821
+    estimate_terrain: bool = False,
+    jobs: Optional[int] = None,
+) -> "pandas.DataFrame":  # noqa: F821
+    """The multi-gait strategy with c = 0.1 ... 0.9 against fixed trot, fixed trot-run and Wang's method
+    on ``course`` (``flat-slope``, ``continuous-slope``, ``up-down``), ``runs`` runs per method at the
+    same seeded speeds: the paper's Table I as a DataFrame (method, cot, stb, successes, runs).
+
+    ``sweep`` (a :func:`sweep` DataFrame) gives Wang's terrain-agnostic map; without it, the map's
+    c = 0.5 rows stand in. ``estimate_terrain`` takes the terrain class from the stance feet instead of
+    the simulator. ``.attrs["speeds"]`` holds the speeds, ``.attrs["runs"]`` every run (a list of dicts).
+    """
+    import pandas as pd
+
+    if not isinstance(map, GaitMap):
+        raise TypeError(f"map: a quadgait.GaitMap is needed, not {type(map).__name__}")
+    sweep_json = None if sweep is None else _records_json(sweep, "sweep")
+    table, result = _native.run_strategy(map, course, _count("runs", runs, 1), _count("seed", seed), sweep_json, bool(estimate_terrain), None if jobs is None else _count("jobs", jobs, 1))
+    df = pd.DataFrame(json.loads(table))
+    full = json.loads(result)
+    df.attrs["speeds"] = full["speeds"]
+    df.attrs["runs"] = full["runs"]
+    return df

@@ -1,0 +1,102 @@
+"""Type stubs of the native module (Rust, pyo3). Use the functions of ``quadgait`` itself."""
+
+import os
+
+from typing import Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+def gaits() -> List[Dict[str, object]]:
+    """The five gaits: dicts with name, id, duty_factor, phase (FR, FL, RR, RL lift-off phases), period (s)."""
+
+def fsm_path(start: str, target: str) -> List[str]:
+    """The gaits the FSM passes through from ``start`` to ``target``, both included."""
+
+class GaitMap:
+    """A velocity-gait map: terrain class ("flat", "slope") × stability weight c × swept speed → gait."""
+
+    @staticmethod
+    def load(path: Union[str, "os.PathLike[str]"]) -> "GaitMap":  # noqa: F821
+        """Loads a map written by ``quadgait map`` or :meth:`save`. OSError if unreadable, ValueError if invalid."""
+    @staticmethod
+    def from_json(text: str) -> "GaitMap":
+        """A map from JSON text; ValueError if invalid."""
+    def to_json(self) -> str:
+        """The map as JSON text."""
+    def save(self, path: Union[str, "os.PathLike[str]"]) -> None:  # noqa: F821
+        """Writes the map as JSON."""
+    def lookup(self, terrain: str, c: float, speed: float) -> str:
+        """The gait for terrain class, c and speed (nearest swept speed; ties go to the lower)."""
+    @property
+    def speeds(self) -> List[float]:
+        """The swept speeds (m/s)."""
+    @property
+    def rows(self) -> List[Tuple[str, float, List[str]]]:
+        """(terrain, c, gaits per speed) for every row."""
+    def __eq__(self, other: object) -> bool: ...
+
+class Sim:
+    """The bare simulator: the Go2 (or a quadruped URDF) in Rapier on a terrain."""
+
+    def __init__(self, urdf: Optional[str] = None, terrain: str = "flat", dt: float = 0.001, mu: float = 0.8) -> None: ...
+    def reset(self, base_pose: Optional[Sequence[float]] = None, q: Optional[Sequence[float]] = None) -> None:
+        """Back at rest at time 0: joint angles ``q`` (default home), base at (x, y, z[, qx, qy, qz, qw]) or standing at the origin."""
+    def step(self, tau: Sequence[float]) -> npt.NDArray[np.bool_]:
+        """One time step with 12 joint torques (N·m); returns where they were clamped to the effort limits."""
+    def state(self) -> Dict[str, Union[float, npt.NDArray[np.float64], npt.NDArray[np.bool_]]]:
+        """time, base_position, base_orientation (qx, qy, qz, qw), base_linear_velocity, base_angular_velocity,
+        q, qd, tau, foot_position (4, 3), foot_contact (4,), foot_force (4,), foot_normal (4, 3)."""
+    def ground_height(self, x: float, y: float) -> float:
+        """The ground height at (x, y) (m)."""
+    @property
+    def time(self) -> float: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def joint_names(self) -> List[str]: ...
+    @property
+    def foot_names(self) -> List[str]: ...
+    @property
+    def home_pose(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def effort_limits(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def mass(self) -> float: ...
+
+def run_trial(
+    gait: str = "trot",
+    speed: float = 1.0,
+    terrain: str = "flat",
+    duration: float = 10.0,
+    seed: int = 0,
+    record: Optional[str] = None,
+    noise: bool = False,
+    rate: Optional[float] = None,
+) -> Tuple[str, Dict[str, npt.NDArray[np.generic]]]:
+    """(summary JSON, time series arrays)."""
+
+def sweep_trials(config_json: str) -> List[str]:
+    """The sweep's trial keys as JSON, in order."""
+
+def run_sweep_trial(config_json: str, key_json: str) -> str:
+    """One trial's row as JSON."""
+
+def run_sweep(config_json: str, jobs: Optional[int] = None, out: Optional[str] = None, resume: bool = False) -> List[str]:
+    """Every row as JSON, in the order of sweep_trials."""
+
+def build_map(records_json: str, coefficients: Optional[List[float]] = None) -> GaitMap:
+    """The map of sweep rows."""
+
+def run_strategy(
+    map: GaitMap,
+    course: str = "flat-slope",
+    runs: int = 30,
+    seed: int = 0,
+    sweep_json: Optional[str] = None,
+    estimate_terrain: bool = False,
+    jobs: Optional[int] = None,
+) -> Tuple[str, str]:
+    """(table JSON, full result JSON)."""

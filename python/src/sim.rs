@@ -1,0 +1,156 @@
+//! The bare simulator, for users who bring their own controller (or learn one).
+
+use std::path::PathBuf;
+
+use experiments::quadgait_model::{RobotModel, Terrain, JOINT_COUNT, LEG_NAMES};
+use experiments::sim_rapier::{SimConfig, Simulator};
+use experiments::stand::{home_pose, load_model};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::arrays::{column, rows};
+use crate::errors::{model_error, sim_error, value_error};
+
+/// The Go2 (or any quadruped URDF) in Rapier on a terrain.
+#[pyclass(module = "quadgait._native")]
+pub struct Sim {
+    sim: Simulator,
+    model: RobotModel,
+}
+
+fn twelve(argument: &str, values: &[f64]) -> PyResult<[f64; JOINT_COUNT]> {
+    <[f64; JOINT_COUNT]>::try_from(values).map_err(|_| value_error(format!("{argument}: {} values given, 12 needed (one per joint, in joint_names order)", values.len())))
+}
+
+#[pymethods]
+impl Sim {
+    /// A simulator of `urdf` (default: the embedded Go2) on `terrain`, with time step `dt` (s) and
+    /// friction coefficient `mu`. The robot starts standing in its home pose at the origin.
+    #[new]
+    #[pyo3(signature = (urdf=None, terrain="flat", dt=0.001, mu=0.8))]
+    fn new(urdf: Option<PathBuf>, terrain: &str, dt: f64, mu: f64) -> PyResult<Sim> {
+        let model = load_model(urdf.as_deref()).map_err(|e| model_error(&e))?;
+        let ground = Terrain::parse(terrain).map_err(|e| value_error(format!("terrain: {e}")))?;
+        let config = SimConfig { dt, friction: mu, ..SimConfig::default() };
+        let mut sim = Simulator::new(&model, &ground, config).map_err(|e| sim_error(&e))?;
+        sim.spawn_standing(&home_pose(), 0.0, 0.0).map_err(|e| sim_error(&e))?;
+        Ok(Sim { sim, model })
+    }
+
+    /// Puts the robot back at rest and the clock at 0: joint angles `q` (default: the home pose), and
+    /// the base at `base_pose` — (x, y, z) or (x, y, z, qx, qy, qz, qw) — or, by default, standing on
+    /// the ground at the origin.
+    #[pyo3(signature = (base_pose=None, q=None))]
+    fn reset(&mut self, base_pose: Option<Vec<f64>>, q: Option<Vec<f64>>) -> PyResult<()> {
+        let q = match q {
+            Some(v) => twelve("q", &v)?,
+            None => home_pose(),
+        };
+        match base_pose {
+            None => self.sim.spawn_standing(&q, 0.0, 0.0),
+            Some(p) => {
+                let rotation = match p.len() {
+                    3 => UnitQuaternion::identity(),
+                    7 => {
+                        let raw = Quaternion::new(p[6], p[3], p[4], p[5]);
+                        if !(raw.norm().is_finite() && raw.norm() > 1e-9) {
+                            return Err(value_error("base_pose: the quaternion (qx, qy, qz, qw) is zero or not finite"));
+                        }
+                        UnitQuaternion::from_quaternion(raw)
+                    }
+                    n => return Err(value_error(format!("base_pose: {n} values given; give (x, y, z) or (x, y, z, qx, qy, qz, qw)"))),
+                };
+                self.sim.spawn(&Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rotation), &q)
+            }
+        }
+        .map_err(|e| sim_error(&e))
+    }
+
+    /// Advances one time step with joint torques `tau` (12 values, N·m, joint_names order). Torques
+    /// beyond a joint's effort limit are clamped to it: returns a (12,) bool array, True where clamped.
+    fn step<'py>(&mut self, py: Python<'py>, tau: Vec<f64>) -> PyResult<Bound<'py, numpy::PyArray1<bool>>> {
+        let tau = twelve("tau", &tau)?;
+        let sim = &mut self.sim;
+        let report = py.detach(move || sim.step(&tau)).map_err(|e| sim_error(&e))?;
+        let clamped: Vec<bool> = (0..JOINT_COUNT).map(|i| report.clamped & (1 << i) != 0).collect();
+        Ok(numpy::PyArray1::from_vec(py, clamped))
+    }
+
+    /// The state after the last step: `time` (s), `base_position` (3), `base_orientation` (4: qx, qy, qz,
+    /// qw), `base_linear_velocity` and `base_angular_velocity` (3, world frame), `q`, `qd`, `tau` (12:
+    /// the torques applied), `foot_position` (4, 3: foot centres, world), `foot_contact` (4, bool),
+    /// `foot_force` (4: normal force, N) and `foot_normal` (4, 3).
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.sim.state();
+        let d = PyDict::new(py);
+        let q = s.base_orientation;
+        d.set_item("time", s.time)?;
+        d.set_item("base_position", column(py, s.base_position.as_slice()))?;
+        d.set_item("base_orientation", column(py, &[q.i, q.j, q.k, q.w]))?;
+        d.set_item("base_linear_velocity", column(py, s.base_linear_velocity.as_slice()))?;
+        d.set_item("base_angular_velocity", column(py, s.base_angular_velocity.as_slice()))?;
+        d.set_item("q", column(py, &s.q))?;
+        d.set_item("qd", column(py, &s.qd))?;
+        d.set_item("tau", column(py, self.sim.applied_torques()))?;
+        let feet: Vec<[f64; 3]> = self.sim.foot_positions().iter().map(|p| [p.x, p.y, p.z]).collect();
+        d.set_item("foot_position", rows(py, &feet))?;
+        let contacts = self.sim.foot_contacts();
+        d.set_item("foot_contact", column(py, &contacts.map(|c| c.in_contact)))?;
+        d.set_item("foot_force", column(py, &contacts.map(|c| c.normal_force)))?;
+        let normals: Vec<[f64; 3]> = contacts.iter().map(|c| [c.normal.x, c.normal.y, c.normal.z]).collect();
+        d.set_item("foot_normal", rows(py, &normals))?;
+        Ok(d)
+    }
+
+    /// Simulated time (s).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.sim.state().time
+    }
+
+    /// The time step (s).
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.sim.config().dt
+    }
+
+    /// Joint names in the order of `q`, `qd` and `tau`.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.sim.joint_names().to_vec()
+    }
+
+    /// Foot names in the order of the foot arrays: FR, FL, RR, RL.
+    #[getter]
+    fn foot_names(&self) -> Vec<&'static str> {
+        LEG_NAMES.to_vec()
+    }
+
+    /// The home (standing) joint angles (rad).
+    #[getter]
+    fn home_pose<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        column(py, &home_pose())
+    }
+
+    /// Each joint's effort limit (N·m).
+    #[getter]
+    fn effort_limits<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        column(py, &self.model.effort_limits())
+    }
+
+    /// The robot's total mass (kg).
+    #[getter]
+    fn mass(&self) -> f64 {
+        self.model.total_mass()
+    }
+
+    /// The ground height (m) at (x, y).
+    fn ground_height(&self, x: f64, y: f64) -> f64 {
+        self.sim.terrain().height(x, y)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Sim(terrain='{}', dt={}, mu={}, t={:.3})", self.sim.terrain().name(), self.sim.config().dt, self.sim.config().friction, self.sim.state().time)
+    }
+}

@@ -1,0 +1,98 @@
+//! One trial: its summary and its time series as numpy arrays, optionally recorded to MCAP.
+
+use std::path::PathBuf;
+
+use experiments::control::SensorNoise;
+use experiments::quadgait_model::RobotModel;
+use experiments::record::{Recorder, RecorderOptions};
+use experiments::timeseries::{TimeseriesCollector, TrialTimeseries};
+use experiments::trial::{TrialConfig, TrialRun};
+use pyo3::exceptions::PyFileExistsError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::arrays::{column, rows};
+use crate::errors::{trial_error, value_error};
+use crate::gaits::parse_gait;
+use crate::interrupt::interruptible;
+
+/// The series as a dict of numpy arrays.
+fn timeseries_dict<'py>(py: Python<'py>, ts: &TrialTimeseries) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("time", column(py, &ts.time))?;
+    d.set_item("base_position", rows(py, &ts.base_position))?;
+    d.set_item("base_orientation", rows(py, &ts.base_orientation))?;
+    d.set_item("base_linear_velocity", rows(py, &ts.base_linear_velocity))?;
+    d.set_item("base_angular_velocity", rows(py, &ts.base_angular_velocity))?;
+    d.set_item("rpy", rows(py, &ts.rpy))?;
+    d.set_item("forward_speed", column(py, &ts.forward_speed))?;
+    d.set_item("q", rows(py, &ts.q))?;
+    d.set_item("qd", rows(py, &ts.qd))?;
+    d.set_item("tau", rows(py, &ts.tau))?;
+    d.set_item("foot_height", rows(py, &ts.foot_height))?;
+    d.set_item("contact", rows(py, &ts.contact))?;
+    d.set_item("scheduled_stance", rows(py, &ts.scheduled_stance))?;
+    d.set_item("foot_force", rows(py, &ts.foot_force))?;
+    d.set_item("gait_id", column(py, &ts.gait_id))?;
+    d.set_item("transition", column(py, &ts.transition))?;
+    d.set_item("stb", column(py, &ts.stb))?;
+    Ok(d)
+}
+
+/// Runs one trial and returns `(summary_json, timeseries)`; see `quadgait.run_trial`.
+#[pyfunction]
+#[pyo3(signature = (gait="trot", speed=1.0, terrain="flat", duration=10.0, seed=0, record=None, noise=false, rate=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn run_trial<'py>(
+    py: Python<'py>,
+    gait: &str,
+    speed: f64,
+    terrain: &str,
+    duration: f64,
+    seed: u64,
+    record: Option<PathBuf>,
+    noise: bool,
+    rate: Option<f64>,
+) -> PyResult<(String, Bound<'py, PyDict>)> {
+    let gait = parse_gait("gait", gait)?;
+    let mut config = TrialConfig::new(gait, speed, terrain);
+    config.duration = duration;
+    config.seed = seed;
+    if noise {
+        config.controller.noise = SensorNoise::TYPICAL;
+    }
+    let dt = config.sim.dt;
+    let every = match rate {
+        None => 1,
+        Some(r) if r.is_finite() && r > 0.0 && r <= 1.0 / dt + 1e-9 => ((1.0 / (r * dt)).round() as u64).max(1),
+        Some(r) => return Err(value_error(format!("rate: {r} Hz is outside (0, {}] (the control rate)", 1.0 / dt))),
+    };
+    let model = RobotModel::go2();
+    let mut recorder = match &record {
+        Some(path) => Some(Recorder::to_file(path, &model, RecorderOptions::default()).map_err(|e| {
+            if path.exists() { PyFileExistsError::new_err(e.to_string()) } else { value_error(e.to_string()) }
+        })?),
+        None => None,
+    };
+    let run = TrialRun::new(&model, config).map_err(|e| trial_error(&e))?;
+    let (result, signal) = interruptible(py, |stop| {
+        let mut collector = TimeseriesCollector::new(every);
+        let result = run.run_observed(stop, &mut |r, last| {
+            collector.tick(r, last);
+            if let Some(rec) = recorder.as_mut() {
+                rec.tick(r, last);
+            }
+        });
+        result.map(|(outcome, _)| (outcome, collector.finish()))
+    })?;
+    let (outcome, series) = result.map_err(|e| trial_error(&e))?;
+    if let Some(rec) = recorder {
+        // Also when interrupted: the recording ends where the run stopped, complete and readable.
+        rec.finish(outcome.sim_time, &outcome).map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))?;
+    }
+    if let Some(signal) = signal {
+        return Err(signal);
+    }
+    let summary = serde_json::to_string(&outcome).expect("an outcome serialises");
+    Ok((summary, timeseries_dict(py, &series)?))
+}

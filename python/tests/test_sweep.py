@@ -1,0 +1,79 @@
+"""Sweeps as DataFrames (threads, a results folder, a Dask cluster on 127.0.0.1), maps and the strategy."""
+
+import pytest
+
+import quadgait
+
+SMALL = dict(speeds=[0.5, 1.2], gaits=["trot", "trot-run"], terrains=["flat", "slope:12"], reps=1, duration=1.0, seed=5)
+
+
+def comparable(df):
+    return df.drop(columns=["wall_time"]).reset_index(drop=True)
+
+
+@pytest.fixture(scope="module")
+def local():
+    return quadgait.sweep(**SMALL, jobs=1)
+
+
+def test_a_sweep_is_one_row_per_trial_in_a_fixed_order(local):
+    assert len(local) == 8
+    assert list(local.columns[:6]) == ["gait", "terrain", "speed", "speed_index", "rep", "seed"]
+    keys = quadgait.sweep_trials(**SMALL)
+    assert local[["gait", "terrain", "speed", "rep", "seed"]].equals(keys[["gait", "terrain", "speed", "rep", "seed"]])
+    assert local["success"].all()
+    assert (local["cot"] > 0).all() and (local["stb"] > 0).all()
+
+
+def test_the_thread_count_does_not_change_the_rows(local):
+    two = quadgait.sweep(**SMALL, jobs=2)
+    assert comparable(two).equals(comparable(local))
+
+
+def test_a_sweep_into_a_folder_resumes(tmp_path, local):
+    first = quadgait.sweep(**SMALL, jobs=2, out=tmp_path)
+    assert comparable(first).equals(comparable(local))
+    with pytest.raises(OSError, match="resume"):
+        quadgait.sweep(**SMALL, out=tmp_path)
+    again = quadgait.sweep(**SMALL, out=tmp_path, resume=True)
+    assert comparable(again).equals(comparable(local))
+
+
+def test_a_dask_local_cluster_on_localhost_gives_the_same_rows(local):
+    distributed = pytest.importorskip("distributed", reason="dask[distributed] is in python/requirements-test.txt")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as cluster:
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        with distributed.Client(cluster) as client:
+            on_dask = quadgait.sweep(**SMALL, client=client)
+    assert comparable(on_dask).equals(comparable(local))
+
+
+def test_a_map_from_the_sweep_and_the_strategy_table(local):
+    m = quadgait.build_map(local)
+    assert m.speeds == [0.5, 1.2]
+    assert {row[0] for row in m.rows} == {"flat", "slope"}
+    assert all(g in ("trot", "trot-run") for _, _, gaits in m.rows for g in gaits)
+    table = quadgait.strategy(m, course="flat-slope", runs=1, sweep=local)
+    assert list(table["method"]) == ["trot", "trot-run", "Wang's method", "ours c=0.1", "ours c=0.3", "ours c=0.5", "ours c=0.7", "ours c=0.9"]
+    assert list(table.columns) == ["method", "cot", "stb", "successes", "runs"]
+    assert (table["runs"] == 1).all()
+    assert len(table.attrs["runs"]) == 8 and len(table.attrs["speeds"]) == 1
+
+
+def test_bad_sweep_arguments_raise_value_error(local):
+    with pytest.raises(ValueError, match="speeds"):
+        quadgait.sweep(speeds=[-1.0], gaits=["trot"], terrains=["flat"], reps=1)
+    with pytest.raises(ValueError, match="gallop"):
+        quadgait.sweep(speeds=[1.0], gaits=["gallop"], terrains=["flat"], reps=1)
+    with pytest.raises(ValueError, match="terrains"):
+        quadgait.sweep(speeds=[1.0], gaits=["trot"], terrains=["lava"], reps=1)
+    with pytest.raises(ValueError, match="reps"):
+        quadgait.sweep(reps=0)
+    with pytest.raises(ValueError, match="jobs"):
+        quadgait.sweep(**SMALL, jobs=0)
+    with pytest.raises(ValueError, match="missing: cot"):
+        quadgait.build_map(local.drop(columns=["cot"]))
+    with pytest.raises(ValueError, match="course"):
+        quadgait.strategy(quadgait.build_map(local), course="flat")
+    with pytest.raises(TypeError, match="GaitMap"):
+        quadgait.strategy("map.json")

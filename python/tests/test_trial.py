@@ -1,0 +1,115 @@
+"""Trials from Python: the summary, the time series as numpy arrays, and a recording read back with the
+Python mcap package."""
+
+import json
+import pathlib
+
+import numpy as np
+import pytest
+
+import quadgait
+
+URDF = pathlib.Path(__file__).resolve().parents[2] / "models" / "go2" / "go2.urdf"
+
+
+@pytest.fixture(scope="module")
+def trot():
+    return quadgait.run_trial(gait="trot", speed=1.0, terrain="flat", duration=2.0, seed=3)
+
+
+def test_a_trot_gives_arrays_of_the_documented_shapes_consistent_with_its_summary(trot):
+    assert trot.success and trot.fall_reason is None
+    ts = trot.timeseries
+    t = len(ts["time"])
+    # Every 1 ms control tick of the whole trial.
+    assert t == round(trot.sim_time / 0.001)
+    expected = {"time": (t,), "base_position": (t, 3), "base_orientation": (t, 4), "base_linear_velocity": (t, 3), "base_angular_velocity": (t, 3),
+                "rpy": (t, 3), "forward_speed": (t,), "q": (t, 12), "qd": (t, 12), "tau": (t, 12), "foot_height": (t, 4), "contact": (t, 4),
+                "scheduled_stance": (t, 4), "foot_force": (t, 4), "gait_id": (t,), "transition": (t,), "stb": (t,)}
+    assert {k: v.shape for k, v in ts.items()} == expected
+    for k, v in ts.items():
+        if v.dtype.kind == "f":
+            assert np.isfinite(v).all(), k
+    assert ts["contact"].dtype == bool and ts["gait_id"].dtype == np.uint8
+    assert np.all(np.diff(ts["time"]) > 0)
+    assert ts["time"][-1] == pytest.approx(trot.sim_time)
+    np.testing.assert_allclose(ts["base_position"][-1], trot.final_position)
+    # The window's mean speed and STB from the arrays agree with the summary.
+    window = ts["time"] > trot.sim_time - 2.0
+    assert ts["forward_speed"][window].mean() == pytest.approx(trot.mean_speed, rel=0.02)
+    assert ts["stb"][window].mean() == pytest.approx(trot.stb, rel=0.02)
+    # Trot: diagonal pairs in stance together, all of it in gait 1 (trot) after the stand.
+    assert set(ts["gait_id"][window]) == {1}
+    stance = ts["scheduled_stance"][window]
+    np.testing.assert_array_equal(stance[:, 0], stance[:, 3])
+    np.testing.assert_array_equal(stance[:, 1], stance[:, 2])
+    assert (np.abs(ts["tau"]) <= quadgait.Sim().effort_limits + 1e-9).all()
+
+
+def test_the_same_arguments_repeat_bit_for_bit_and_rate_samples(trot):
+    again = quadgait.run_trial(gait="trot", speed=1.0, terrain="flat", duration=2.0, seed=3, rate=100)
+    assert again.cot == trot.cot and again.distance == trot.distance
+    t = again.timeseries["time"]
+    assert len(t) == pytest.approx(trot.sim_time * 100, abs=1)
+    np.testing.assert_array_equal(again.timeseries["q"][-1], trot.timeseries["q"][-1])
+
+
+def test_bad_arguments_raise_value_error():
+    with pytest.raises(ValueError, match="gait: 'gallop'"):
+        quadgait.run_trial(gait="gallop")
+    with pytest.raises(ValueError, match="terrain"):
+        quadgait.run_trial(terrain="moon")
+    with pytest.raises(ValueError, match="rate"):
+        quadgait.run_trial(rate=0.0)
+    with pytest.raises(ValueError, match="seed"):
+        quadgait.run_trial(seed=-1)
+    with pytest.raises(ValueError, match="duration"):
+        quadgait.run_trial(duration=float("nan"))
+
+
+def test_a_recording_reads_back_with_the_python_mcap_package(tmp_path):
+    from mcap.reader import make_reader
+    from mcap_protobuf.decoder import DecoderFactory
+
+    path = tmp_path / "trot.mcap"
+    r = quadgait.run_trial(gait="trot", speed=0.8, duration=1.0, record=path)
+    with pytest.raises(FileExistsError):
+        quadgait.run_trial(duration=1.0, record=path)
+
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        protobuf = DecoderFactory()
+        summary = reader.get_summary()
+        assert summary is not None and summary.chunk_indexes
+        assert all(c.compression == "zstd" for c in summary.chunk_indexes)
+        channels = {c.topic: (c.message_encoding, summary.schemas[c.schema_id].name if c.schema_id else "") for c in summary.channels.values()}
+        assert channels["/tf"] == ("protobuf", "foxglove.FrameTransforms")
+        assert channels["/terrain"][1] == channels["/contact_forces"][1] == "foxglove.SceneUpdate"
+        assert channels["/events"][1] == "foxglove.Log"
+        for t in ["/joint_states", "/base", "/feet", "/gait", "/mpc", "/metrics", "/summary"]:
+            assert channels[t][0] == "json", t
+
+        counts, last_time, last = {}, {}, {}
+        for schema, channel, message in reader.iter_messages(log_time_order=False):
+            topic = channel.topic
+            decoded = protobuf.decoder_for(channel.message_encoding, schema)(message.data) if channel.message_encoding == "protobuf" else json.loads(message.data)
+            counts[topic] = counts.get(topic, 0) + 1
+            assert message.log_time >= last_time.get(topic, 0), f"{topic}: times go backwards"
+            last_time[topic] = message.log_time
+            last[topic] = decoded
+
+    samples = round(r.sim_time * 100)
+    for t in ["/tf", "/joint_states", "/base", "/feet", "/gait", "/metrics", "/contact_forces"]:
+        assert abs(counts[t] - samples) <= 1, (t, counts[t], samples)
+    assert counts["/terrain"] == 1 and counts["/summary"] == 1
+    assert counts["/mpc"] == r.mpc_solves
+
+    links = URDF.read_text().count("<link name=")
+    tf = last["/tf"].transforms
+    assert len(tf) == links
+    assert (tf[0].parent_frame_id, tf[0].child_frame_id) == ("world", "base")
+    end = tf[0].translation
+    assert [end.x, end.y, end.z] == pytest.approx(r.final_position, abs=1e-9)
+    assert last["/summary"]["distance"] == r.distance
+    assert last["/base"]["position"] == pytest.approx(r.final_position, abs=1e-12)
+    assert last["/joint_states"]["name"][0] == "FR_hip_joint"
