@@ -56,3 +56,29 @@ def test_sigint_interrupts_a_local_sweep():
     os.kill(child.pid, signal.SIGINT)
     out, _ = child.communicate(timeout=60)
     assert child.returncode == 3 and "interrupted" in out
+
+
+def test_the_gil_is_released_while_rust_simulates():
+    import threading
+
+    import quadgait
+
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(1)
+            time.sleep(0.001)
+
+    counter = threading.Thread(target=count)
+    counter.start()
+    try:
+        before = len(ticks)
+        quadgait.run_trial(duration=2.0)
+        during = len(ticks) - before
+    finally:
+        done.set()
+        counter.join()
+    # The trial takes a few hundred ms; a thread blocked on the GIL would not have counted at all.
+    assert during > 20, f"the other thread counted {during} times during the trial"
