@@ -41,6 +41,8 @@ enum Command {
     Strategy(commands::strategy::StrategyArgs),
     /// The whole paper (Fig. 5–8, Table I) into one folder with a report; resumes an interrupted run.
     Reproduce(commands::reproduce::ReproduceArgs),
+    /// Push recovery: the largest lateral (or forward, backward) shove a gait recovers from.
+    Push(commands::robustness::PushArgs),
 }
 
 /// A failure to report: bad input (exit 2) or a failed run (exit 1).
@@ -83,6 +85,7 @@ fn main() -> ExitCode {
         Command::Map(args) => commands::sweep::map(&args),
         Command::Strategy(args) => commands::strategy::strategy(&args),
         Command::Reproduce(args) => commands::reproduce::reproduce(&args),
+        Command::Push(args) => commands::robustness::push(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

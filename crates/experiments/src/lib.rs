@@ -14,6 +14,7 @@ pub mod maps;
 pub mod plot;
 pub mod record;
 pub mod reproduce;
+pub mod robustness;
 pub mod timeseries;
 pub mod stand;
 pub mod strategy;

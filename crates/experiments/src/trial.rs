@@ -78,6 +78,17 @@ pub struct TrialConfig {
     /// the FSM leads there. Default trot: a run or a trot-run begins with a flight phase, which a
     /// standing robot cannot enter, and a bound from rest drops the unsupported end.
     pub start_gait: GaitId,
+    /// A shove of the base during the trial, if any.
+    pub push: Option<Push>,
+}
+
+/// A shove of the base: an impulse at its centre of mass at one instant.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Push {
+    /// Simulated time of the push (s).
+    pub time: f64,
+    /// The impulse (N·s, world frame); e.g. (0, 10, 0) shoves a Go2 of 16 kg sideways at 0.6 m/s.
+    pub impulse: [f64; 3],
 }
 
 impl TrialConfig {
@@ -96,6 +107,7 @@ impl TrialConfig {
             falls: FallThresholds::default(),
             perturbations: Perturbations::default(),
             start_gait: GaitId::Trot,
+            push: None,
         }
     }
 
@@ -240,6 +252,7 @@ pub struct TrialRun {
     fall: Option<String>,
     meter: TrialMeter,
     last_clock: f64,
+    pushed: bool,
 }
 
 impl TrialRun {
@@ -252,6 +265,14 @@ impl TrialRun {
             return Err(TrialError::Input(format!("--duration: {} s is not a finite positive number", config.duration)));
         }
         let terrain = Terrain::parse(&config.terrain).map_err(|e| TrialError::Input(format!("--terrain: {e}")))?;
+        if let Some(push) = &config.push {
+            if !(push.time.is_finite() && push.time >= 0.0 && push.time < config.total_time()) {
+                return Err(TrialError::Input(format!("--push-at: {} s is outside the trial [0, {:.2}) s", push.time, config.total_time())));
+            }
+            if !push.impulse.iter().all(|v| v.is_finite()) {
+                return Err(TrialError::Input(format!("--impulse: {:?} N·s is not finite", push.impulse)));
+            }
+        }
         let mut rng = SeededRng::new(config.seed);
         let p = config.perturbations;
         let mut sim_config = config.sim;
@@ -271,7 +292,7 @@ impl TrialRun {
         }
         let controller = LocomotionController::new(model, &terrain, config.controller, config.start_gait, config.seed ^ 0x5eed)?;
         let meter = TrialMeter::new(model.total_mass(), config.sim.gravity);
-        Ok(TrialRun { sim, controller, config, started: Instant::now(), distance: 0.0, window_distance: 0.0, fall: None, meter, last_clock: 0.0 })
+        Ok(TrialRun { sim, controller, config, started: Instant::now(), distance: 0.0, window_distance: 0.0, fall: None, meter, last_clock: 0.0, pushed: false })
     }
 
     /// Advances one tick: stand, then locomote at the ramped speed. Returns false once the robot fell.
@@ -284,6 +305,13 @@ impl TrialRun {
             self.controller.set_mode(Mode::Locomote);
             self.controller.set_command(Command::forward(self.config.speed));
             self.controller.request_gait(self.config.gait)?;
+        }
+        if let Some(push) = self.config.push
+            && !self.pushed
+            && t >= push.time - 1e-9
+        {
+            self.sim.apply_base_impulse(&Vector3::from(push.impulse))?;
+            self.pushed = true;
         }
         let tau = self.controller.tick(&measurement(&self.sim))?;
         match self.sim.step(&tau) {

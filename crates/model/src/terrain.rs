@@ -11,6 +11,7 @@
 //! | `flat-slope[:flat=8,length=8,deg=12]` | level to x = flat, then the incline for `length`, then level |
 //! | `continuous-slope[:flat=2,length=4]` | level, then 8°, 12° and 18° inclines of `length` each, then level |
 //! | `up-down[:flat=2,up=5,down=5,deg=12]` | level, up `deg` for `up`, down `deg` for `down`, then level |
+//! | `friction-change[:at=3,mu=0.4]` | level; the simulator's μ up to x = at, then μ = mu (slippery ground) |
 //!
 //! Every terrain runs from x = −10 m to x = 200 m and is 20 m wide (y ∈ [−10, 10]); a robot starts at
 //! x = 0. The *course* of a terrain ends where its last incline ends ([`Terrain::course_end`]).
@@ -37,6 +38,8 @@ pub struct TerrainSegment {
     pub z0: f64,
     /// Inclination in rad: positive rises along +x.
     pub angle: f64,
+    /// Friction coefficient μ of this section, overriding the simulator's; `None`: the simulator's μ.
+    pub friction: Option<f64>,
 }
 
 impl TerrainSegment {
@@ -50,7 +53,7 @@ impl TerrainSegment {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum TerrainError {
     /// The name is not one of the terrains.
-    #[error("unknown terrain '{0}'; valid: flat, slope:DEG, flat-slope, continuous-slope, up-down")]
+    #[error("unknown terrain '{0}'; valid: flat, slope:DEG, flat-slope, continuous-slope, up-down, friction-change")]
     Unknown(String),
     /// A parameter is malformed, unknown or out of range.
     #[error("terrain '{terrain}': {reason}")]
@@ -141,35 +144,48 @@ impl Terrain {
                 let a = angle(get(&p, "deg", 12.0))?;
                 Ok(Terrain::profile(spec, length(&p, "flat", 2.0, 0.0)?, &[(length(&p, "up", 5.0, 0.5)?, a), (length(&p, "down", 5.0, 0.5)?, -a)]))
             }
+            "friction-change" => {
+                let p = parse_params(spec, params, &["at", "mu"])?;
+                let at = length(&p, "at", 3.0, 0.0)?;
+                let mu = get(&p, "mu", 0.4);
+                if !(mu.is_finite() && (0.0..=2.0).contains(&mu)) {
+                    return Err(err(format!("mu = {mu} is outside [0, 2]")));
+                }
+                let segments = vec![
+                    TerrainSegment { x0: X_MIN, x1: at, z0: 0.0, angle: 0.0, friction: None },
+                    TerrainSegment { x0: at, x1: X_MAX, z0: 0.0, angle: 0.0, friction: Some(mu) },
+                ];
+                Ok(Terrain { name: spec.to_string(), segments, course_end: None })
+            }
             _ => Err(TerrainError::Unknown(spec.to_string())),
         }
     }
 
     /// Level ground at z = 0.
     pub fn flat() -> Terrain {
-        Terrain { name: "flat".into(), segments: vec![TerrainSegment { x0: X_MIN, x1: X_MAX, z0: 0.0, angle: 0.0 }], course_end: None }
+        Terrain { name: "flat".into(), segments: vec![TerrainSegment { x0: X_MIN, x1: X_MAX, z0: 0.0, angle: 0.0, friction: None }], course_end: None }
     }
 
     /// A uniform incline of `angle` rad through the origin (uphill along +x for a positive angle).
     pub fn slope(angle: f64, name: &str) -> Terrain {
         Terrain {
             name: name.to_string(),
-            segments: vec![TerrainSegment { x0: X_MIN, x1: X_MAX, z0: X_MIN * angle.tan(), angle }],
+            segments: vec![TerrainSegment { x0: X_MIN, x1: X_MAX, z0: X_MIN * angle.tan(), angle, friction: None }],
             course_end: None,
         }
     }
 
     /// Level ground up to x = `flat`, then the sections `(length, angle)` in order, then level ground.
     pub fn profile(name: &str, flat: f64, sections: &[(f64, f64)]) -> Terrain {
-        let mut segments = vec![TerrainSegment { x0: X_MIN, x1: flat, z0: 0.0, angle: 0.0 }];
+        let mut segments = vec![TerrainSegment { x0: X_MIN, x1: flat, z0: 0.0, angle: 0.0, friction: None }];
         let (mut x, mut z) = (flat, 0.0);
         for &(length, angle) in sections {
-            let s = TerrainSegment { x0: x, x1: x + length, z0: z, angle };
+            let s = TerrainSegment { x0: x, x1: x + length, z0: z, angle, friction: None };
             z = s.z1();
             x = s.x1;
             segments.push(s);
         }
-        segments.push(TerrainSegment { x0: x, x1: X_MAX, z0: z, angle: 0.0 });
+        segments.push(TerrainSegment { x0: x, x1: X_MAX, z0: z, angle: 0.0, friction: None });
         Terrain { name: name.to_string(), segments, course_end: Some(x) }
     }
 

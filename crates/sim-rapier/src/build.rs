@@ -140,7 +140,7 @@ pub(crate) fn build(model: &RobotModel, terrain: &Terrain, config: &SimConfig) -
         let centre = Vector3::new(s.x0 + 0.5 * dx, 0.0, s.z0 + 0.5 * dz) + down;
         let c = ColliderBuilder::cuboid(0.5 * length, 0.5 * terrain.width(), 0.5 * SLAB_THICKNESS)
             .position(pose_to_rapier(&Isometry3::from_parts(centre.into(), rotation)))
-            .friction(config.friction)
+            .friction(s.friction.unwrap_or(config.friction))
             .friction_combine_rule(CoefficientCombineRule::Min)
             .restitution(0.0)
             .collision_groups(terrain_groups)

@@ -86,6 +86,9 @@ pub enum SimError {
     /// An invalid spawn request.
     #[error("spawn: {0}")]
     Spawn(String),
+    /// An invalid push.
+    #[error("push: {0}")]
+    Push(String),
     /// The simulation produced a non-finite state.
     #[error("the simulation diverged at t = {time:.3} s: the robot state is no longer finite")]
     Diverged {
@@ -351,6 +354,17 @@ impl Simulator {
         }
         self.update_limits();
         Ok(StepReport { applied: self.applied, clamped })
+    }
+
+    /// Pushes the base: adds `impulse` (N·s, world frame) at the base's centre of mass, effective from the
+    /// next step (a lateral shove, a kick).
+    pub fn apply_base_impulse(&mut self, impulse: &Vector3<f64>) -> Result<(), SimError> {
+        if !impulse.iter().all(|v| v.is_finite()) {
+            return Err(SimError::Push(format!("impulse ({}, {}, {}) N·s is not finite", impulse.x, impulse.y, impulse.z)));
+        }
+        self.world.physics.bodies[self.world.bodies[0]].apply_impulse(vec_to_rapier(impulse), true);
+        self.refresh_state();
+        Ok(())
     }
 
     /// The state after the last step (or spawn).

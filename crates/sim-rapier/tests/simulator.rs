@@ -236,3 +236,27 @@ fn joint_position_limits_hold_under_full_torque() {
         assert!((sim.state().q[hip] - stop).abs() < 0.003, "hip {leg} at its stop");
     }
 }
+
+#[test]
+fn a_push_moves_the_base_and_a_slippery_section_lets_it_slide() {
+    let model = go2();
+    let slide = |terrain: &str| {
+        let mut sim = Simulator::new(&model, &Terrain::parse(terrain).unwrap(), SimConfig::default()).unwrap();
+        sim.spawn_standing(&HOME, 1.0, 0.0).unwrap();
+        pd_stand(&mut sim, &HOME, 1.0);
+        let before = *sim.state();
+        sim.apply_base_impulse(&nalgebra::Vector3::new(8.0, 0.0, 0.0)).unwrap();
+        // The impulse shows in the velocity at once: Δv of the base alone is J / m_base (≈ 1 m/s for 8 N·s).
+        let dv = sim.state().base_linear_velocity.x - before.base_linear_velocity.x;
+        let base_mass = model.bodies[0].mass;
+        assert!((dv - 8.0 / base_mass).abs() < 0.05 * 8.0 / base_mass, "{terrain}: Δv {dv} m/s");
+        pd_stand(&mut sim, &HOME, 1.0);
+        sim.state().base_position.x - before.base_position.x
+    };
+    let grippy = slide("flat");
+    let slippery = slide("friction-change:at=0,mu=0.05");
+    assert!(grippy < 0.1, "μ 0.8: the feet hold, the base moves {grippy} m");
+    assert!(slippery > 3.0 * grippy && slippery > 0.15, "μ 0.05: the robot slides {slippery} m (grippy {grippy} m)");
+    let mut sim = Simulator::new(&model, &Terrain::flat(), SimConfig::default()).unwrap();
+    assert!(matches!(sim.apply_base_impulse(&nalgebra::Vector3::new(f64::NAN, 0.0, 0.0)), Err(SimError::Push(_))));
+}

@@ -14,7 +14,7 @@ use super::introspect::parse_gait;
 use super::print_json;
 use crate::CliError;
 
-fn trial_error(e: TrialError) -> CliError {
+pub fn trial_error(e: TrialError) -> CliError {
     match e {
         TrialError::Input(msg) => CliError::Input(msg),
         other => CliError::Run(other.to_string()),
@@ -29,7 +29,7 @@ pub struct RunArgs {
     /// Commanded forward speed (m/s).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     speed: f64,
-    /// Terrain: flat, slope:DEG, flat-slope, continuous-slope, up-down.
+    /// Terrain: flat, slope:DEG, flat-slope, continuous-slope, up-down, friction-change[:at=3,mu=0.4].
     #[arg(long, default_value = "flat")]
     terrain: String,
     /// Length of the evaluation window at steady speed (s).

@@ -2,6 +2,7 @@
 
 pub mod introspect;
 pub mod reproduce;
+pub mod robustness;
 pub mod locomotion;
 pub mod sim;
 pub mod strategy;

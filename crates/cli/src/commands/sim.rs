@@ -14,7 +14,7 @@ pub struct StandArgs {
     /// A quadruped URDF (default: the embedded Go2 of models/go2/go2.urdf).
     #[arg(long)]
     urdf: Option<PathBuf>,
-    /// Terrain: flat, slope:DEG, flat-slope, continuous-slope, up-down.
+    /// Terrain: flat, slope:DEG, flat-slope, continuous-slope, up-down, friction-change[:at=3,mu=0.4].
     #[arg(long, default_value = "flat")]
     terrain: String,
     /// Seconds to hold the stand.
