@@ -7,6 +7,7 @@ use mpc::{BodyState, ConvexMpc, MpcError, MpcInput};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use quadgait_model::{LegKinematics, RobotModel, Terrain, JOINT_COUNT, LEG_COUNT};
 
+use crate::balance::{balance_forces, BalanceInput};
 use crate::config::ControllerConfig;
 use crate::noise::SeededRng;
 use crate::state::{Command, Measurement};
@@ -52,7 +53,7 @@ pub struct ControllerStats {
     pub mpc_failures: u64,
     /// Solves that converged only to reduced accuracy.
     pub mpc_almost_solved: u64,
-    /// Ticks that ran on the fallback forces (the last valid plan, then the weight share).
+    /// Ticks that ran on the fallback forces (the last valid plan, then the balance controller).
     pub fallback_ticks: u64,
     /// Total wall time spent in the MPC.
     pub mpc_time: Duration,
@@ -88,9 +89,11 @@ pub struct Telemetry {
 /// Runs at the simulator's rate ([`ControllerConfig::dt`]); the MPC runs every
 /// [`ControllerConfig::ticks_per_mpc`] ticks. Stance legs apply τ = Jᵀ(−Rᵀf) − d·q̇; swing legs track
 /// smooth trajectories to Raibert footholds placed on the terrain with a Cartesian PD. The leg
-/// kinematics and Jacobians come from the loaded model. If an MPC solve fails the last valid plan's
-/// forces are kept for one MPC period, then the stance feet share the weight vertically (counted in
-/// [`ControllerStats::fallback_ticks`]).
+/// kinematics and Jacobians come from the loaded model. If an MPC solve fails (or returns non-finite
+/// forces) the last valid plan's forces are kept for one MPC period, then a balance controller (PD on
+/// height, attitude and velocity, its wrench shared by the stance feet within their friction cones)
+/// takes over until a solve succeeds; every tick without a valid plan is counted in
+/// [`ControllerStats::fallback_ticks`], every failed solve in [`ControllerStats::mpc_failures`].
 pub struct LocomotionController {
     config: ControllerConfig,
     model: RobotModel,
@@ -337,9 +340,8 @@ impl LocomotionController {
             self.forces_age += 1;
         }
         if !self.mpc_ok && self.forces_age >= self.config.ticks_per_mpc() {
-            // The last valid plan is older than one MPC period: share the weight.
-            let stance = contacts.iter().filter(|c| c.is_stance()).count().max(1) as f64;
-            self.forces = [Vector3::new(0.0, 0.0, self.mass * self.config.gravity / stance); LEG_COUNT];
+            // The last valid plan is older than one MPC period: the balance controller takes over.
+            self.forces = self.balance(&m, &com, &com_velocity, &contacts, &velocity_command);
         }
         if !self.mpc_ok {
             self.stats.fallback_ticks += 1;
@@ -437,6 +439,33 @@ impl LocomotionController {
             }
         }
         Ok(())
+    }
+
+    /// The fallback forces without an MPC plan: hold the reference height and pitch, track the velocity.
+    fn balance(&self, m: &Measurement, com: &Vector3<f64>, com_velocity: &Vector3<f64>, contacts: &LegContacts, velocity_command: &Vector3<f64>) -> [Vector3<f64>; LEG_COUNT] {
+        let rpy = m.base_orientation.euler_angles();
+        let slope = self.terrain.slope_angle(com.x, com.y);
+        let carried = self.command.body_height.unwrap_or(self.config.body_height) - self.config.slope_height_drop * slope.abs();
+        let stance = contacts.map(|c| c.is_stance());
+        let normals: [Vector3<f64>; LEG_COUNT] = std::array::from_fn(|leg| self.terrain.normal(self.feet_world[leg].x, self.feet_world[leg].y));
+        balance_forces(&BalanceInput {
+            mass: self.mass,
+            gravity: self.config.gravity,
+            inertia: &self.inertia,
+            rotation: m.base_orientation.to_rotation_matrix().matrix(),
+            rpy,
+            omega: &m.base_angular_velocity,
+            com,
+            com_velocity,
+            height: self.terrain.height(com.x, com.y) + carried / slope.cos(),
+            pitch: self.terrain.slope_pitch(com.x, com.y) * rpy.2.cos(),
+            velocity: velocity_command,
+            feet: &self.feet_world,
+            stance: &stance,
+            normals: &normals,
+            mu: self.config.mu,
+            f_max: self.config.f_max,
+        })
     }
 
     fn run_mpc(&mut self, m: &Measurement, com: &Vector3<f64>, com_velocity: &Vector3<f64>, contacts: &LegContacts, velocity_command: &Vector3<f64>) {

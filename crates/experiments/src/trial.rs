@@ -162,6 +162,8 @@ pub struct TrialOutcome {
     pub mpc_solves: u64,
     /// MPC solves that failed.
     pub mpc_failures: u64,
+    /// Control ticks without a valid MPC plan (the last plan, then the balance controller; see control).
+    pub fallback_ticks: u64,
     /// Median-free mean MPC solve time (ms).
     pub mpc_mean_ms: f64,
     /// Ticks with a torque at its limit.
@@ -415,6 +417,7 @@ impl TrialRun {
             rtf: sim_time / wall_time.max(1e-9),
             mpc_solves: stats.mpc_solves,
             mpc_failures: stats.mpc_failures,
+            fallback_ticks: stats.fallback_ticks,
             mpc_mean_ms: if stats.mpc_solves > 0 { stats.mpc_time.as_secs_f64() * 1e3 / stats.mpc_solves as f64 } else { 0.0 },
             saturated_ticks: stats.saturated_ticks,
             cot: metrics.cot,

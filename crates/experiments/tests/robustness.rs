@@ -60,3 +60,23 @@ fn a_trot_crosses_from_mu_0_8_to_mu_0_4_at_its_speed() {
         assert!((o.mean_speed - speed).abs() < 0.05 * speed, "{gait}: mean speed {:.3}", o.mean_speed);
     }
 }
+
+#[test]
+fn when_every_mpc_solve_fails_the_balance_fallback_keeps_trotting_and_every_failure_is_counted() {
+    let model = RobotModel::go2();
+    let mut config = TrialConfig::new(GaitId::Trot, 1.0, "flat");
+    config.duration = 4.0;
+    // One interior-point iteration never converges: every solve fails.
+    config.controller.mpc.max_iterations = 1;
+    let o = run_trial(&model, config).unwrap();
+    assert!(o.success, "fell on the fallback: {:?}", o.fall_reason);
+    assert!(o.mpc_solves > 0 && o.mpc_failures == o.mpc_solves, "{} of {} solves failed", o.mpc_failures, o.mpc_solves);
+    let ticks = (o.sim_time / 0.001).round() as u64;
+    assert_eq!(o.fallback_ticks, ticks, "every tick ran without a plan");
+    assert!((o.mean_speed - 1.0).abs() < 0.1, "mean speed {:.3} on the fallback", o.mean_speed);
+    // With the MPC working, nothing falls back.
+    let mut normal = TrialConfig::new(GaitId::Trot, 1.0, "flat");
+    normal.duration = 1.0;
+    let o = run_trial(&model, normal).unwrap();
+    assert_eq!((o.mpc_failures, o.fallback_ticks), (0, 0));
+}
