@@ -1,7 +1,7 @@
 //! Introspection of the gait layer: the gait table, FSM action sequences and contact schedules, as
 //! plain data (serialisable) for the CLI and the Python package.
 
-use gait_core::{ActionPlan, GaitId, GaitScheduler, Leg, SchedulerConfig};
+use gait_core::{ActionPlan, Gait, GaitId, GaitPeriods, GaitScheduler, Leg, SchedulerConfig};
 use serde::Serialize;
 
 /// One row of the gait table.
@@ -162,6 +162,69 @@ fn advance_to(
     }
 }
 
+/// Parses `walk=0.5,trot=0.4,…` into stride periods (gaits not named keep their defaults).
+pub fn parse_periods(spec: &str) -> Result<GaitPeriods, String> {
+    let mut periods = GaitPeriods::default();
+    for item in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let (name, value) = item.split_once('=').ok_or_else(|| format!("'{item}' is not GAIT=SECONDS"))?;
+        let gait: GaitId = name.trim().parse().map_err(|e| format!("'{}': {e}", name.trim()))?;
+        let period: f64 = value.trim().parse().map_err(|_| format!("{gait}: '{}' is not a number of seconds", value.trim()))?;
+        periods.set(gait, period).map_err(|e| format!("{gait}: {e}"))?;
+    }
+    Ok(periods)
+}
+
+/// Parses a user-defined gait `beta=0.6,phase=0.5/0/0/0.5,period=0.4` (phases FR/FL/RR/RL; all three
+/// keys are needed); every value is checked by gait-core.
+pub fn parse_gait_definition(spec: &str) -> Result<Gait, String> {
+    let (mut beta, mut phase, mut period) = (None, None, None);
+    for item in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let (key, value) = item.split_once('=').ok_or_else(|| format!("'{item}' is not KEY=VALUE"))?;
+        let number = |v: &str| v.trim().parse::<f64>().map_err(|_| format!("{}: '{}' is not a number", key.trim(), v.trim()));
+        match key.trim() {
+            "beta" => beta = Some(number(value)?),
+            "period" => period = Some(number(value)?),
+            "phase" => {
+                let values = value.split('/').map(number).collect::<Result<Vec<f64>, String>>()?;
+                let four: [f64; 4] = values.try_into().map_err(|v: Vec<f64>| format!("phase: {} values given, 4 needed (FR/FL/RR/RL)", v.len()))?;
+                phase = Some(four);
+            }
+            other => return Err(format!("unknown key '{other}'; the keys are beta, phase, period")),
+        }
+    }
+    let missing: Vec<&str> = [("beta", beta.is_none()), ("phase", phase.is_none()), ("period", period.is_none())].iter().filter(|(_, m)| *m).map(|(k, _)| *k).collect();
+    if !missing.is_empty() {
+        return Err(format!("missing {}", missing.join(", ")));
+    }
+    Gait::new(beta.expect("checked"), phase.expect("checked"), period.expect("checked")).map_err(|e| e.to_string())
+}
+
+/// Samples the steady contact schedule of a user-defined `gait` (its clock starts at 0).
+pub fn gait_schedule(gait: &Gait, duration: f64, dt: f64) -> Result<Schedule, ScheduleRequestError> {
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(ScheduleRequestError::Duration(duration));
+    }
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(ScheduleRequestError::Dt(dt));
+    }
+    let samples = (duration / dt + 1e-9).floor() as usize;
+    let rows = (0..=samples)
+        .map(|k| {
+            let t = k as f64 * dt;
+            let clock = (t / gait.period()).fract();
+            ScheduleRow {
+                t,
+                stance: gait.contacts_at(clock).map(|c| u8::from(c.is_stance())),
+                gait: "custom",
+                action: None,
+                duty_factor: gait.duty_factor(),
+                phase: gait.phase(),
+            }
+        })
+        .collect();
+    Ok(Schedule { dt, legs: Leg::ALL.map(Leg::name), rows })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -196,5 +259,19 @@ mod tests {
         assert!(bad(ScheduleRequest { duration: -1.0, ..ok }).starts_with("--duration"));
         assert!(bad(ScheduleRequest { dt: 0.0, ..ok }).starts_with("--dt"));
         assert!(bad(ScheduleRequest { switch: Some((GaitId::Walk, 2.0)), ..ok }).starts_with("--at"));
+    }
+
+    #[test]
+    fn a_user_defined_gait_schedules_its_own_contacts() {
+        let gait = parse_gait_definition("beta=0.75, phase=0/0.25/0.5/0.75, period=0.8").unwrap();
+        let schedule = gait_schedule(&gait, 0.8, 0.1).unwrap();
+        assert_eq!(schedule.rows.len(), 9);
+        // Each leg is in stance for 6 of the 8 samples of one stride.
+        for leg in 0..4 {
+            assert_eq!(schedule.rows[..8].iter().filter(|r| r.stance[leg] == 1).count(), 6, "leg {leg}");
+        }
+        assert_eq!(parse_gait_definition("beta=0.5,phase=0/0/0/0,period=0.4,speed=1").unwrap_err(), "unknown key 'speed'; the keys are beta, phase, period");
+        assert!(parse_periods("trot=0.3,walk=x").unwrap_err().contains("walk: 'x'"));
+        assert_eq!(parse_periods("trot=0.3").unwrap().get(GaitId::Trot), 0.3);
     }
 }

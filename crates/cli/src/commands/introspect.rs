@@ -14,13 +14,25 @@ pub fn parse_gait(s: &str) -> Result<GaitId, String> {
 
 #[derive(Args, Debug)]
 pub struct GaitsArgs {
+    /// Stride periods instead of the defaults, e.g. walk=0.6,trot=0.4 (seconds; unnamed gaits keep theirs).
+    #[arg(long)]
+    periods: Option<String>,
     /// Print a JSON array of {name, id, duty_factor, phase, period}.
     #[arg(long)]
     json: bool,
 }
 
+/// The scheduler configuration with `--periods`, if given.
+fn scheduler_config(periods: Option<&str>) -> Result<SchedulerConfig, CliError> {
+    let mut config = SchedulerConfig::default();
+    if let Some(spec) = periods {
+        config.periods = introspect::parse_periods(spec).map_err(|e| CliError::Input(format!("--periods: {e}")))?;
+    }
+    Ok(config)
+}
+
 pub fn gaits(args: &GaitsArgs) -> Result<(), CliError> {
-    let rows = introspect::gait_table(&SchedulerConfig::default());
+    let rows = introspect::gait_table(&scheduler_config(args.periods.as_deref())?);
     if args.json {
         return print_json(&rows);
     }
@@ -59,8 +71,14 @@ pub fn fsm(args: &FsmArgs) -> Result<(), CliError> {
 #[derive(Args, Debug)]
 pub struct ScheduleArgs {
     /// The gait at t = 0.
-    #[arg(long, value_parser = parse_gait)]
-    gait: GaitId,
+    #[arg(long, value_parser = parse_gait, required_unless_present = "custom")]
+    gait: Option<GaitId>,
+    /// A user-defined gait instead: beta=0.6,phase=0.5/0/0/0.5,period=0.4 (phases FR/FL/RR/RL).
+    #[arg(long, conflicts_with_all = ["gait", "to", "periods"])]
+    custom: Option<String>,
+    /// Stride periods instead of the defaults, e.g. walk=0.6,trot=0.4 (seconds).
+    #[arg(long)]
+    periods: Option<String>,
     /// Length of the schedule in seconds.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     duration: f64,
@@ -79,14 +97,18 @@ pub struct ScheduleArgs {
 }
 
 pub fn schedule(args: &ScheduleArgs) -> Result<(), CliError> {
-    let request = ScheduleRequest {
-        gait: args.gait,
-        duration: args.duration,
-        dt: args.dt,
-        switch: args.to.zip(args.at),
-    };
-    let schedule = introspect::contact_schedule(&SchedulerConfig::default(), &request)
-        .map_err(|e| CliError::Input(e.to_string()))?;
+    let schedule = match (&args.custom, args.gait) {
+        (Some(spec), _) => {
+            let gait = introspect::parse_gait_definition(spec).map_err(|e| CliError::Input(format!("--custom: {e}")))?;
+            introspect::gait_schedule(&gait, args.duration, args.dt)
+        }
+        (None, Some(gait)) => {
+            let request = ScheduleRequest { gait, duration: args.duration, dt: args.dt, switch: args.to.zip(args.at) };
+            introspect::contact_schedule(&scheduler_config(args.periods.as_deref())?, &request)
+        }
+        (None, None) => return Err(CliError::Input("--gait or --custom is needed".into())),
+    }
+    .map_err(|e| CliError::Input(e.to_string()))?;
     if args.json {
         return print_json(&schedule);
     }

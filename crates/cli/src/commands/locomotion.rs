@@ -229,6 +229,9 @@ pub fn matrix(args: &MatrixArgs) -> Result<(), CliError> {
     if args.seeds == 0 {
         return Err(CliError::Input("--seeds: must be at least 1".into()));
     }
+    if let Some(path) = &args.out {
+        super::check_output_file("--out", path)?;
+    }
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let cells = acceptance::run_matrix(&RobotModel::go2(), &GaitId::ALL, &["flat", "slope:12"], args.seeds, args.duration, jobs, !args.all)
         .map_err(trial_error)?;

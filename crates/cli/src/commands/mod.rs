@@ -16,3 +16,28 @@ pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
     println!("{text}");
     Ok(())
 }
+
+/// Refuses, before any work, an output folder that cannot be made: one whose path passes through a file.
+/// Creates nothing, so a later input error leaves no empty folder behind.
+pub fn check_output_dir(argument: &str, path: &std::path::Path) -> Result<(), CliError> {
+    match path.ancestors().find(|a| !a.as_os_str().is_empty() && a.exists()) {
+        Some(existing) if !existing.is_dir() => {
+            Err(CliError::Input(format!("{argument}: {}: {} is a file, not a folder", path.display(), existing.display())))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Refuses, before any work, an output file that cannot be written: its folder is missing or is a file,
+/// or the path is a folder. Creates nothing.
+pub fn check_output_file(argument: &str, path: &std::path::Path) -> Result<(), CliError> {
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    let reason = if path.is_dir() {
+        Some("is a folder".to_string())
+    } else if !parent.is_dir() {
+        Some(format!("folder {} does not exist", parent.display()))
+    } else {
+        None
+    };
+    reason.map_or(Ok(()), |r| Err(CliError::Input(format!("{argument}: {}: {r}", path.display()))))
+}

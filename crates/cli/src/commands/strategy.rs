@@ -55,6 +55,7 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
     if !COURSES.contains(&args.course.as_str()) && experiments::quadgait_model::Terrain::parse(&args.course).map_or(true, |t| t.course_end().is_none()) {
         return Err(CliError::Input(format!("--course: '{}' is not a course; valid: {}", args.course, COURSES.join(", "))));
     }
+    super::check_output_dir("--out", &args.out)?;
     let text = std::fs::read_to_string(&args.map).map_err(|e| CliError::Input(format!("--map: {}: {e}", args.map.display())))?;
     let map: GaitMap = serde_json::from_str(&text).map_err(|e| CliError::Input(format!("--map: {}: {e}", args.map.display())))?;
     let maps = match &args.sweep {
