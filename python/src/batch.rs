@@ -147,7 +147,7 @@ pub fn run_strategy(py: Python<'_>, map: &GaitMap, course: &str, runs: usize, se
     let jobs = default_jobs(jobs)?;
     let sensing = if estimate_terrain { TerrainSensing::StanceFeet } else { TerrainSensing::GroundTruth };
     let model = RobotModel::go2();
-    let (result, signal) = interruptible(py, |stop| strategy_result(&model, &maps, course, runs, seed, sensing, jobs, stop))?;
+    let (result, signal) = interruptible(py, |stop| strategy_result(&model, &maps, course, runs, seed, sensing, jobs, stop, None))?;
     if let Some(signal) = signal {
         return Err(signal);
     }

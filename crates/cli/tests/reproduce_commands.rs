@@ -1,6 +1,9 @@
-//! `quadgait reproduce --quick` end to end, resumed; `quadgait strategy` input errors.
+//! `quadgait reproduce --quick` end to end, resumed, interrupted by signals and killed; `quadgait
+//! strategy` input errors.
 
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
 fn quadgait(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_quadgait")).args(args).output().expect("run quadgait")
@@ -47,4 +50,92 @@ fn strategy_refuses_bad_input_with_status_2() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--course"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Complete lines of a JSON Lines file (a last line cut short is not counted), each checked to be JSON.
+fn complete_lines(path: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let complete = text.rfind('\n').map_or("", |i| &text[..i]);
+    let lines: Vec<String> = complete.lines().map(str::to_string).collect();
+    for (i, l) in lines.iter().enumerate() {
+        assert!(serde_json::from_str::<serde_json::Value>(l).is_ok(), "{}: line {} is not JSON", path.display(), i + 1);
+    }
+    lines
+}
+
+/// Starts `reproduce --quick` into `out` and waits until `file` holds at least `lines` complete lines.
+fn start_and_wait(out: &Path, file: &Path, lines: usize) -> Child {
+    let log = std::fs::File::create(out.with_extension("log")).unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args(["reproduce", "--quick", "--jobs", "2", "--out", out.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(log)
+        .spawn()
+        .unwrap();
+    let deadline = Instant::now() + Duration::from_secs(300);
+    while complete_lines(file).len() < lines {
+        assert!(Instant::now() < deadline, "{} did not reach {lines} lines", file.display());
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child
+}
+
+fn signal(child: &Child, sig: &str) {
+    assert!(Command::new("kill").args([sig, &child.id().to_string()]).status().unwrap().success());
+}
+
+/// Waits for the child to exit (at most a minute: "promptly" means within the trials that are running).
+fn exit_code(mut child: Child) -> Option<i32> {
+    let deadline = Instant::now() + Duration::from_secs(60);
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            return status.code();
+        }
+        assert!(Instant::now() < deadline, "quadgait did not stop after the signal");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+#[test]
+fn reproduce_stops_on_sigint_and_sigterm_keeps_every_finished_trial_and_survives_kill_9() {
+    let out = std::env::temp_dir().join(format!("quadgait-reproduce-signals-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let sweep = out.join("sweep/results.jsonl");
+    let flat_slope = out.join("strategy/flat-slope.runs.jsonl");
+    let up_down = out.join("strategy/up-down.runs.jsonl");
+
+    // SIGINT during the sweep: exit 130, a valid results file with the finished trials.
+    let child = start_and_wait(&out, &sweep, 1 + 3);
+    signal(&child, "-INT");
+    assert_eq!(exit_code(child), Some(130));
+    let after_int = complete_lines(&sweep);
+    assert!(after_int.len() >= 4 && std::fs::read_to_string(&sweep).unwrap().ends_with('\n'), "a clean stop leaves whole lines");
+    assert!(!out.join("report.md").exists(), "no report for an unfinished reproduction");
+
+    // SIGTERM during the strategy comparison: the same, for its runs.
+    let child = start_and_wait(&out, &flat_slope, 1 + 5);
+    signal(&child, "-TERM");
+    assert_eq!(exit_code(child), Some(130));
+    let sweep_done = complete_lines(&sweep);
+    assert_eq!(sweep_done.len(), 1 + 24, "the sweep finished on the second run");
+    assert_eq!(&sweep_done[..after_int.len()], &after_int[..], "the sweep resumed without redoing a trial");
+    let after_term = complete_lines(&flat_slope);
+    assert!(after_term.len() >= 6);
+
+    // kill -9 in the last course: only the runs in flight are lost.
+    let child = start_and_wait(&out, &up_down, 1 + 4);
+    signal(&child, "-KILL");
+    let _ = exit_code(child);
+    let after_kill = complete_lines(&up_down);
+
+    let last = quadgait(&["reproduce", "--quick", "--jobs", "2", "--out", out.to_str().unwrap(), "--json"]);
+    assert!(last.status.success(), "{}", String::from_utf8_lossy(&last.stderr));
+    assert!(out.join("report.md").exists());
+    for (file, kept) in [(&flat_slope, &after_term), (&up_down, &after_kill)] {
+        let done = complete_lines(file);
+        assert_eq!(done.len(), 1 + 8 * 3, "{}: every run once", file.display());
+        assert_eq!(&done[..kept.len()], &kept[..], "{}: finished runs kept, not redone", file.display());
+    }
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_file(out.with_extension("log"));
 }

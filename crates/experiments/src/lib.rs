@@ -10,6 +10,7 @@ pub mod acceptance;
 pub mod bench;
 pub mod findings;
 pub mod introspect;
+pub mod jsonl;
 pub mod maps;
 pub mod plot;
 pub mod record;

@@ -25,7 +25,7 @@ fn every_method_runs_on_the_same_speeds_and_the_table_has_one_row_each() {
     let speeds = strategy_speeds(2, 7);
     assert_eq!(speeds, strategy_speeds(2, 7), "the speeds are seeded");
     assert!(speeds.iter().all(|v| (0.3..=2.7).contains(v)));
-    let runs = run_strategy(&model, &maps(), &methods, SHORT_COURSE, &speeds, 7, TerrainSensing::GroundTruth, 2, &AtomicBool::new(false)).unwrap();
+    let runs = run_strategy(&model, &maps(), &methods, SHORT_COURSE, &speeds, 7, TerrainSensing::GroundTruth, 2, &AtomicBool::new(false), None).unwrap();
     assert_eq!(runs.len(), methods.len() * speeds.len());
     for m in &methods {
         let mine: Vec<f64> = runs.iter().filter(|r| r.method == m.name()).map(|r| r.speed).collect();
@@ -55,4 +55,41 @@ fn ours_switches_gait_where_the_terrain_changes_and_the_others_do_not() {
     let estimated = run_course(&model, &maps(), &CourseConfig { method: Method::Ours(0.5), course: SHORT_COURSE.into(), speed: 1.5, seed: 1, sensing: TerrainSensing::StanceFeet }).unwrap();
     assert!(estimated.success, "{:?}", estimated.fall_reason);
     assert_eq!(estimated.switches, 1, "the stance feet see the slope too");
+}
+
+#[test]
+fn an_interrupted_experiment_resumes_from_its_journal_with_the_same_table() {
+    use experiments::strategy::strategy_experiment;
+    let model = RobotModel::go2();
+    let dir = std::env::temp_dir().join(format!("quadgait-strategy-journal-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let run = || strategy_experiment(&model, &maps(), SHORT_COURSE, 2, 7, TerrainSensing::GroundTruth, 2, &dir, &AtomicBool::new(false)).unwrap();
+    let first = run();
+    let journal = dir.join(format!("{SHORT_COURSE}.runs.jsonl"));
+    let text = std::fs::read_to_string(&journal).unwrap();
+    assert_eq!(text.lines().count(), 1 + 16, "a header and one line per run");
+    let table = std::fs::read_to_string(dir.join(format!("{SHORT_COURSE}.json"))).unwrap();
+    // As a kill leaves it: the header, five finished runs and a sixth cut short; no table yet.
+    let lines: Vec<&str> = text.lines().collect();
+    let cut = lines[..6].join("\n") + "\n" + &lines[6][..lines[6].len() / 2];
+    std::fs::write(&journal, cut).unwrap();
+    std::fs::remove_file(dir.join(format!("{SHORT_COURSE}.json"))).unwrap();
+    let second = run();
+    assert_eq!(std::fs::read_to_string(&journal).unwrap().lines().count(), 1 + 16, "the five kept runs are not run again");
+    assert_eq!(std::fs::read_to_string(dir.join(format!("{SHORT_COURSE}.json"))).unwrap(), table, "bit-identical table and runs");
+    let (a, b) = (serde_json::to_string(&first.table).unwrap(), serde_json::to_string(&second.table).unwrap());
+    assert_eq!(a, b);
+    // The figure's runs keep their samples through the journal.
+    let pick = experiments::strategy::figure_run(&second.speeds);
+    assert!(second.runs[pick].samples.len() > 10);
+    // Another experiment's journal (another seed) is replaced, not mixed in.
+    strategy_experiment(&model, &maps(), SHORT_COURSE, 2, 8, TerrainSensing::GroundTruth, 2, &dir, &AtomicBool::new(false)).unwrap();
+    let text = std::fs::read_to_string(&journal).unwrap();
+    assert_eq!(text.lines().count(), 1 + 16);
+    assert!(text.lines().next().unwrap().contains("\"seed\":8"));
+    // A foreign file in its place is refused, naming it.
+    std::fs::write(&journal, "{\"format\":\"rosbag\"}\n").unwrap();
+    let e = strategy_experiment(&model, &maps(), SHORT_COURSE, 2, 8, TerrainSensing::GroundTruth, 2, &dir, &AtomicBool::new(false)).unwrap_err().to_string();
+    assert!(e.contains("runs.jsonl") && e.contains("not a quadgait strategy runs file"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

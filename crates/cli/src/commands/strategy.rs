@@ -73,7 +73,7 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
     let sensing = if args.estimate_terrain { TerrainSensing::StanceFeet } else { TerrainSensing::GroundTruth };
     let stop = stop_flag();
     let result = strategy_experiment(&model, &maps, &args.course, args.runs, args.seed, sensing, jobs, &args.out, &stop).map_err(|e| {
-        if stop.load(std::sync::atomic::Ordering::Relaxed) { CliError::Interrupted("interrupted".into()) } else { CliError::Input(e.to_string()) }
+        if stop.load(std::sync::atomic::Ordering::Relaxed) { CliError::Interrupted("interrupted: finished runs are kept; run the same command again to resume".into()) } else { CliError::Input(e.to_string()) }
     })?;
     if let Some(mut rec) = recorder {
         // Runs are deterministic: this is the very run of the table and the figure.

@@ -1,13 +1,12 @@
 //! The results file of a sweep: JSON Lines, a header line with the sweep's configuration, then one line
 //! per finished trial, appended (and flushed) the moment the trial ends.
 
-use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
 use super::config::{SweepConfig, TrialKey};
+use crate::jsonl::{read_jsonl, JsonlError, JsonlWriter};
 
 /// The results file's name inside a sweep folder.
 pub const RESULTS_FILE: &str = "results.jsonl";
@@ -69,35 +68,7 @@ pub struct SweepRow {
 }
 
 /// A results file that cannot be used.
-#[derive(Debug, thiserror::Error)]
-pub enum ResultsError {
-    /// The file could not be read or written.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: String,
-        /// Why.
-        source: std::io::Error,
-    },
-    /// The file is not a quadgait sweep's results.
-    #[error("{path}: not a quadgait sweep results file ({reason})")]
-    Foreign {
-        /// The file.
-        path: String,
-        /// Why.
-        reason: String,
-    },
-    /// A line in the middle of the file is damaged.
-    #[error("{path}: line {line} is corrupted ({reason})")]
-    Corrupted {
-        /// The file.
-        path: String,
-        /// 1-based line number.
-        line: usize,
-        /// Why.
-        reason: String,
-    },
-}
+pub type ResultsError = JsonlError;
 
 /// What a results file holds.
 #[derive(Clone, Debug)]
@@ -113,83 +84,17 @@ pub struct ResultsFile {
 /// Reads a results file. A last line without its newline (a write cut short by a kill) is ignored;
 /// a damaged line anywhere else is an error naming it.
 pub fn read_results(path: &Path) -> Result<ResultsFile, ResultsError> {
-    let name = path.display().to_string();
-    let io = |source| ResultsError::Io { path: name.clone(), source };
-    let file = File::open(path).map_err(io)?;
-    let mut reader = BufReader::new(file);
-    let mut header: Option<SweepHeader> = None;
-    let mut rows = Vec::new();
-    let mut valid_len = 0u64;
-    let mut line = String::new();
-    let mut number = 0;
-    loop {
-        line.clear();
-        let n = reader.read_line(&mut line).map_err(io)?;
-        if n == 0 {
-            break;
+    let file = read_jsonl::<SweepHeader, SweepRow>(path, "quadgait sweep results file", |h| {
+        if h.format != FORMAT {
+            Err(format!("format '{}'", h.format))
+        } else if h.version != VERSION {
+            Err(format!("version {} (this quadgait reads {VERSION})", h.version))
+        } else {
+            Ok(())
         }
-        number += 1;
-        if !line.ends_with('\n') {
-            break; // an interrupted last write
-        }
-        let text = line.trim_end();
-        match &header {
-            None => {
-                let h: SweepHeader = serde_json::from_str(text)
-                    .map_err(|e| ResultsError::Foreign { path: name.clone(), reason: format!("first line: {e}") })?;
-                if h.format != FORMAT {
-                    return Err(ResultsError::Foreign { path: name.clone(), reason: format!("format '{}'", h.format) });
-                }
-                if h.version != VERSION {
-                    return Err(ResultsError::Foreign { path: name.clone(), reason: format!("version {} (this quadgait reads {VERSION})", h.version) });
-                }
-                header = Some(h);
-            }
-            Some(_) => {
-                let row: SweepRow = serde_json::from_str(text)
-                    .map_err(|e| ResultsError::Corrupted { path: name.clone(), line: number, reason: e.to_string() })?;
-                rows.push(row);
-            }
-        }
-        valid_len += n as u64;
-    }
-    let header = header.ok_or_else(|| ResultsError::Foreign { path: name.clone(), reason: "the file is empty".into() })?;
-    Ok(ResultsFile { header, rows, valid_len })
+    })?;
+    Ok(ResultsFile { header: file.header, rows: file.records, valid_len: file.valid_len })
 }
 
 /// Appends rows to a results file.
-pub(crate) struct ResultsWriter {
-    file: File,
-    path: PathBuf,
-}
-
-impl ResultsWriter {
-    /// Creates a new results file with `header`; refuses to overwrite one.
-    pub fn create(path: &Path, header: &SweepHeader) -> Result<ResultsWriter, ResultsError> {
-        let name = path.display().to_string();
-        let mut file = OpenOptions::new().write(true).create_new(true).open(path).map_err(|source| ResultsError::Io { path: name, source })?;
-        let mut text = serde_json::to_string(header).expect("a header serialises");
-        text.push('\n');
-        file.write_all(text.as_bytes()).map_err(|source| ResultsError::Io { path: path.display().to_string(), source })?;
-        Ok(ResultsWriter { file, path: path.to_path_buf() })
-    }
-
-    /// Opens an existing file for appending after its last complete line.
-    pub fn append_to(path: &Path, valid_len: u64) -> Result<ResultsWriter, ResultsError> {
-        let io = |source| ResultsError::Io { path: path.display().to_string(), source };
-        let file = OpenOptions::new().write(true).open(path).map_err(io)?;
-        file.set_len(valid_len).map_err(io)?;
-        drop(file);
-        let file = OpenOptions::new().append(true).open(path).map_err(io)?;
-        Ok(ResultsWriter { file, path: path.to_path_buf() })
-    }
-
-    /// Appends one row as a single write, then flushes it to the OS.
-    pub fn append(&mut self, row: &SweepRow) -> Result<(), ResultsError> {
-        let mut text = serde_json::to_string(row).expect("a row serialises");
-        text.push('\n');
-        let io = |source| ResultsError::Io { path: self.path.display().to_string(), source };
-        self.file.write_all(text.as_bytes()).map_err(io)?;
-        self.file.flush().map_err(io)
-    }
-}
+pub(crate) type ResultsWriter = JsonlWriter;

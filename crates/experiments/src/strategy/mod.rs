@@ -8,6 +8,9 @@ use serde::Serialize;
 
 use crate::trial::{TrialConfig, TrialError, TrialRun};
 
+mod journal;
+pub use journal::RunJournal;
+
 /// The courses: the terrains a strategy run crosses, from x = 0 to their course end.
 pub const COURSES: [&str; 3] = ["flat-slope", "continuous-slope", "up-down"];
 
@@ -154,7 +157,7 @@ pub struct CourseConfig {
 }
 
 /// A sample of a course run, every 20 ms.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct CourseSample {
     /// Time (s).
     pub t: f64,
@@ -171,7 +174,7 @@ pub struct CourseSample {
 }
 
 /// What a course run did.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct CourseOutcome {
     /// Method name.
     pub method: String,
@@ -402,7 +405,9 @@ pub fn cells_of(records: &[metrics::TrialRecord]) -> Vec<CellMean> {
 }
 
 /// Runs every method of `methods` on `course` at the same `runs` seeded speeds, on `jobs` threads.
-/// Outcomes come back ordered by method, then speed.
+/// Outcomes come back ordered by method, then speed. With a `journal`, runs it holds are not run again
+/// and every run that finishes is appended to it at once.
+#[allow(clippy::too_many_arguments)]
 pub fn run_strategy(
     model: &RobotModel,
     maps: &StrategyMaps,
@@ -413,6 +418,7 @@ pub fn run_strategy(
     sensing: TerrainSensing,
     jobs: usize,
     stop: &std::sync::atomic::AtomicBool,
+    journal: Option<&RunJournal>,
 ) -> Result<Vec<CourseOutcome>, TrialError> {
     use rayon::prelude::*;
     let work: Vec<(usize, usize)> = (0..methods.len()).flat_map(|m| (0..speeds.len()).map(move |s| (m, s))).collect();
@@ -423,9 +429,18 @@ pub fn run_strategy(
                 if stop.load(std::sync::atomic::Ordering::Relaxed) {
                     return None;
                 }
+                if let Some(done) = journal.and_then(|j| j.finished(m, s)) {
+                    return Some(Ok(done.clone()));
+                }
                 // Every method meets the same speed and the same perturbations at run s.
                 let config = course_config(methods[m], course, speeds, s, seed, sensing);
-                Some(run_course(model, maps, &config))
+                let outcome = run_course(model, maps, &config);
+                if let (Some(journal), Ok(o)) = (journal, &outcome) {
+                    if let Err(e) = journal.record(m, s, o) {
+                        return Some(Err(e));
+                    }
+                }
+                Some(outcome)
             })
             .collect()
     });
@@ -458,7 +473,8 @@ pub struct StrategyResult {
     pub runs: Vec<CourseOutcome>,
 }
 
-/// Runs the comparison of every method of Table I on `course` at `runs` seeded speeds.
+/// Runs the comparison of every method of Table I on `course` at `runs` seeded speeds; with a `journal`
+/// file, resumes from the runs it holds and appends each run that finishes (see [`RunJournal`]).
 #[allow(clippy::too_many_arguments)]
 pub fn strategy_result(
     model: &RobotModel,
@@ -469,15 +485,17 @@ pub fn strategy_result(
     sensing: TerrainSensing,
     jobs: usize,
     stop: &std::sync::atomic::AtomicBool,
+    journal: Option<&std::path::Path>,
 ) -> Result<StrategyResult, TrialError> {
     let methods = Method::all();
     let speeds = strategy_speeds(runs, seed);
-    let outcomes = run_strategy(model, maps, &methods, course, &speeds, seed, sensing, jobs, stop)?;
+    let journal = journal.map(|path| RunJournal::open(path, maps, &methods, course, &speeds, seed, sensing)).transpose()?;
+    let outcomes = run_strategy(model, maps, &methods, course, &speeds, seed, sensing, jobs, stop, journal.as_ref())?;
     Ok(StrategyResult { course: course.to_string(), speeds, table: table(&methods, &outcomes), runs: outcomes })
 }
 
-/// Runs the comparison on `course` and writes, into `out`, `<course>.md`, `.csv`, `.json` (the table and
-/// every run) and `<course>.png`/`.svg` (one run per method at the speed nearest 1.5 m/s).
+/// Runs the comparison on `course` and writes, into `out`, `<course>.runs.jsonl` (each run as it ends;
+/// an interrupted experiment resumes from it), `<course>.md`, `.csv`, `.json` (the table and every run) and `<course>.png`/`.svg` (one run per method at the speed nearest 1.5 m/s).
 #[allow(clippy::too_many_arguments)]
 pub fn strategy_experiment(
     model: &RobotModel,
@@ -492,7 +510,8 @@ pub fn strategy_experiment(
 ) -> Result<StrategyResult, TrialError> {
     let io = |e: std::io::Error| TrialError::Input(format!("--out: {}: {e}", out.display()));
     std::fs::create_dir_all(out).map_err(io)?;
-    let result = strategy_result(model, maps, course, runs, seed, sensing, jobs, stop)?;
+    let journal = out.join(format!("{course}.runs.jsonl"));
+    let result = strategy_result(model, maps, course, runs, seed, sensing, jobs, stop, Some(&journal))?;
     let paper = (course == "flat-slope").then_some(&PAPER_TABLE[..]);
     std::fs::write(out.join(format!("{course}.md")), table_markdown(&result.table, paper)).map_err(io)?;
     let mut csv = String::from("method,cot,stb,successes,runs\n");
