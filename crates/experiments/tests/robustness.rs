@@ -80,3 +80,16 @@ fn when_every_mpc_solve_fails_the_balance_fallback_keeps_trotting_and_every_fail
     let o = run_trial(&model, normal).unwrap();
     assert_eq!((o.mpc_failures, o.fallback_ticks), (0, 0));
 }
+
+#[test]
+fn a_simulation_that_diverges_ends_the_trial_as_failed_with_the_reason() {
+    let model = RobotModel::go2();
+    let mut config = PushTrial::new(GaitId::Trot, 1.0, "flat").config(0.0);
+    // An absurd shove: the state leaves the finite numbers within a few ticks.
+    config.push = Some(experiments::trial::Push { time: config.push.unwrap().time, impulse: [0.0, 1e300, -1e300] });
+    let outcome = run_trial(&model, config).expect("a failed trial, not an error");
+    assert!(!outcome.success);
+    let reason = outcome.fall_reason.unwrap();
+    assert!(reason.contains("diverged") || reason.contains("non-finite"), "{reason}");
+    assert_eq!((outcome.cot, outcome.stb), (experiments::metrics::FAILED_COT, experiments::metrics::FAILED_STB));
+}

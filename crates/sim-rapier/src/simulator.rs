@@ -349,7 +349,9 @@ impl Simulator {
         self.steps += 1;
         self.state.time = self.steps as f64 * self.config.dt;
         self.refresh_state();
-        if !self.state.is_finite() {
+        // Rapier quarantines a body whose state went non-finite: it rolls it back, zeroes its velocity
+        // and disables it, so the state stays finite but frozen. Either way the simulation has diverged.
+        if !self.world.physics.quarantine().is_empty() || !self.state.is_finite() {
             return Err(SimError::Diverged { time: self.state.time });
         }
         self.update_limits();
@@ -362,7 +364,11 @@ impl Simulator {
         if !impulse.iter().all(|v| v.is_finite()) {
             return Err(SimError::Push(format!("impulse ({}, {}, {}) N·s is not finite", impulse.x, impulse.y, impulse.z)));
         }
-        self.world.physics.bodies[self.world.bodies[0]].apply_impulse(vec_to_rapier(impulse), true);
+        // As a velocity change of the base from the model's mass: Rapier's own impulse uses mass
+        // properties it computes in the next step, so a push right after a spawn would be lost.
+        let base = &mut self.world.physics.bodies[self.world.bodies[0]];
+        let dv = impulse / self.model.bodies[0].mass;
+        base.set_linvel(base.linvel() + vec_to_rapier(&dv), true);
         self.refresh_state();
         Ok(())
     }

@@ -259,4 +259,23 @@ fn a_push_moves_the_base_and_a_slippery_section_lets_it_slide() {
     assert!(slippery > 3.0 * grippy && slippery > 0.15, "μ 0.05: the robot slides {slippery} m (grippy {grippy} m)");
     let mut sim = Simulator::new(&model, &Terrain::flat(), SimConfig::default()).unwrap();
     assert!(matches!(sim.apply_base_impulse(&nalgebra::Vector3::new(f64::NAN, 0.0, 0.0)), Err(SimError::Push(_))));
+    // A push right after a spawn, before any step, is not lost.
+    sim.spawn_standing(&HOME, 0.0, 0.0).unwrap();
+    sim.apply_base_impulse(&nalgebra::Vector3::new(0.0, 8.0, 0.0)).unwrap();
+    assert!((sim.state().base_linear_velocity.y - 8.0 / model.bodies[0].mass).abs() < 1e-9);
+    sim.step(&[0.0; 12]).unwrap();
+    assert!(sim.state().base_linear_velocity.y > 0.5, "the base moves sideways");
+}
+
+#[test]
+fn a_simulation_driven_to_non_finite_values_reports_divergence_instead_of_freezing() {
+    // Rapier quarantines a body that goes non-finite (rolled back, zeroed, disabled): the state stays
+    // finite but the robot is frozen. The simulator reports it as divergence.
+    let model = RobotModel::go2();
+    let mut sim = Simulator::new(&model, &Terrain::flat(), SimConfig::default()).unwrap();
+    sim.spawn_standing(&HOME, 0.0, 0.0).unwrap();
+    pd_stand(&mut sim, &HOME, 0.1);
+    sim.apply_base_impulse(&nalgebra::Vector3::new(0.0, 1e300, -1e300)).unwrap();
+    let result = (0..10).map(|_| sim.step(&[0.0; 12])).find(Result::is_err);
+    assert!(matches!(result, Some(Err(SimError::Diverged { .. }))), "{result:?}");
 }

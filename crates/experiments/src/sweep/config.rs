@@ -3,6 +3,9 @@
 use gait_core::{GaitId, TerrainClass};
 use serde::{Deserialize, Serialize};
 
+/// The most trials one sweep may hold (the paper's sweep has 650; a million runs for days).
+pub const MAX_TRIALS: usize = 1_000_000;
+
 /// A sweep's grid and trial settings.
 ///
 /// ```toml
@@ -121,7 +124,11 @@ impl SweepConfig {
                 if !(step.is_finite() && step > 0.0 && lo.is_finite() && hi.is_finite() && hi >= lo) {
                     return Err(err(format!("speed_min/speed_max/speed_step: {lo} … {hi} by {step} is not a range")));
                 }
-                let n = ((hi - lo) / step + 1e-9).floor() as usize;
+                let count = (hi - lo) / step + 1e-9;
+                if count >= gait_core::MAX_MAP_SPEEDS as f64 {
+                    return Err(err(format!("speed_min/speed_max/speed_step: {lo} … {hi} by {step} gives more than the {} speeds a map holds", gait_core::MAX_MAP_SPEEDS)));
+                }
+                let n = count.floor() as usize;
                 (0..=n).map(|i| ((lo + step * i as f64) * 1e9).round() / 1e9).collect()
             }
             (None, None, None, None) => default_speeds(),
@@ -144,6 +151,9 @@ impl SweepConfig {
         if self.speeds.is_empty() {
             return Err("speeds: the list is empty".into());
         }
+        if self.speeds.len() > gait_core::MAX_MAP_SPEEDS {
+            return Err(format!("speeds: {} speeds, more than the {} a map holds", self.speeds.len(), gait_core::MAX_MAP_SPEEDS));
+        }
         for (i, v) in self.speeds.iter().enumerate() {
             if !(v.is_finite() && *v > 0.0 && *v <= 5.0) {
                 return Err(format!("speeds[{i}]: {v} m/s is outside (0, 5]"));
@@ -163,6 +173,10 @@ impl SweepConfig {
         }
         if !(self.duration.is_finite() && self.duration > 0.0) {
             return Err(format!("duration: {} s is not a finite positive number", self.duration));
+        }
+        let trials = self.speeds.len() as f64 * self.gaits.len() as f64 * self.terrains.len() as f64 * f64::from(self.repetitions);
+        if trials > MAX_TRIALS as f64 {
+            return Err(format!("repetitions: {} repetitions make {trials} trials, more than {MAX_TRIALS}", self.repetitions));
         }
         Ok(())
     }

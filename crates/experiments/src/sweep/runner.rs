@@ -12,7 +12,7 @@ use rayon::prelude::*;
 
 use super::config::{SweepConfig, TrialKey};
 use super::results::{read_results, ResultsError, ResultsWriter, SweepHeader, SweepRow, RESULTS_FILE};
-use crate::trial::{TrialConfig, TrialRun};
+use crate::trial::{TrialConfig, TrialError, TrialOutcome, TrialRun};
 
 /// How to run a sweep.
 #[derive(Clone, Debug)]
@@ -70,6 +70,16 @@ pub enum SweepError {
 /// rows; `None` if `stop` ended it. The row depends only on the configuration and the key, so trials can
 /// run anywhere (other threads, other processes, other machines) and give the same rows.
 pub fn run_sweep_trial(model: &RobotModel, config: &SweepConfig, key: &TrialKey, stop: &AtomicBool) -> Option<SweepRow> {
+    sweep_row(key, || {
+        let mut trial = TrialConfig::new(key.gait, key.speed, &key.terrain);
+        trial.duration = config.duration;
+        trial.seed = key.seed;
+        TrialRun::new(model, trial)?.run_until_stopped(stop)
+    })
+}
+
+/// The row of trial `key` run by `trial`: its outcome, or a failed row with the error or the panic.
+fn sweep_row(key: &TrialKey, trial: impl FnOnce() -> Result<Option<TrialOutcome>, TrialError>) -> Option<SweepRow> {
     let started = Instant::now();
     let failed_row = |reason: String| SweepRow {
         key: key.clone(),
@@ -87,12 +97,7 @@ pub fn run_sweep_trial(model: &RobotModel, config: &SweepConfig, key: &TrialKey,
         mpc_failures: 0,
         saturated_ticks: 0,
     };
-    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        let mut trial = TrialConfig::new(key.gait, key.speed, &key.terrain);
-        trial.duration = config.duration;
-        trial.seed = key.seed;
-        TrialRun::new(model, trial)?.run_until_stopped(stop)
-    }));
+    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(trial));
     match run {
         Ok(Ok(Some(o))) => Some(SweepRow {
             key: key.clone(),
@@ -212,4 +217,24 @@ pub fn sweep_rows(model: &RobotModel, config: &SweepConfig, jobs: usize, stop: &
     let keys = config.trials();
     let rows: Vec<Option<SweepRow>> = pool.install(|| keys.par_iter().map(|key| if stop.load(Ordering::Relaxed) { None } else { run_sweep_trial(model, config, key, stop) }).collect());
     Ok(rows.into_iter().collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn key() -> TrialKey {
+        SweepConfig::quick().trials().remove(0)
+    }
+
+    #[test]
+    fn a_panic_inside_a_trial_is_that_trials_failure_with_its_message() {
+        let row = sweep_row(&key(), || panic!("index 13 out of range")).expect("a row");
+        assert!(!row.success);
+        assert_eq!(row.fall_reason.as_deref(), Some("panic: index 13 out of range"));
+        assert_eq!((row.cot, row.stb), (metrics::FAILED_COT, metrics::FAILED_STB), "counted at the failure caps");
+        let row = sweep_row(&key(), || Err(TrialError::Input("bad terrain".into()))).expect("a row");
+        assert_eq!(row.fall_reason.as_deref(), Some("error: bad terrain"));
+        assert!(sweep_row(&key(), || Ok(None)).is_none(), "a stopped trial has no row");
+    }
 }
