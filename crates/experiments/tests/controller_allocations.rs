@@ -1,0 +1,85 @@
+//! The controller is real-time safe in steady locomotion: after start-up, a control tick (scheduler,
+//! swing legs, torques, the MPC's data update) allocates nothing on the heap once the solver cache holds
+//! the contact patterns of the gait. (A gait transition still meets new patterns over the horizon, and
+//! setting up a solver for one allocates; see BENCHMARKS.md.) The one exception is inside Clarabel 0.11.1: its
+//! profiling timers rebuild a small nested map (404 B, freed in the same call) in every `solve`, which
+//! cannot be switched off from outside; a tick with an MPC solve therefore makes exactly one
+//! allocation, a tick without makes none. Counted by a global allocator around each `tick` only (the
+//! simulator between ticks is not part of the controller). One test in this binary: the counter is global.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use experiments::gait_core::GaitId;
+use experiments::quadgait_model::RobotModel;
+use experiments::trial::{measurement, TrialConfig, TrialRun};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+static COUNTING: AtomicBool = AtomicBool::new(false);
+
+// SAFETY: forwards to the system allocator unchanged; only counts calls while COUNTING is set.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations inside `controller.tick` over `ticks` ticks: (on ticks without an MPC solve, the most
+/// on any tick with one).
+fn allocations_in_ticks(run: &mut TrialRun, ticks: usize) -> (usize, usize) {
+    let (mut without_solve, mut most_with_solve) = (0, 0);
+    for _ in 0..ticks {
+        let m = measurement(&run.sim);
+        let solves = run.controller.stats().mpc_solves;
+        ALLOCATIONS.store(0, Ordering::SeqCst);
+        COUNTING.store(true, Ordering::SeqCst);
+        let tau = run.controller.tick(&m);
+        COUNTING.store(false, Ordering::SeqCst);
+        let n = ALLOCATIONS.load(Ordering::SeqCst);
+        if run.controller.stats().mpc_solves > solves {
+            most_with_solve = most_with_solve.max(n);
+        } else {
+            without_solve += n;
+        }
+        run.sim.step(&tau.expect("a tick")).expect("a step");
+    }
+    (without_solve, most_with_solve)
+}
+
+/// Clarabel 0.11.1's allocations per `solve` (its timers; see the module docs).
+const CLARABEL_TIMER_ALLOCATIONS: usize = 1;
+
+#[test]
+fn a_control_tick_allocates_nothing_after_start_up() {
+    let model = RobotModel::go2();
+    let mut config = TrialConfig::new(GaitId::Trot, 1.0, "flat");
+    config.duration = 1.0;
+    let mut run = TrialRun::new(&model, config).unwrap();
+    // Start-up: stand, start trotting, trot for a second (the trot's patterns fill the solver cache).
+    while run.sim.state().time < 3.0 {
+        assert!(run.step().unwrap(), "fell during start-up");
+    }
+    let budget = (0, CLARABEL_TIMER_ALLOCATIONS);
+    assert_eq!(allocations_in_ticks(&mut run, 2000), budget, "steady trot");
+    run.controller.request_gait(GaitId::Bound).unwrap();
+    allocations_in_ticks(&mut run, 2000);
+    assert_eq!(allocations_in_ticks(&mut run, 2000), budget, "steady bound");
+    assert!(run.sim.state().base_position.z > 0.2, "still up");
+}
