@@ -26,7 +26,7 @@ enum Command {
     /// Hold the robot's home pose under joint PD and report height, tilt and foot forces.
     Stand(commands::sim::StandArgs),
     /// Benchmarks (medians over repeated runs).
-    Bench(commands::sim::BenchArgs),
+    Bench(commands::bench::BenchArgs),
     /// One trial: a gait at a speed on a terrain.
     Run(commands::locomotion::RunArgs),
     /// A sequence of gaits at constant speed, each held, through the FSM's transitions (the paper's Fig. 5).
@@ -77,7 +77,7 @@ fn main() -> ExitCode {
         Command::Fsm(args) => commands::introspect::fsm(&args),
         Command::Schedule(args) => commands::introspect::schedule(&args),
         Command::Stand(args) => commands::sim::stand(&args),
-        Command::Bench(args) => commands::sim::bench(&args),
+        Command::Bench(args) => commands::bench::bench(&args),
         Command::Run(args) => commands::locomotion::run(&args),
         Command::Transition(args) => commands::locomotion::transition(&args),
         Command::Matrix(args) => commands::locomotion::matrix(&args),

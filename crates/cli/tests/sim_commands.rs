@@ -61,3 +61,19 @@ fn bench_mpc_json_has_one_object_per_horizon() {
         assert!(r["p99_ms"].as_f64() <= r["max_ms"].as_f64());
     }
 }
+
+#[test]
+fn bench_loop_and_control_json_report_the_closed_loop() {
+    let v = json(&["bench", "loop", "--json", "--repeats", "1", "--duration", "1"]);
+    assert!(v["rtf"].as_f64().unwrap() > 1.0, "{v}");
+    assert_eq!(v["dt"].as_f64(), Some(0.001));
+    assert_eq!(v["success"].as_bool(), Some(true), "the benchmarked trot does not fall");
+    assert!((v["mean_speed"].as_f64().unwrap() - 1.0).abs() < 0.1);
+    let c = json(&["bench", "control", "--json", "--ticks", "300"]);
+    assert_eq!(c["ticks"].as_u64(), Some(300));
+    assert!(c["mpc_ticks"].as_u64().unwrap() >= 5, "an MPC solve every 30 ticks or sooner");
+    let (without, with) = (c["tick_excluding_mpc"]["median_us"].as_f64().unwrap(), c["tick_with_mpc"]["median_us"].as_f64().unwrap());
+    assert!(without > 0.0 && without < with, "the MPC is the expensive part of a tick: {without} vs {with} µs");
+    let bad = quadgait(&["bench", "loop", "--dt", "0"]);
+    assert_eq!(bad.status.code(), Some(2));
+}

@@ -52,7 +52,7 @@ pub struct MpcConfig {
 
 impl Default for MpcConfig {
     fn default() -> Self {
-        MpcConfig { horizon: 10, dt: 0.03, max_iterations: 50, tolerance: 1e-6, cache_capacity: 64 }
+        MpcConfig { horizon: 10, dt: 0.03, max_iterations: 50, tolerance: 1e-5, cache_capacity: 64 }
     }
 }
 

@@ -1,5 +1,6 @@
 //! One module per group of subcommands.
 
+pub mod bench;
 pub mod introspect;
 pub mod reproduce;
 pub mod robustness;

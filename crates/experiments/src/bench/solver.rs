@@ -1,71 +1,12 @@
-//! Benchmarks behind `quadgait bench`: medians over repeated timed runs on one thread.
-
-use std::time::Instant;
+//! MPC solve times over a receding-horizon trot of the single rigid body (`quadgait bench mpc`).
 
 use gait_core::{Contact, GaitId, GaitScheduler, SchedulerConfig};
 use mpc::{discrete_dynamics, BodyState, ConvexMpc, MpcConfig, MpcInput, MpcWeights};
 use nalgebra::{SVector, Vector3};
-use quadgait_model::{RobotModel, Terrain, JOINT_COUNT};
+use quadgait_model::{RobotModel, JOINT_COUNT};
 use serde::Serialize;
-use sim_rapier::{SimConfig, Simulator};
 
-use crate::stand::{home_pose, pd_torques};
-
-/// Physics throughput of the standing robot.
-#[derive(Clone, Debug, Serialize)]
-pub struct SimBench {
-    /// Median physics steps per second over the repeats (one thread).
-    pub steps_per_s: f64,
-    /// Slowest and fastest repeat.
-    pub min_steps_per_s: f64,
-    /// See `min_steps_per_s`.
-    pub max_steps_per_s: f64,
-    /// Time step (s).
-    pub dt: f64,
-    /// Steps per repeat.
-    pub steps: usize,
-    /// Number of repeats.
-    pub repeats: usize,
-    /// Real-time factor at the median: simulated seconds per wall second.
-    pub rtf: f64,
-}
-
-/// The median of `values` (which it sorts).
-pub fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n == 0 {
-        return f64::NAN;
-    }
-    if n % 2 == 1 { values[n / 2] } else { 0.5 * (values[n / 2 - 1] + values[n / 2]) }
-}
-
-/// Times the joint-PD stand of `model` on flat ground: `repeats` runs of `steps` steps after a warm-up.
-pub fn bench_sim(model: &RobotModel, config: SimConfig, steps: usize, repeats: usize) -> Result<SimBench, sim_rapier::SimError> {
-    let mut sim = Simulator::new(model, &Terrain::flat(), config)?;
-    let home = home_pose();
-    sim.spawn_standing(&home, 0.0, 0.0)?;
-    let mut run = |n: usize| -> Result<f64, sim_rapier::SimError> {
-        let t0 = Instant::now();
-        for _ in 0..n {
-            let s = *sim.state();
-            sim.step(&pd_torques(&home, &s.q, &s.qd))?;
-        }
-        Ok(n as f64 / t0.elapsed().as_secs_f64())
-    };
-    run(1000)?; // settle into the stand and warm the caches
-    let mut rates = (0..repeats).map(|_| run(steps)).collect::<Result<Vec<_>, _>>()?;
-    let steps_per_s = median(&mut rates);
-    Ok(SimBench {
-        steps_per_s,
-        min_steps_per_s: rates[0],
-        max_steps_per_s: rates[rates.len() - 1],
-        dt: config.dt,
-        steps,
-        repeats,
-        rtf: steps_per_s * config.dt,
-    })
-}
+use super::{median, quantile};
 
 /// Solve times of the MPC over a receding-horizon trot, for one horizon length.
 #[derive(Clone, Debug, Serialize)]
@@ -88,15 +29,6 @@ pub struct MpcBench {
     pub median_iterations: f64,
     /// Solvers set up from scratch (one per new contact pattern over the horizon).
     pub setups: u64,
-}
-
-/// The `q`-quantile (0..1) of sorted `values`, by nearest rank.
-pub fn quantile(sorted: &[f64], q: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
-    sorted[rank - 1]
 }
 
 /// A receding-horizon trot at 1 m/s on the single-rigid-body model of `model`: at every MPC step the

@@ -1,0 +1,173 @@
+//! `quadgait bench`: every stage timed (see BENCHMARKS.md for the numbers and what limits them).
+
+use clap::{Args, ValueEnum};
+use experiments::bench::{self, ControlBench, LoopBench, MpcBench, SimBench, SweepBench};
+use experiments::quadgait_model::RobotModel;
+use serde::Serialize;
+
+use super::print_json;
+use crate::CliError;
+
+#[derive(Clone, Copy, Debug, PartialEq, ValueEnum)]
+pub enum BenchTarget {
+    /// Physics steps per second of the standing robot (one thread).
+    Sim,
+    /// MPC solve times over a 200-solve receding-horizon trot at N = 10, 16, 20.
+    Mpc,
+    /// Controller tick time without and with the MPC, and physics steps while trotting.
+    Control,
+    /// Closed-loop real-time factor of a 1 m/s trot (simulator + controller + MPC + metrics).
+    Loop,
+    /// Sweep throughput: the quick reproduction's 24 trials on --jobs threads.
+    Sweep,
+    /// All of the above.
+    All,
+}
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// What to measure.
+    #[arg(value_enum)]
+    target: BenchTarget,
+    /// sim: steps per timed repeat.
+    #[arg(long, default_value_t = 5000)]
+    steps: usize,
+    /// sim, loop: timed repeats (the median is reported).
+    #[arg(long, default_value_t = 7)]
+    repeats: usize,
+    /// control: ticks timed.
+    #[arg(long, default_value_t = 5000)]
+    ticks: usize,
+    /// loop: time step of the simulator and controller (s).
+    #[arg(long, default_value_t = 0.001, allow_negative_numbers = true)]
+    dt: f64,
+    /// loop: Rapier solver iterations per step (default: the simulator's, 4).
+    #[arg(long)]
+    solver_iterations: Option<usize>,
+    /// loop: evaluation window of the trot (s; the trial adds 2.5 s of stand, ramp and settling).
+    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
+    duration: f64,
+    /// sweep: worker threads.
+    #[arg(long, default_value_t = 2)]
+    jobs: usize,
+    /// Print one JSON object (for mpc, an array; for all, an object with one key per stage).
+    #[arg(long)]
+    json: bool,
+}
+
+/// Every stage, for `bench all`.
+#[derive(Serialize)]
+struct AllBench {
+    sim: SimBench,
+    mpc: Vec<MpcBench>,
+    control: ControlBench,
+    #[serde(rename = "loop")]
+    closed_loop: LoopBench,
+    sweep: SweepBench,
+}
+
+fn check(args: &BenchArgs) -> Result<(), CliError> {
+    let bad = |m: String| Err(CliError::Input(m));
+    if args.steps == 0 || args.repeats == 0 {
+        return bad("--steps and --repeats must be at least 1".into());
+    }
+    if args.ticks == 0 {
+        return bad("--ticks: must be at least 1".into());
+    }
+    if !(args.dt.is_finite() && args.dt > 0.0 && args.dt <= 0.005) {
+        return bad(format!("--dt: {} s is outside (0, 0.005]", args.dt));
+    }
+    if let Some(n) = args.solver_iterations
+        && !(1..=100).contains(&n)
+    {
+        return bad(format!("--solver-iterations: {n} is outside 1..=100"));
+    }
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        return bad(format!("--duration: {} s is not a finite positive number", args.duration));
+    }
+    if args.jobs == 0 {
+        return bad("--jobs: must be at least 1".into());
+    }
+    Ok(())
+}
+
+fn run_err(e: impl std::fmt::Display) -> CliError {
+    CliError::Run(e.to_string())
+}
+
+fn sim(args: &BenchArgs, model: &RobotModel) -> Result<SimBench, CliError> {
+    let b = bench::bench_sim(model, Default::default(), args.steps, args.repeats).map_err(run_err)?;
+    if !args.json {
+        println!(
+            "sim: {:.0} steps/s median over {} × {} steps (min {:.0}, max {:.0}), dt {} s → real-time factor {:.1}",
+            b.steps_per_s, b.repeats, b.steps, b.min_steps_per_s, b.max_steps_per_s, b.dt, b.rtf
+        );
+    }
+    Ok(b)
+}
+
+fn mpc(args: &BenchArgs, model: &RobotModel) -> Result<Vec<MpcBench>, CliError> {
+    let results = [10, 16, 20].into_iter().map(|n| bench::bench_mpc(model, n, 0.03, 50, 200)).collect::<Result<Vec<_>, _>>().map_err(run_err)?;
+    if !args.json {
+        println!("mpc: solve time over a 200-solve receding-horizon trot (dt_mpc 0.03 s, data update included):");
+        for r in &results {
+            println!(
+                "  N = {:>2}: median {:.3} ms, p95 {:.3} ms, p99 {:.3} ms, max {:.3} ms ({} iterations median, {} solvers set up)",
+                r.horizon, r.median_ms, r.p95_ms, r.p99_ms, r.max_ms, r.median_iterations, r.setups
+            );
+        }
+    }
+    Ok(results)
+}
+
+fn control(args: &BenchArgs, model: &RobotModel) -> Result<ControlBench, CliError> {
+    let b = bench::bench_control(model, args.ticks).map_err(run_err)?;
+    if !args.json {
+        let t = |s: &bench::TimeStats| format!("median {:.1} µs, p95 {:.1}, p99 {:.1}, max {:.1}", s.median_us, s.p95_us, s.p99_us, s.max_us);
+        println!("control: {} ticks of a 1 m/s trot ({} with an MPC solve)", b.ticks, b.mpc_ticks);
+        println!("  tick excluding the MPC   {}", t(&b.tick_excluding_mpc));
+        println!("  tick with an MPC solve   {}", t(&b.tick_with_mpc));
+        println!("  physics step             {} ({:.0} steps/s trotting)", t(&b.sim_step), b.sim_steps_per_s_trotting);
+    }
+    Ok(b)
+}
+
+fn closed_loop(args: &BenchArgs, model: &RobotModel) -> Result<LoopBench, CliError> {
+    let b = bench::bench_loop(model, args.dt, args.solver_iterations.unwrap_or(experiments::sim_rapier::SimConfig::default().solver_iterations), args.duration, args.repeats).map_err(run_err)?;
+    if !args.json {
+        println!(
+            "loop: real-time factor {:.1} median over {} runs (min {:.1}, max {:.1}) of a {:.1} s trial, dt {} s, {} solver iterations; trot at {:.3} m/s, CoT {:.4}, STB {:.4}{}",
+            b.rtf, b.repeats, b.rtf_min, b.rtf_max, b.sim_time, b.dt, b.solver_iterations, b.mean_speed, b.cot, b.stb,
+            if b.success { "" } else { " (fell)" }
+        );
+    }
+    Ok(b)
+}
+
+fn sweep(args: &BenchArgs, model: &RobotModel) -> Result<SweepBench, CliError> {
+    let b = bench::bench_sweep(model, args.jobs).map_err(run_err)?;
+    if !args.json {
+        println!(
+            "sweep: {} trials in {:.1} s on {} threads → {:.1} trials/min ({:.1} simulated s per s; {} fell)",
+            b.trials, b.wall_time, b.jobs, b.trials_per_minute, b.sim_seconds_per_second, b.failures
+        );
+    }
+    Ok(b)
+}
+
+pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
+    check(args)?;
+    let model = RobotModel::go2();
+    let m = &model;
+    match args.target {
+        BenchTarget::Sim => sim(args, m).and_then(|b| if args.json { print_json(&b) } else { Ok(()) }),
+        BenchTarget::Mpc => mpc(args, m).and_then(|b| if args.json { print_json(&b) } else { Ok(()) }),
+        BenchTarget::Control => control(args, m).and_then(|b| if args.json { print_json(&b) } else { Ok(()) }),
+        BenchTarget::Loop => closed_loop(args, m).and_then(|b| if args.json { print_json(&b) } else { Ok(()) }),
+        BenchTarget::Sweep => sweep(args, m).and_then(|b| if args.json { print_json(&b) } else { Ok(()) }),
+        BenchTarget::All => {
+            let all = AllBench { sim: sim(args, m)?, mpc: mpc(args, m)?, control: control(args, m)?, closed_loop: closed_loop(args, m)?, sweep: sweep(args, m)? };
+            if args.json { print_json(&all) } else { Ok(()) }
+        }
+    }
+}

@@ -1,0 +1,45 @@
+//! Criterion benchmarks of the Go2 loop: one physics step of the joint-PD stand, and one closed-loop
+//! tick (controller with its MPC solves as they fall, physics step, metrics) of a 1 m/s trot.
+//! `cargo bench -p experiments`; the MPC alone: `cargo bench -p mpc`; the split of a tick into its
+//! stages: `quadgait bench control`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use experiments::gait_core::GaitId;
+use experiments::quadgait_model::{RobotModel, Terrain};
+use experiments::sim_rapier::{SimConfig, Simulator};
+use experiments::stand::{home_pose, pd_torques};
+use experiments::trial::{measurement, TrialConfig, TrialRun};
+
+/// A trot at 1 m/s, 3 s in (stand, ramp and settling done), with a long horizon left to run.
+fn trotting(model: &RobotModel) -> TrialRun {
+    let mut config = TrialConfig::new(GaitId::Trot, 1.0, "flat");
+    config.duration = 1000.0;
+    let mut run = TrialRun::new(model, config).unwrap();
+    while run.sim.state().time < 3.0 {
+        assert!(run.step().unwrap());
+    }
+    run
+}
+
+fn stages(c: &mut Criterion) {
+    let model = RobotModel::go2();
+    let mut group = c.benchmark_group("go2");
+
+    let mut sim = Simulator::new(&model, &Terrain::flat(), SimConfig::default()).unwrap();
+    let home = home_pose();
+    sim.spawn_standing(&home, 0.0, 0.0).unwrap();
+    group.bench_function("sim_step_standing", |b| {
+        b.iter(|| {
+            let s = *sim.state();
+            sim.step(&pd_torques(&home, &s.q, &s.qd)).unwrap();
+        })
+    });
+
+    let mut run = trotting(&model);
+    group.bench_function("closed_loop_tick_trotting", |b| b.iter(|| assert!(run.step().unwrap())));
+
+    group.finish();
+}
+
+criterion_group!(benches, stages);
+criterion_main!(benches);
