@@ -8,7 +8,7 @@ use experiments::gait_core::GaitId;
 use experiments::quadgait_model::{RobotModel, Terrain};
 use experiments::sim_rapier::{SimConfig, Simulator};
 use experiments::stand::{home_pose, pd_torques};
-use experiments::trial::{measurement, TrialConfig, TrialRun};
+use experiments::trial::{TrialConfig, TrialRun};
 
 /// A trot at 1 m/s, 3 s in (stand, ramp and settling done), with a long horizon left to run.
 fn trotting(model: &RobotModel) -> TrialRun {
