@@ -5,7 +5,7 @@ MuJoCo (the `mujoco` Python package) runs the Go2 of ../shared/go2/mujoco_menage
 visuals dropped: the menagerie's mesh files are not shipped there; collisions are primitives anyway) on a
 plane at dt = 1 ms, from its "home" keyframe, under τ = Kp (q_home − q) − Kd q̇ with Kp = 100, Kd = 2 as
 `quadgait bench sim` uses. Two MuJoCo figures: the PD computed in Python each step (what a Python user
-gets) and the engine alone (constant torques, the PD's cost left out). quadgait's figure is
+gets) and the engine alone (the same loop with the PD's own time, measured separately, taken out). quadgait's figure is
 `quadgait bench sim --json` (the PD in Rust each step, one thread). The script prints all three and the
 ratios, medians of 7 repeats of 5000 steps.
 
@@ -54,33 +54,40 @@ def mujoco_rates(mujoco, np, xml):
     model = mujoco.MjModel.from_xml_string(xml)
     data = mujoco.MjData(model)
     key = model.key("home").id
-    home = model.key_qpos[key][7:].copy()
+    # Actuators are ordered FR FL RR RL, joints in qpos FL FR RL RR: index through each motor's joint.
+    joints = model.actuator_trnid[:, 0]
+    qadr = model.jnt_qposadr[joints]
+    dadr = model.jnt_dofadr[joints]
+    home = model.key_qpos[key][qadr].copy()
+
+    def pd_ctrl():
+        data.ctrl[:] = KP * (home - data.qpos[qadr]) - KD * data.qvel[dadr]
 
     def reset():
         mujoco.mj_resetDataKeyframe(model, data, key)
         for _ in range(1000):  # settle into the stand, as quadgait's bench does
-            data.ctrl[:] = KP * (home - data.qpos[7:]) - KD * data.qvel[6:]
+            pd_ctrl()
             mujoco.mj_step(model, data)
 
     def with_pd():
+        """(steps/s with the PD, steps/s of the engine alone: the PD's own time taken out)."""
         t0 = time.perf_counter()
         for _ in range(STEPS):
-            data.ctrl[:] = KP * (home - data.qpos[7:]) - KD * data.qvel[6:]
+            pd_ctrl()
             mujoco.mj_step(model, data)
-        return STEPS / (time.perf_counter() - t0)
-
-    def engine_only():
-        data.ctrl[:] = KP * (home - data.qpos[7:]) - KD * data.qvel[6:]
-        t0 = time.perf_counter()
-        mujoco.mj_step(model, data, nstep=STEPS)
-        return STEPS / (time.perf_counter() - t0)
+        total = time.perf_counter() - t0
+        t1 = time.perf_counter()
+        for _ in range(STEPS):
+            pd_ctrl()
+        pd_only = time.perf_counter() - t1
+        return STEPS / total, STEPS / (total - pd_only)
 
     reset()
-    pd = [with_pd() for _ in range(REPEATS)]
-    reset()
-    engine = [engine_only() for _ in range(REPEATS)]
-    height = float(data.qpos[2])
-    return statistics.median(pd), statistics.median(engine), height
+    rates = [with_pd() for _ in range(REPEATS)]
+    pd = statistics.median(r[0] for r in rates)
+    engine = statistics.median(r[1] for r in rates)
+    height = float(data.qpos[2])  # after the PD stand: the robot is up
+    return pd, engine, height
 
 
 def quadgait_rate(binary):
