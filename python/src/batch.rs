@@ -41,7 +41,7 @@ pub fn sweep_trials(config_json: &str) -> PyResult<Vec<String>> {
 pub fn run_sweep_trial(py: Python<'_>, config_json: &str, key_json: &str) -> PyResult<String> {
     let config = config_of(config_json)?;
     let key: TrialKey = serde_json::from_str(key_json).map_err(|e| value_error(format!("key: {e}")))?;
-    if !config.trials().iter().any(|k| *k == key) {
+    if !config.trials().contains(&key) {
         return Err(value_error(format!("key: {key_json} is not a trial of this sweep")));
     }
     let model = RobotModel::go2();

@@ -135,13 +135,11 @@ fn live_transforms(port: u16, n: usize) -> Vec<(u64, FrameTransforms)> {
                     }
                 }
             }
-            tungstenite::Message::Binary(data) => {
-                // Opcode 1 (message data): subscription id (u32 LE), log time (u64 LE), payload.
-                if data[0] == 1 {
-                    assert_eq!(u32::from_le_bytes(data[1..5].try_into().unwrap()), 7);
-                    let time = u64::from_le_bytes(data[5..13].try_into().unwrap());
-                    out.push((time, FrameTransforms::decode(&data[13..]).unwrap()));
-                }
+            // Opcode 1 (message data): subscription id (u32 LE), log time (u64 LE), payload.
+            tungstenite::Message::Binary(data) if data[0] == 1 => {
+                assert_eq!(u32::from_le_bytes(data[1..5].try_into().unwrap()), 7);
+                let time = u64::from_le_bytes(data[5..13].try_into().unwrap());
+                out.push((time, FrameTransforms::decode(&data[13..]).unwrap()));
             }
             _ => {}
         }

@@ -6,6 +6,8 @@
 //! robot's limits. It knows nothing of any simulator: it reads a [`Measurement`] and returns torques.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// Per-leg and per-row index loops mirror the equations (leg i, row r of A_k); iterators would hide them.
+#![allow(clippy::needless_range_loop)]
 
 mod balance;
 mod config;

@@ -62,7 +62,7 @@ impl TimeseriesCollector {
     /// Offers one tick (see [`crate::trial::TrialRun::run_observed`]).
     pub fn tick(&mut self, run: &TrialRun, last: bool) {
         self.ticks += 1;
-        if (self.ticks - 1) % self.every != 0 && !last {
+        if !(self.ticks - 1).is_multiple_of(self.every) && !last {
             return;
         }
         let s = run.sim.state();

@@ -29,7 +29,7 @@ fn comparable(mut rows: Vec<SweepRow>) -> Vec<SweepRow> {
     rows
 }
 
-fn rows_of(d: &PathBuf) -> Vec<SweepRow> {
+fn rows_of(d: &std::path::Path) -> Vec<SweepRow> {
     read_results(&d.join(RESULTS_FILE)).unwrap().rows
 }
 

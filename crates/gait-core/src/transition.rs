@@ -98,7 +98,7 @@ impl Transition {
     /// The instantaneous gait parameters at time `t` since the transition started. `t` outside
     /// [0, T_s] is taken at the nearer end (the transition has not started, or is over).
     pub fn at(&self, t: f64) -> Gait {
-        if !(t > 0.0) {
+        if t.is_nan() || t <= 0.0 {
             return self.start;
         }
         if t >= self.duration {

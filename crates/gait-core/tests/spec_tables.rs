@@ -1,4 +1,5 @@
 //! The gait table, the transitions and the FSM table against SPEC §2–4, written out independently.
+#![allow(clippy::needless_range_loop)] // per-leg index loops mirror the tables
 
 use gait_core::{Action, ActionPlan, Gait, GaitFsm, GaitId, GaitPeriods, Leg, Transition};
 

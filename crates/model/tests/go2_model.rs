@@ -1,4 +1,5 @@
 //! The project's Go2 model loads as a quadruped with the official mass properties and kinematics.
+#![allow(clippy::needless_range_loop)] // per-leg index loops mirror the tables
 
 use quadgait_model::math::Vector3;
 use quadgait_model::{JointRole, RobotModel, LEG_NAMES};

@@ -26,6 +26,8 @@
 //! not converge returns [`MpcError::NotSolved`] with Clarabel's status. Returned forces are always finite.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// Per-leg and per-row index loops mirror the equations (leg i, row r of A_k); iterators would hide them.
+#![allow(clippy::needless_range_loop)]
 
 mod config;
 mod dynamics;

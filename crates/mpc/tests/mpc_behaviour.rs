@@ -1,6 +1,7 @@
 //! The MPC against what a locomotion engineer checks: the weight carried at rest, no force on swing
 //! feet, friction pyramids and bounds, the right reaction to velocity and pitch errors, a cost that
 //! matches an independent evaluation, data updating equal to a fresh solve, and reported bad input.
+#![allow(clippy::needless_range_loop)] // per-leg index loops mirror the tables
 
 use mpc::{discrete_dynamics, BodyState, ConvexMpc, MpcConfig, MpcError, MpcInput, MpcWeights};
 use nalgebra::{Matrix3, SVector, Vector3};

@@ -131,7 +131,7 @@ pub(crate) fn build(model: &RobotModel, terrain: &Terrain, config: &SimConfig) -
     for s in terrain.segments() {
         let (dx, dz) = (s.x1 - s.x0, s.z1() - s.z0);
         let length = dx.hypot(dz);
-        if !(length > 0.0) {
+        if length.is_nan() || length <= 0.0 {
             return Err(SimError::Terrain(format!("section from x = {} to {} has no length", s.x0, s.x1)));
         }
         // Rotating about +y by −angle tips the slab's x axis up the incline.

@@ -419,7 +419,7 @@ impl Simulator {
         self.world.feet.map(|foot| {
             let collider = &physics.colliders[foot];
             let body = collider.parent().map_or_else(Isometry3::identity, |h| pose_from_rapier(physics.bodies[h].position()));
-            let local = collider.position_wrt_parent().map_or_else(Isometry3::identity, |p| pose_from_rapier(p));
+            let local = collider.position_wrt_parent().map_or_else(Isometry3::identity, pose_from_rapier);
             (body * local).translation.vector
         })
     }

@@ -435,10 +435,10 @@ pub fn run_strategy(
                 // Every method meets the same speed and the same perturbations at run s.
                 let config = course_config(methods[m], course, speeds, s, seed, sensing);
                 let outcome = run_course(model, maps, &config);
-                if let (Some(journal), Ok(o)) = (journal, &outcome) {
-                    if let Err(e) = journal.record(m, s, o) {
-                        return Some(Err(e));
-                    }
+                if let (Some(journal), Ok(o)) = (journal, &outcome)
+                    && let Err(e) = journal.record(m, s, o)
+                {
+                    return Some(Err(e));
                 }
                 Some(outcome)
             })
