@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use experiments::gait_core::GaitId;
 use experiments::metrics::{build_map as build_gait_map, cell_means, TrialRecord, MAP_COEFFICIENTS};
 use experiments::quadgait_model::RobotModel;
-use experiments::strategy::{strategy_result, StrategyMaps, TerrainSensing};
+use experiments::strategy::{strategy_result, StrategyMaps, StrategyPlan, TerrainSensing};
 use experiments::sweep::{read_results, run_sweep_trial as sweep_trial, sweep_rows, SweepConfig, SweepError, SweepOptions, TrialKey, RESULTS_FILE};
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
@@ -147,7 +147,7 @@ pub fn run_strategy(py: Python<'_>, map: &GaitMap, course: &str, runs: usize, se
     let jobs = default_jobs(jobs)?;
     let sensing = if estimate_terrain { TerrainSensing::StanceFeet } else { TerrainSensing::GroundTruth };
     let model = RobotModel::go2();
-    let (result, signal) = interruptible(py, |stop| strategy_result(&model, &maps, course, runs, seed, sensing, jobs, stop, None))?;
+    let (result, signal) = interruptible(py, |stop| strategy_result(&model, &maps, &StrategyPlan { course: course.into(), runs, seed, sensing, jobs }, stop, None))?;
     if let Some(signal) = signal {
         return Err(signal);
     }

@@ -13,7 +13,7 @@ use quadgait_model::RobotModel;
 
 use crate::findings::{findings_markdown, sweep_findings, Finding};
 use crate::maps::maps_of_sweep;
-use crate::strategy::{strategy_experiment, StrategyMaps, StrategyResult, TableRow, TerrainSensing, COURSES, PAPER_TABLE};
+use crate::strategy::{strategy_experiment, StrategyMaps, StrategyPlan, StrategyResult, TableRow, TerrainSensing, COURSES, PAPER_TABLE};
 use crate::sweep::{run_sweep, SweepConfig, SweepOptions};
 use crate::transition::{run_transition, TransitionConfig, TransitionOutcome};
 
@@ -194,7 +194,7 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
                 let table: Vec<TableRow> = serde_json::from_value(v["table"].clone()).map_err(|e| stage("strategy")(format!("{}: {e}", json.display())))?;
                 StrategyResult { course: course.into(), speeds: Vec::new(), table, runs: Vec::new() }
             }
-            None => strategy_experiment(model, &maps, course, runs, 0, TerrainSensing::GroundTruth, config.jobs, &dir, stop).map_err(|e| {
+            None => strategy_experiment(model, &maps, &StrategyPlan { course: course.into(), runs, seed: 0, sensing: TerrainSensing::GroundTruth, jobs: config.jobs }, &dir, stop).map_err(|e| {
                 if stop.load(Ordering::Relaxed) { ReproduceError::Interrupted } else { stage("strategy")(e.to_string()) }
             })?,
         };

@@ -4,7 +4,7 @@ use std::sync::atomic::AtomicBool;
 
 use experiments::gait_core::{GaitId, GaitMap, TerrainClass};
 use experiments::quadgait_model::RobotModel;
-use experiments::strategy::{run_course, run_strategy, strategy_speeds, table, CourseConfig, Method, StrategyMaps, TerrainSensing};
+use experiments::strategy::{run_course, run_strategy, strategy_speeds, table, CourseConfig, Method, StrategyMaps, StrategyPlan, TerrainSensing};
 
 /// A hand-made map: on flat, trot below 1 m/s and trot-run above; on slopes, trot.
 fn maps() -> StrategyMaps {
@@ -25,7 +25,9 @@ fn every_method_runs_on_the_same_speeds_and_the_table_has_one_row_each() {
     let speeds = strategy_speeds(2, 7);
     assert_eq!(speeds, strategy_speeds(2, 7), "the speeds are seeded");
     assert!(speeds.iter().all(|v| (0.3..=2.7).contains(v)));
-    let runs = run_strategy(&model, &maps(), &methods, SHORT_COURSE, &speeds, 7, TerrainSensing::GroundTruth, 2, &AtomicBool::new(false), None).unwrap();
+    let plan = StrategyPlan { course: SHORT_COURSE.into(), runs: 2, seed: 7, sensing: TerrainSensing::GroundTruth, jobs: 2 };
+    assert_eq!(plan.speeds(), speeds);
+    let runs = run_strategy(&model, &maps(), &methods, &plan, &AtomicBool::new(false), None).unwrap();
     assert_eq!(runs.len(), methods.len() * speeds.len());
     for m in &methods {
         let mine: Vec<f64> = runs.iter().filter(|r| r.method == m.name()).map(|r| r.speed).collect();
@@ -60,10 +62,11 @@ fn ours_switches_gait_where_the_terrain_changes_and_the_others_do_not() {
 #[test]
 fn an_interrupted_experiment_resumes_from_its_journal_with_the_same_table() {
     use experiments::strategy::strategy_experiment;
+    let plan = |seed| StrategyPlan { course: SHORT_COURSE.into(), runs: 2, seed, sensing: TerrainSensing::GroundTruth, jobs: 2 };
     let model = RobotModel::go2();
     let dir = std::env::temp_dir().join(format!("quadgait-strategy-journal-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let run = || strategy_experiment(&model, &maps(), SHORT_COURSE, 2, 7, TerrainSensing::GroundTruth, 2, &dir, &AtomicBool::new(false)).unwrap();
+    let run = || strategy_experiment(&model, &maps(), &plan(7), &dir, &AtomicBool::new(false)).unwrap();
     let first = run();
     let journal = dir.join(format!("{SHORT_COURSE}.runs.jsonl"));
     let text = std::fs::read_to_string(&journal).unwrap();
@@ -83,13 +86,13 @@ fn an_interrupted_experiment_resumes_from_its_journal_with_the_same_table() {
     let pick = experiments::strategy::figure_run(&second.speeds);
     assert!(second.runs[pick].samples.len() > 10);
     // Another experiment's journal (another seed) is replaced, not mixed in.
-    strategy_experiment(&model, &maps(), SHORT_COURSE, 2, 8, TerrainSensing::GroundTruth, 2, &dir, &AtomicBool::new(false)).unwrap();
+    strategy_experiment(&model, &maps(), &plan(8), &dir, &AtomicBool::new(false)).unwrap();
     let text = std::fs::read_to_string(&journal).unwrap();
     assert_eq!(text.lines().count(), 1 + 16);
     assert!(text.lines().next().unwrap().contains("\"seed\":8"));
     // A foreign file in its place is refused, naming it.
     std::fs::write(&journal, "{\"format\":\"rosbag\"}\n").unwrap();
-    let e = strategy_experiment(&model, &maps(), SHORT_COURSE, 2, 8, TerrainSensing::GroundTruth, 2, &dir, &AtomicBool::new(false)).unwrap_err().to_string();
+    let e = strategy_experiment(&model, &maps(), &plan(8), &dir, &AtomicBool::new(false)).unwrap_err().to_string();
     assert!(e.contains("runs.jsonl") && e.contains("not a quadgait strategy runs file"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }

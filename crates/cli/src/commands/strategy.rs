@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use experiments::gait_core::GaitMap;
 use experiments::quadgait_model::RobotModel;
-use experiments::strategy::{course_config, figure_run, run_course_observed, strategy_experiment, Method, StrategyMaps, TerrainSensing, COURSES};
+use experiments::strategy::{course_config, figure_run, run_course_observed, strategy_experiment, Method, StrategyMaps, StrategyPlan, TerrainSensing, COURSES};
 
 use super::print_json;
 use super::sweep::stop_flag;
@@ -72,7 +72,7 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let sensing = if args.estimate_terrain { TerrainSensing::StanceFeet } else { TerrainSensing::GroundTruth };
     let stop = stop_flag();
-    let result = strategy_experiment(&model, &maps, &args.course, args.runs, args.seed, sensing, jobs, &args.out, &stop).map_err(|e| {
+    let result = strategy_experiment(&model, &maps, &StrategyPlan { course: args.course.clone(), runs: args.runs, seed: args.seed, sensing, jobs }, &args.out, &stop).map_err(|e| {
         if stop.load(std::sync::atomic::Ordering::Relaxed) { CliError::Interrupted("interrupted: finished runs are kept; run the same command again to resume".into()) } else { CliError::Input(e.to_string()) }
     })?;
     if let Some(mut rec) = recorder {

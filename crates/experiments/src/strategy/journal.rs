@@ -10,7 +10,7 @@ use std::sync::Mutex;
 
 use serde::{Deserialize, Serialize};
 
-use super::{CourseOutcome, CourseSample, Method, StrategyMaps, TerrainSensing};
+use super::{CourseOutcome, CourseSample, Method, StrategyMaps, StrategyPlan};
 use crate::jsonl::{read_jsonl, JsonlError, JsonlWriter};
 use crate::trial::TrialError;
 
@@ -59,30 +59,22 @@ pub struct RunJournal {
 }
 
 impl RunJournal {
-    /// Opens (resuming) or starts the journal at `path` for these runs.
-    #[allow(clippy::too_many_arguments)]
-    pub fn open(
-        path: &Path,
-        maps: &StrategyMaps,
-        methods: &[Method],
-        course: &str,
-        speeds: &[f64],
-        seed: u64,
-        sensing: TerrainSensing,
-    ) -> Result<RunJournal, TrialError> {
+    /// Opens (resuming) or starts the journal at `path` for the runs of `methods` under `plan`.
+    pub fn open(path: &Path, maps: &StrategyMaps, methods: &[Method], plan: &StrategyPlan) -> Result<RunJournal, TrialError> {
+        let speeds = plan.speeds();
         let header = Header {
             format: FORMAT,
             version: VERSION,
-            course,
-            speeds,
-            seed,
-            sensing: format!("{sensing:?}"),
+            course: &plan.course,
+            speeds: &speeds,
+            seed: plan.seed,
+            sensing: format!("{:?}", plan.sensing),
             methods: methods.iter().map(Method::name).collect(),
             map: &maps.map,
             wang: &maps.wang,
         };
         let expected = serde_json::to_value(&header).expect("a header serialises");
-        let figure_run = super::figure_run(speeds);
+        let figure_run = super::figure_run(&speeds);
         let error = |e: JsonlError| TrialError::Input(e.to_string());
         let check = |h: &serde_json::Value| match (h["format"].as_str(), h["version"].as_u64()) {
             (Some(FORMAT), Some(v)) if v == u64::from(VERSION) => Ok(()),

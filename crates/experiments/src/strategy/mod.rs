@@ -338,6 +338,28 @@ pub struct TableRow {
     pub runs: usize,
 }
 
+/// What a strategy experiment runs: every method on `course` at `runs` seeded speeds, on `jobs` threads.
+#[derive(Clone, Debug)]
+pub struct StrategyPlan {
+    /// The course (a terrain spec with an end).
+    pub course: String,
+    /// Runs per method.
+    pub runs: usize,
+    /// Seed of the speeds and of each run's perturbations.
+    pub seed: u64,
+    /// How the methods sense the terrain.
+    pub sensing: TerrainSensing,
+    /// Worker threads.
+    pub jobs: usize,
+}
+
+impl StrategyPlan {
+    /// The plan's speeds ([`strategy_speeds`]).
+    pub fn speeds(&self) -> Vec<f64> {
+        strategy_speeds(self.runs, self.seed)
+    }
+}
+
 /// The speeds of a strategy experiment: `runs` draws, uniform in [0.3, 2.7] m/s, from `seed`.
 pub fn strategy_speeds(runs: usize, seed: u64) -> Vec<f64> {
     let mut rng = control::SeededRng::new(seed ^ 0x57a7_e91e);
@@ -404,23 +426,19 @@ pub fn cells_of(records: &[metrics::TrialRecord]) -> Vec<CellMean> {
     cell_means(records)
 }
 
-/// Runs every method of `methods` on `course` at the same `runs` seeded speeds, on `jobs` threads.
+/// Runs every method of `methods` on the plan's course at the same seeded speeds, on its threads.
 /// Outcomes come back ordered by method, then speed. With a `journal`, runs it holds are not run again
 /// and every run that finishes is appended to it at once.
-#[allow(clippy::too_many_arguments)]
 pub fn run_strategy(
     model: &RobotModel,
     maps: &StrategyMaps,
     methods: &[Method],
-    course: &str,
-    speeds: &[f64],
-    seed: u64,
-    sensing: TerrainSensing,
-    jobs: usize,
+    plan: &StrategyPlan,
     stop: &std::sync::atomic::AtomicBool,
     journal: Option<&RunJournal>,
 ) -> Result<Vec<CourseOutcome>, TrialError> {
     use rayon::prelude::*;
+    let (speeds, jobs) = (&plan.speeds(), plan.jobs);
     let work: Vec<(usize, usize)> = (0..methods.len()).flat_map(|m| (0..speeds.len()).map(move |s| (m, s))).collect();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().map_err(|e| TrialError::Input(format!("--jobs: {e}")))?;
     let results: Vec<Option<Result<CourseOutcome, TrialError>>> = pool.install(|| {
@@ -433,7 +451,7 @@ pub fn run_strategy(
                     return Some(Ok(done.clone()));
                 }
                 // Every method meets the same speed and the same perturbations at run s.
-                let config = course_config(methods[m], course, speeds, s, seed, sensing);
+                let config = course_config(methods[m], &plan.course, speeds, s, plan.seed, plan.sensing);
                 let outcome = run_course(model, maps, &config);
                 if let (Some(journal), Ok(o)) = (journal, &outcome)
                     && let Err(e) = journal.record(m, s, o)
@@ -473,45 +491,35 @@ pub struct StrategyResult {
     pub runs: Vec<CourseOutcome>,
 }
 
-/// Runs the comparison of every method of Table I on `course` at `runs` seeded speeds; with a `journal`
-/// file, resumes from the runs it holds and appends each run that finishes (see [`RunJournal`]).
-#[allow(clippy::too_many_arguments)]
+/// Runs the comparison of every method of Table I as `plan` says; with a `journal` file, resumes from
+/// the runs it holds and appends each run that finishes (see [`RunJournal`]).
 pub fn strategy_result(
     model: &RobotModel,
     maps: &StrategyMaps,
-    course: &str,
-    runs: usize,
-    seed: u64,
-    sensing: TerrainSensing,
-    jobs: usize,
+    plan: &StrategyPlan,
     stop: &std::sync::atomic::AtomicBool,
     journal: Option<&std::path::Path>,
 ) -> Result<StrategyResult, TrialError> {
     let methods = Method::all();
-    let speeds = strategy_speeds(runs, seed);
-    let journal = journal.map(|path| RunJournal::open(path, maps, &methods, course, &speeds, seed, sensing)).transpose()?;
-    let outcomes = run_strategy(model, maps, &methods, course, &speeds, seed, sensing, jobs, stop, journal.as_ref())?;
-    Ok(StrategyResult { course: course.to_string(), speeds, table: table(&methods, &outcomes), runs: outcomes })
+    let journal = journal.map(|path| RunJournal::open(path, maps, &methods, plan)).transpose()?;
+    let outcomes = run_strategy(model, maps, &methods, plan, stop, journal.as_ref())?;
+    Ok(StrategyResult { course: plan.course.clone(), speeds: plan.speeds(), table: table(&methods, &outcomes), runs: outcomes })
 }
 
 /// Runs the comparison on `course` and writes, into `out`, `<course>.runs.jsonl` (each run as it ends;
 /// an interrupted experiment resumes from it), `<course>.md`, `.csv`, `.json` (the table and every run) and `<course>.png`/`.svg` (one run per method at the speed nearest 1.5 m/s).
-#[allow(clippy::too_many_arguments)]
 pub fn strategy_experiment(
     model: &RobotModel,
     maps: &StrategyMaps,
-    course: &str,
-    runs: usize,
-    seed: u64,
-    sensing: TerrainSensing,
-    jobs: usize,
+    plan: &StrategyPlan,
     out: &std::path::Path,
     stop: &std::sync::atomic::AtomicBool,
 ) -> Result<StrategyResult, TrialError> {
+    let course = plan.course.as_str();
     let io = |e: std::io::Error| TrialError::Input(format!("--out: {}: {e}", out.display()));
     std::fs::create_dir_all(out).map_err(io)?;
     let journal = out.join(format!("{course}.runs.jsonl"));
-    let result = strategy_result(model, maps, course, runs, seed, sensing, jobs, stop, Some(&journal))?;
+    let result = strategy_result(model, maps, plan, stop, Some(&journal))?;
     let paper = (course == "flat-slope").then_some(&PAPER_TABLE[..]);
     std::fs::write(out.join(format!("{course}.md")), table_markdown(&result.table, paper)).map_err(io)?;
     let mut csv = String::from("method,cot,stb,successes,runs\n");
