@@ -51,8 +51,8 @@ fn bench_sim_json_has_steps_per_second_and_dt() {
 fn bench_mpc_json_has_one_object_per_horizon() {
     let v = json(&["bench", "mpc", "--json"]);
     let rows = v.as_array().unwrap();
-    let horizons: Vec<u64> = rows.iter().map(|r| r["horizon"].as_u64().unwrap()).collect();
-    assert_eq!(horizons, [10, 16, 20]);
+    let horizons: Vec<(u64, bool)> = rows.iter().map(|r| (r["horizon"].as_u64().unwrap(), r["fixed_structure"].as_bool().unwrap())).collect();
+    assert_eq!(horizons, [(10, false), (16, false), (20, false), (10, true)]);
     for r in rows {
         for key in ["median_ms", "p95_ms", "p99_ms", "max_ms"] {
             assert!(r[key].as_f64().unwrap() > 0.0, "{key}");

@@ -1,7 +1,8 @@
-//! The controller is real-time safe in steady locomotion: after start-up, a control tick (scheduler,
-//! swing legs, torques, the MPC's data update) allocates nothing on the heap once the solver cache holds
-//! the contact patterns of the gait. (A gait transition still meets new patterns over the horizon, and
-//! setting up a solver for one allocates; see BENCHMARKS.md.) The one exception is inside Clarabel 0.11.1: its
+//! The controller is real-time safe: after start-up, a control tick (scheduler, swing legs, torques,
+//! the MPC's data update) allocates nothing on the heap. With the default solver per contact pattern this
+//! holds in steady locomotion once the cache holds the gait's patterns (a gait transition meets new
+//! patterns, and setting up a solver allocates); with the MPC's fixed structure it holds through gait
+//! transitions too. The one exception is inside Clarabel 0.11.1: its
 //! profiling timers rebuild a small nested map (404 B, freed in the same call) in every `solve`, which
 //! cannot be switched off from outside; a tick with an MPC solve therefore makes exactly one
 //! allocation, a tick without makes none. Counted by a global allocator around each `tick` only (the
@@ -81,5 +82,21 @@ fn a_control_tick_allocates_nothing_after_start_up() {
     run.controller.request_gait(GaitId::Bound).unwrap();
     allocations_in_ticks(&mut run, 2000);
     assert_eq!(allocations_in_ticks(&mut run, 2000), budget, "steady bound");
+    assert!(run.sim.state().base_position.z > 0.2, "still up");
+
+    // The fixed structure: one solver, set up on the first solve; every transition is free.
+    let mut config = TrialConfig::new(GaitId::Trot, 1.0, "flat");
+    config.duration = 1.0;
+    config.controller.mpc.fixed_structure = true;
+    let mut run = TrialRun::new(&model, config).unwrap();
+    // The first tick sets the solver up; by 1 s the stand is over and the trot has started.
+    while run.sim.state().time < 1.0 {
+        assert!(run.step().unwrap(), "fell during start-up");
+    }
+    assert_eq!(allocations_in_ticks(&mut run, 2000), budget, "the speed ramp and the first trot strides");
+    for gait in [GaitId::Bound, GaitId::Trot, GaitId::TrotRun, GaitId::Trot, GaitId::Bound, GaitId::Trot] {
+        run.controller.request_gait(gait).unwrap();
+        assert_eq!(allocations_in_ticks(&mut run, 1500), budget, "the transition to {gait} and its gait");
+    }
     assert!(run.sim.state().base_position.z > 0.2, "still up");
 }

@@ -44,15 +44,20 @@ pub struct MpcConfig {
     pub dt: f64,
     /// Clarabel iteration limit per solve (default 50).
     pub max_iterations: u32,
-    /// Clarabel's absolute and relative gap tolerance and feasibility tolerance (default 1e-6).
+    /// Clarabel's absolute and relative gap tolerance and feasibility tolerance (default 1e-5).
     pub tolerance: f64,
     /// How many contact patterns keep a solver (default 64).
     pub cache_capacity: usize,
+    /// One solver for every contact pattern (every foot's force in the problem, swing feet held at
+    /// zero) instead of one per pattern: no solver is ever set up after the first solve, so no tick
+    /// allocates or stalls on a new pattern (gait transitions), at the price of a larger problem for
+    /// gaits with feet in the air (default false).
+    pub fixed_structure: bool,
 }
 
 impl Default for MpcConfig {
     fn default() -> Self {
-        MpcConfig { horizon: 10, dt: 0.03, max_iterations: 50, tolerance: 1e-5, cache_capacity: 64 }
+        MpcConfig { horizon: 10, dt: 0.03, max_iterations: 50, tolerance: 1e-5, cache_capacity: 64, fixed_structure: false }
     }
 }
 

@@ -43,8 +43,11 @@ pub(crate) struct StepData<'a> {
 /// The QP layout of one contact pattern.
 pub(crate) struct Layout {
     pub horizon: usize,
-    /// Offset of each stance foot's three force variables, per step.
+    /// Offset of each foot's three force variables, per step, where the structure has them.
     pub force_offset: Vec<[Option<usize>; 4]>,
+    /// The contacts of the problem being solved: the structure's own, or (for a fixed structure with
+    /// every foot in it) those of the current solve, whose swing feet get no force.
+    pub stance: Vec<[bool; 4]>,
     pub n_vars: usize,
     pub n_eq: usize,
     pub n_ineq: usize,
@@ -55,6 +58,7 @@ pub(crate) struct Layout {
 }
 
 impl Layout {
+    /// The layout whose structure has a force for exactly the stance feet of `contacts`.
     pub fn new(contacts: &[[bool; 4]]) -> Layout {
         let horizon = contacts.len();
         let mut next = NX * horizon;
@@ -76,6 +80,7 @@ impl Layout {
         let mut layout = Layout {
             horizon,
             force_offset,
+            stance: contacts.to_vec(),
             n_vars,
             n_eq,
             n_ineq,
@@ -105,6 +110,13 @@ impl Layout {
         // P is diagonal (upper triangle = diagonal).
         layout.p = CscMatrix::new(n_vars, n_vars, (0..=n_vars).collect(), (0..n_vars).collect(), vec![0.0; n_vars]);
         layout
+    }
+
+    /// Sets the contacts of the next solve (same horizon; feet outside the structure must be in swing).
+    /// Allocation-free. In the structure, a swing foot's force leaves the dynamics (its B is written as
+    /// zeros), keeps a zero lower bound and is pulled to zero by the force cost: the optimum gives it none.
+    pub fn set_stance(&mut self, contacts: &[[bool; 4]]) {
+        self.stance.copy_from_slice(contacts);
     }
 
     /// Offset of state x_k (k = 1..=N) in the variables.
@@ -146,8 +158,9 @@ impl Layout {
             }
             for leg in 0..4 {
                 if let Some(off) = self.force_offset[k][leg] {
+                    let stance = self.stance[k][leg];
                     for (r, c) in b_pattern() {
-                        sink(row + r, off + c, data.map_or(0.0, |d| -d.dynamics[k].b[leg][(r, c)]));
+                        sink(row + r, off + c, data.filter(|_| stance).map_or(0.0, |d| -d.dynamics[k].b[leg][(r, c)]));
                     }
                 }
             }
@@ -188,7 +201,8 @@ impl Layout {
         for k in 0..self.horizon {
             for leg in 0..4 {
                 if self.force_offset[k][leg].is_some() {
-                    b[row..row + ROWS_PER_FOOT].copy_from_slice(&[0.0, 0.0, 0.0, 0.0, -data.f_min, data.f_max]);
+                    let f_min = if self.stance[k][leg] { data.f_min } else { 0.0 };
+                    b[row..row + ROWS_PER_FOOT].copy_from_slice(&[0.0, 0.0, 0.0, 0.0, -f_min, data.f_max]);
                     row += ROWS_PER_FOOT;
                 }
             }
@@ -206,10 +220,12 @@ impl Layout {
             }
         }
         for k in 0..self.horizon {
-            for off in self.force_offset[k].iter().flatten() {
+            for leg in 0..4 {
+                let Some(off) = self.force_offset[k][leg] else { continue };
+                let reference = if self.stance[k][leg] { force_reference[k] } else { Vector3::zeros() };
                 for c in 0..3 {
                     p[off + c] = 2.0 * alpha;
-                    q[off + c] = -2.0 * alpha * force_reference[k][c];
+                    q[off + c] = -2.0 * alpha * reference[c];
                 }
             }
         }
@@ -217,6 +233,6 @@ impl Layout {
 
     /// Number of stance feet at step k.
     pub fn stance_count(&self, k: usize) -> usize {
-        self.force_offset[k].iter().filter(|o| o.is_some()).count()
+        self.stance[k].iter().filter(|s| **s).count()
     }
 }

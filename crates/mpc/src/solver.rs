@@ -174,6 +174,10 @@ pub struct ConvexMpc {
     setups: u64,
 }
 
+/// The cache key of the one solver of a fixed structure (every pattern key of a shorter horizon differs;
+/// at N = 32 it is the all-stance pattern, whose structure is the same).
+const FIXED_STRUCTURE_KEY: u128 = u128::MAX;
+
 fn settings(config: &MpcConfig) -> DefaultSettings<f64> {
     DefaultSettings {
         max_iter: config.max_iterations,
@@ -297,9 +301,13 @@ impl ConvexMpc {
             let o = if k == 0 { input.state.orientation } else { Vector3::new(input.reference[k - 1][0], input.reference[k - 1][1], input.reference[k - 1][2]) };
             self.dynamics.push(discrete_dynamics(self.config.dt, input.mass, &input.inertia, (o.x, o.y, o.z), &input.feet[k], input.gravity));
         }
-        let key = input.contacts.iter().enumerate().fold(0u128, |acc, (k, c)| {
-            acc | c.iter().enumerate().fold(0u128, |a, (leg, s)| a | (u128::from(*s) << (4 * k + leg)))
-        });
+        let key = if self.config.fixed_structure {
+            FIXED_STRUCTURE_KEY
+        } else {
+            input.contacts.iter().enumerate().fold(0u128, |acc, (k, c)| {
+                acc | c.iter().enumerate().fold(0u128, |a, (leg, s)| a | (u128::from(*s) << (4 * k + leg)))
+            })
+        };
         // The reference force of each stance foot per step (see `ForceRegularization`).
         self.force_reference.clear();
         for contacts in input.contacts {
@@ -320,6 +328,7 @@ impl ConvexMpc {
         let entry = &mut self.cache[index];
         entry.last_used = self.clock;
         if cache_hit {
+            entry.layout.set_stance(input.contacts);
             let layout = &entry.layout;
             let data = StepData { dynamics: &self.dynamics, x0: &x0, normals: &input.normals, mu: input.mu, f_min: input.f_min, f_max: input.f_max };
             self.a_values.resize(layout.a.nzval.len(), 0.0);
@@ -353,8 +362,8 @@ impl ConvexMpc {
         for k in 0..n {
             for leg in 0..4 {
                 self.plan_forces[k][leg] = match layout.force_offset[k][leg] {
-                    Some(o) => Vector3::new(z[o], z[o + 1], z[o + 2]),
-                    None => Vector3::zeros(),
+                    Some(o) if layout.stance[k][leg] => Vector3::new(z[o], z[o + 1], z[o + 2]),
+                    _ => Vector3::zeros(),
                 };
             }
             let o = Layout::state_offset(k + 1);
@@ -377,7 +386,8 @@ impl ConvexMpc {
     /// Builds and caches a solver for contact pattern `key`, evicting the least recently used one if
     /// the cache is full. Returns its index.
     fn insert(&mut self, key: u128, input: &MpcInput<'_>, x0: &[f64; NX]) -> Result<usize, MpcError> {
-        let layout = Layout::new(input.contacts);
+        let mut layout = if self.config.fixed_structure { Layout::new(&vec![[true; 4]; input.contacts.len()]) } else { Layout::new(input.contacts) };
+        layout.set_stance(input.contacts);
         let data = StepData { dynamics: &self.dynamics, x0, normals: &input.normals, mu: input.mu, f_min: input.f_min, f_max: input.f_max };
         let mut a: CscMatrix<f64> = layout.a.clone();
         layout.write_a(&data, &mut a.nzval);

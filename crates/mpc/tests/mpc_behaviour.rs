@@ -337,3 +337,31 @@ fn a_lateral_drift_gets_a_restoring_lateral_force() {
     assert!(fy > 0.5, "Σfy = {fy}");
 }
 
+
+#[test]
+fn a_fixed_structure_solves_every_pattern_with_one_solver_and_the_same_forces() {
+    let mut fixed = ConvexMpc::new(MpcConfig { fixed_structure: true, ..MpcConfig::default() }).unwrap();
+    let walk: Vec<[bool; 4]> = (0..N).map(|k| { let mut c = [true; 4]; c[k % 4] = false; c }).collect();
+    let bound: Vec<[bool; 4]> = (0..N).map(|k| if (k / 3) % 2 == 0 { [true, true, false, false] } else { [false, false, true, true] }).collect();
+    for (name, contacts) in [("stand", vec![[true; 4]; N]), ("trot", Problem::trot().contacts), ("walk", walk), ("bound", bound)] {
+        let mut p = Problem::trot();
+        p.contacts = contacts;
+        p.state.linear_velocity = Vector3::new(0.6, 0.0, 0.0);
+        p.reference = reference(&p.state, Vector3::new(1.0, 0.0, 0.0), 0.03);
+        let by_pattern = mpc().solve(&p.input()).unwrap();
+        let one = fixed.solve(&p.input()).unwrap();
+        for leg in 0..4 {
+            let (a, b) = (one.forces[leg], by_pattern.forces[leg]);
+            assert!((a - b).norm() < 0.02 * b.norm().max(10.0), "{name} leg {leg}: {a} vs {b}");
+        }
+        for (k, step) in fixed.plan_forces().iter().enumerate() {
+            for leg in 0..4 {
+                if !p.contacts[k][leg] {
+                    assert_eq!(step[leg], Vector3::zeros(), "{name}: swing foot {leg} at step {k} gets no force");
+                }
+            }
+        }
+        assert!((one.cost - by_pattern.cost).abs() < 1e-3 * by_pattern.cost.max(1.0), "{name}: cost {} vs {}", one.cost, by_pattern.cost);
+    }
+    assert_eq!(fixed.setups(), 1, "one solver for every pattern");
+}

@@ -12,7 +12,7 @@ use crate::CliError;
 pub enum BenchTarget {
     /// Physics steps per second of the standing robot (one thread).
     Sim,
-    /// MPC solve times over a 200-solve receding-horizon trot at N = 10, 16, 20.
+    /// MPC solve times over a 200-solve receding-horizon trot at N = 10, 16, 20, and N = 10 with a fixed structure.
     Mpc,
     /// Controller tick time without and with the MPC, and physics steps while trotting.
     Control,
@@ -107,13 +107,14 @@ fn sim(args: &BenchArgs, model: &RobotModel) -> Result<SimBench, CliError> {
 }
 
 fn mpc(args: &BenchArgs, model: &RobotModel) -> Result<Vec<MpcBench>, CliError> {
-    let results = [10, 16, 20].into_iter().map(|n| bench::bench_mpc(model, n, 0.03, 50, 200)).collect::<Result<Vec<_>, _>>().map_err(run_err)?;
+    let cases = [(10, false), (16, false), (20, false), (10, true)];
+    let results = cases.into_iter().map(|(n, fixed)| bench::bench_mpc(model, n, 0.03, fixed, 50, 200)).collect::<Result<Vec<_>, _>>().map_err(run_err)?;
     if !args.json {
         println!("mpc: solve time over a 200-solve receding-horizon trot (dt_mpc 0.03 s, data update included):");
         for r in &results {
             println!(
-                "  N = {:>2}: median {:.3} ms, p95 {:.3} ms, p99 {:.3} ms, max {:.3} ms ({} iterations median, {} solvers set up)",
-                r.horizon, r.median_ms, r.p95_ms, r.p99_ms, r.max_ms, r.median_iterations, r.setups
+                "  N = {:>2}{}: median {:.3} ms, p95 {:.3} ms, p99 {:.3} ms, max {:.3} ms ({} iterations median, {} solvers set up)",
+                r.horizon, if r.fixed_structure { " (fixed structure)" } else { "" }, r.median_ms, r.p95_ms, r.p99_ms, r.max_ms, r.median_iterations, r.setups
             );
         }
     }

@@ -13,6 +13,8 @@ use super::{median, quantile};
 pub struct MpcBench {
     /// Horizon length N.
     pub horizon: usize,
+    /// One solver for every contact pattern ([`mpc::MpcConfig::fixed_structure`]).
+    pub fixed_structure: bool,
     /// Step length dt_mpc (s).
     pub dt: f64,
     /// Number of timed solves.
@@ -34,7 +36,7 @@ pub struct MpcBench {
 /// A receding-horizon trot at 1 m/s on the single-rigid-body model of `model`: at every MPC step the
 /// scheduler's contact horizon and the reference go in, the first step's forces drive the model for
 /// dt_mpc, and the clock moves on. `warmup` solves fill the solver cache before `solves` are timed.
-pub fn bench_mpc(model: &RobotModel, horizon: usize, dt: f64, warmup: usize, solves: usize) -> Result<MpcBench, mpc::MpcError> {
+pub fn bench_mpc(model: &RobotModel, horizon: usize, dt: f64, fixed_structure: bool, warmup: usize, solves: usize) -> Result<MpcBench, mpc::MpcError> {
     let home: [f64; JOINT_COUNT] = crate::stand::home_pose();
     let body = model.composite_inertia(&home);
     let com_height = 0.27;
@@ -43,7 +45,7 @@ pub fn bench_mpc(model: &RobotModel, horizon: usize, dt: f64, warmup: usize, sol
         let k = model.leg_kinematics(leg, [home[3 * leg], home[3 * leg + 1], home[3 * leg + 2]]);
         k.foot - body.com
     });
-    let mut controller = ConvexMpc::new(MpcConfig { horizon, dt, ..MpcConfig::default() })?;
+    let mut controller = ConvexMpc::new(MpcConfig { horizon, dt, fixed_structure, ..MpcConfig::default() })?;
     let mut scheduler = GaitScheduler::new(SchedulerConfig::default(), GaitId::Trot).expect("default scheduler");
     let speed = 1.0;
     let mut x = SVector::<f64, 12>::zeros();
@@ -95,6 +97,7 @@ pub fn bench_mpc(model: &RobotModel, horizon: usize, dt: f64, warmup: usize, sol
     times.sort_by(f64::total_cmp);
     Ok(MpcBench {
         horizon,
+        fixed_structure,
         dt,
         solves,
         median_ms: median(&mut times.clone()),
