@@ -160,15 +160,18 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
     check(args)?;
     let model = RobotModel::go2();
     let m = &model;
-    match args.target {
-        BenchTarget::Sim => sim(args, m).and_then(|b| if args.json { print_json(&b) } else { Ok(()) }),
-        BenchTarget::Mpc => mpc(args, m).and_then(|b| if args.json { print_json(&b) } else { Ok(()) }),
-        BenchTarget::Control => control(args, m).and_then(|b| if args.json { print_json(&b) } else { Ok(()) }),
-        BenchTarget::Loop => closed_loop(args, m).and_then(|b| if args.json { print_json(&b) } else { Ok(()) }),
-        BenchTarget::Sweep => sweep(args, m).and_then(|b| if args.json { print_json(&b) } else { Ok(()) }),
-        BenchTarget::All => {
-            let all = AllBench { sim: sim(args, m)?, mpc: mpc(args, m)?, control: control(args, m)?, closed_loop: closed_loop(args, m)?, sweep: sweep(args, m)? };
-            if args.json { print_json(&all) } else { Ok(()) }
-        }
-    }
+    // Each stage prints its text as it finishes; --json prints the report once at the end.
+    let report: serde_json::Value = match args.target {
+        BenchTarget::Sim => json(sim(args, m)?),
+        BenchTarget::Mpc => json(mpc(args, m)?),
+        BenchTarget::Control => json(control(args, m)?),
+        BenchTarget::Loop => json(closed_loop(args, m)?),
+        BenchTarget::Sweep => json(sweep(args, m)?),
+        BenchTarget::All => json(AllBench { sim: sim(args, m)?, mpc: mpc(args, m)?, control: control(args, m)?, closed_loop: closed_loop(args, m)?, sweep: sweep(args, m)? }),
+    };
+    if args.json { print_json(&report) } else { Ok(()) }
+}
+
+fn json(report: impl Serialize) -> serde_json::Value {
+    serde_json::to_value(report).expect("bench reports serialise")
 }

@@ -33,7 +33,7 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<(), CliError> {
         return Err(CliError::Input("--jobs: must be at least 1".into()));
     }
     // An unusable output folder is the user's input, found before any work.
-    std::fs::create_dir_all(&out).map_err(|e| CliError::Input(format!("--out: {}: {e}", out.display())))?;
+    super::check_output_dir("--out", &out)?;
     let config = ReproduceConfig { quick: args.quick, out: out.clone(), jobs, progress: !args.json };
     let stop = stop_flag();
     let report = run(&RobotModel::go2(), &config, &stop).map_err(|e| match e {

@@ -100,11 +100,6 @@ impl RunJournal {
         self.done.get(&(method, run))
     }
 
-    /// How many runs the journal held when it was opened.
-    pub fn resumed(&self) -> usize {
-        self.done.len()
-    }
-
     /// Appends a run that just finished.
     pub fn record(&self, method: usize, run: usize, outcome: &CourseOutcome) -> Result<(), TrialError> {
         // The outcome serialises without its samples; the figure's run writes them beside it.
