@@ -38,6 +38,8 @@ pub(crate) struct StepData<'a> {
     pub mu: f64,
     pub f_min: f64,
     pub f_max: f64,
+    /// Newtons per unit of a force variable (see [`ConvexMpc`](crate::ConvexMpc)'s force unit).
+    pub force_unit: f64,
 }
 
 /// The QP layout of one contact pattern.
@@ -160,12 +162,13 @@ impl Layout {
                 if let Some(off) = self.force_offset[k][leg] {
                     let stance = self.stance[k][leg];
                     for (r, c) in b_pattern() {
-                        sink(row + r, off + c, data.filter(|_| stance).map_or(0.0, |d| -d.dynamics[k].b[leg][(r, c)]));
+                        sink(row + r, off + c, data.filter(|_| stance).map_or(0.0, |d| -d.dynamics[k].b[leg][(r, c)] * d.force_unit));
                     }
                 }
             }
         }
-        // Friction pyramid and normal bounds: ±f·t_j − μ f·n ≤ 0, −f·n ≤ −f_min, f·n ≤ f_max.
+        // Friction pyramid and normal bounds: ±f·t_j − μ f·n ≤ 0, −f·n ≤ −f_min, f·n ≤ f_max (with f the
+        // force variable times the force unit).
         let mut row = self.n_eq;
         for k in 0..self.horizon {
             for leg in 0..4 {
@@ -173,7 +176,7 @@ impl Layout {
                 let coefficients = data.map(|d| {
                     let n = d.normals[leg];
                     let (t1, t2) = contact_frame(&n);
-                    [t1 - d.mu * n, -t1 - d.mu * n, t2 - d.mu * n, -t2 - d.mu * n, -n, n]
+                    [t1 - d.mu * n, -t1 - d.mu * n, t2 - d.mu * n, -t2 - d.mu * n, -n, n].map(|row| row * d.force_unit)
                 });
                 for j in 0..ROWS_PER_FOOT {
                     for c in 0..3 {
@@ -209,9 +212,11 @@ impl Layout {
         }
     }
 
-    /// Writes P's diagonal (2Q on states, 2α on forces) and q (−2 Q x_ref on states, −2α f_ref on
-    /// forces, with `force_reference[k]` the reference force of each stance foot at step k).
-    pub fn write_cost(&self, q_diag: &[f64; NX], alpha: f64, reference: &[[f64; NX]], force_reference: &[Vector3<f64>], p: &mut [f64], q: &mut [f64]) {
+    /// Writes P's diagonal (2Q on states, 2α u² on forces) and q (−2 Q x_ref on states, −2α u f_ref on
+    /// forces, with `force_reference[k]` the reference force of each stance foot at step k and u the
+    /// force unit).
+    #[allow(clippy::too_many_arguments)]
+    pub fn write_cost(&self, q_diag: &[f64; NX], alpha: f64, force_unit: f64, reference: &[[f64; NX]], force_reference: &[Vector3<f64>], p: &mut [f64], q: &mut [f64]) {
         for k in 1..=self.horizon {
             let off = Layout::state_offset(k);
             for r in 0..NX {
@@ -224,8 +229,8 @@ impl Layout {
                 let Some(off) = self.force_offset[k][leg] else { continue };
                 let reference = if self.stance[k][leg] { force_reference[k] } else { Vector3::zeros() };
                 for c in 0..3 {
-                    p[off + c] = 2.0 * alpha;
-                    q[off + c] = -2.0 * alpha * reference[c];
+                    p[off + c] = 2.0 * alpha * force_unit * force_unit;
+                    q[off + c] = -2.0 * alpha * force_unit * reference[c];
                 }
             }
         }

@@ -45,7 +45,8 @@ pub(crate) fn build(model: &RobotModel, terrain: &Terrain, config: &SimConfig) -
     physics.gravity = vec_to_rapier(&Vector3::new(0.0, 0.0, -config.gravity));
     let p = &mut physics.integration_parameters;
     p.dt = config.dt;
-    p.num_solver_iterations = config.solver_iterations;
+    p.num_solver_iterations = config.substeps;
+    p.num_internal_pgs_iterations = config.pgs_iterations;
     p.friction_model = FrictionModel::Coulomb;
     p.contact_recycling = false;
 

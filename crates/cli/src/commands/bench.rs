@@ -3,6 +3,7 @@
 use clap::{Args, ValueEnum};
 use experiments::bench::{self, ControlBench, LoopBench, MpcBench, SimBench, SweepBench};
 use experiments::quadgait_model::RobotModel;
+use experiments::sim_rapier::SimConfig;
 use serde::Serialize;
 
 use super::print_json;
@@ -41,9 +42,12 @@ pub struct BenchArgs {
     /// loop: time step of the simulator and controller (s).
     #[arg(long, default_value_t = 0.001, allow_negative_numbers = true)]
     dt: f64,
-    /// loop: Rapier solver iterations per step (default: the simulator's, 4).
+    /// loop: Rapier solver substeps per step (default: the simulator's, 2).
     #[arg(long)]
-    solver_iterations: Option<usize>,
+    substeps: Option<usize>,
+    /// loop: Gauss–Seidel passes per substep (default: the simulator's, 3).
+    #[arg(long)]
+    pgs_iterations: Option<usize>,
     /// loop: evaluation window of the trot (s; the trial adds 2.5 s of stand, ramp and settling).
     #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
     duration: f64,
@@ -77,10 +81,12 @@ fn check(args: &BenchArgs) -> Result<(), CliError> {
     if !(args.dt.is_finite() && args.dt > 0.0 && args.dt <= 0.005) {
         return bad(format!("--dt: {} s is outside (0, 0.005]", args.dt));
     }
-    if let Some(n) = args.solver_iterations
-        && !(1..=100).contains(&n)
-    {
-        return bad(format!("--solver-iterations: {n} is outside 1..=100"));
+    for (name, value) in [("--substeps", args.substeps), ("--pgs-iterations", args.pgs_iterations)] {
+        if let Some(n) = value
+            && !(1..=100).contains(&n)
+        {
+            return bad(format!("{name}: {n} is outside 1..=100"));
+        }
     }
     if !(args.duration.is_finite() && args.duration > 0.0) {
         return bad(format!("--duration: {} s is not a finite positive number", args.duration));
@@ -134,12 +140,20 @@ fn control(args: &BenchArgs, model: &RobotModel) -> Result<ControlBench, CliErro
 }
 
 fn closed_loop(args: &BenchArgs, model: &RobotModel) -> Result<LoopBench, CliError> {
-    let b = bench::bench_loop(model, args.dt, args.solver_iterations.unwrap_or(experiments::sim_rapier::SimConfig::default().solver_iterations), args.duration, args.repeats).map_err(run_err)?;
+    let defaults = SimConfig::default();
+    let sim = SimConfig {
+        dt: args.dt,
+        substeps: args.substeps.unwrap_or(defaults.substeps),
+        pgs_iterations: args.pgs_iterations.unwrap_or(defaults.pgs_iterations),
+        ..defaults
+    };
+    let b = bench::bench_loop(model, sim, args.duration, args.repeats).map_err(run_err)?;
     if !args.json {
         println!(
-            "loop: real-time factor {:.1} median over {} runs (min {:.1}, max {:.1}) of a {:.1} s trial, dt {} s, {} solver iterations; trot at {:.3} m/s, CoT {:.4}, STB {:.4}{}",
-            b.rtf, b.repeats, b.rtf_min, b.rtf_max, b.sim_time, b.dt, b.solver_iterations, b.mean_speed, b.cot, b.stb,
-            if b.success { "" } else { " (fell)" }
+            "loop: real-time factor {:.1} median over {} runs (min {:.1}, max {:.1}) of a {:.1} s trial, dt {} s, {} substeps × {} PGS iterations; trot at {:.3} m/s, CoT {:.4}, STB {:.4}{}; MPC {:.1} solves per simulated s, {:.3} ms each, {:.0} % of the wall time",
+            b.rtf, b.repeats, b.rtf_min, b.rtf_max, b.sim_time, b.dt, b.substeps, b.pgs_iterations, b.mean_speed, b.cot, b.stb,
+            if b.success { "" } else { " (fell)" },
+            b.mpc_solves_per_s, b.mpc_mean_ms, 100.0 * b.mpc_share
         );
     }
     Ok(b)

@@ -4,6 +4,7 @@ use std::time::Instant;
 
 use gait_core::GaitId;
 use quadgait_model::RobotModel;
+use sim_rapier::SimConfig;
 use serde::Serialize;
 
 use super::{median, quantile};
@@ -89,8 +90,10 @@ pub fn bench_control(model: &RobotModel, ticks: usize) -> Result<ControlBench, T
 pub struct LoopBench {
     /// Time step of the simulator and the controller (s).
     pub dt: f64,
-    /// Rapier solver iterations per step.
-    pub solver_iterations: usize,
+    /// Rapier solver substeps per step.
+    pub substeps: usize,
+    /// Gauss–Seidel passes per substep.
+    pub pgs_iterations: usize,
     /// Simulated seconds per repeat (stand, ramp, settling and window).
     pub sim_time: f64,
     /// Repeats (the same seeded trial each time).
@@ -101,6 +104,12 @@ pub struct LoopBench {
     pub rtf_min: f64,
     /// Fastest repeat's real-time factor.
     pub rtf_max: f64,
+    /// MPC solves per simulated second.
+    pub mpc_solves_per_s: f64,
+    /// Mean wall time of an MPC solve inside the loop (ms), in the median repeat.
+    pub mpc_mean_ms: f64,
+    /// Share of the median repeat's wall time spent in MPC solves.
+    pub mpc_share: f64,
     /// What the trial measured, to compare accuracy across dt and iterations: no fall.
     pub success: bool,
     /// Mean forward speed over the window (m/s).
@@ -111,30 +120,33 @@ pub struct LoopBench {
     pub stb: f64,
 }
 
-/// Runs the 1 m/s trot (window `duration` s) `repeats` times at time step `dt` with `solver_iterations`.
-pub fn bench_loop(model: &RobotModel, dt: f64, solver_iterations: usize, duration: f64, repeats: usize) -> Result<LoopBench, TrialError> {
+/// Runs the 1 m/s trot (window `duration` s) `repeats` times on the simulator settings `sim`; the
+/// controller runs at the simulator's time step.
+pub fn bench_loop(model: &RobotModel, sim: SimConfig, duration: f64, repeats: usize) -> Result<LoopBench, TrialError> {
     let mut config = TrialConfig::new(GaitId::Trot, 1.0, "flat");
     config.duration = duration;
-    config.sim.dt = dt;
-    config.sim.solver_iterations = solver_iterations;
-    config.controller.dt = dt;
-    let mut rtfs = Vec::with_capacity(repeats);
-    let mut last = None;
+    config.sim = sim;
+    config.controller.dt = sim.dt;
+    let mut outcomes = Vec::with_capacity(repeats);
     for _ in 0..repeats.max(1) {
-        let outcome = run_trial(model, config.clone())?;
-        rtfs.push(outcome.sim_time / outcome.wall_time);
-        last = Some(outcome);
+        outcomes.push(run_trial(model, config.clone())?);
     }
-    let o = last.expect("at least one repeat");
+    outcomes.sort_by(|a, b| a.rtf.total_cmp(&b.rtf));
+    let mut rtfs: Vec<f64> = outcomes.iter().map(|o| o.rtf).collect();
     let rtf = median(&mut rtfs);
+    let o = &outcomes[outcomes.len() / 2];
     Ok(LoopBench {
-        dt,
-        solver_iterations,
+        dt: sim.dt,
+        substeps: sim.substeps,
+        pgs_iterations: sim.pgs_iterations,
         sim_time: o.sim_time,
         repeats: rtfs.len(),
         rtf,
         rtf_min: rtfs[0],
         rtf_max: rtfs[rtfs.len() - 1],
+        mpc_solves_per_s: o.mpc_solves as f64 / o.sim_time,
+        mpc_mean_ms: o.mpc_mean_ms,
+        mpc_share: o.mpc_solves as f64 * o.mpc_mean_ms * 1e-3 / o.wall_time,
         success: o.success,
         mean_speed: o.mean_speed,
         cot: o.cot,
