@@ -45,6 +45,16 @@ fn bench_sim_json_has_steps_per_second_and_dt() {
     assert!(v["steps_per_s"].as_f64().unwrap() > 0.0);
     assert_eq!(v["dt"], 0.001);
     assert_eq!(v["repeats"], 3);
+    assert_eq!((v["substeps"].as_u64(), v["pgs_iterations"].as_u64()), (Some(2), Some(3)), "the simulator's defaults");
+    // The accuracy the default buys: the joints hold the feet to 0.1 mm, a stop hit at speed holds to 0.25 rad.
+    let (drift, overshoot) = (v["foot_drift_mm"].as_f64().unwrap(), v["stop_overshoot_rad"].as_f64().unwrap());
+    assert!(drift > 0.0 && drift < 0.1, "foot drift {drift} mm");
+    assert!(overshoot > 0.0 && overshoot < 0.25, "stop overshoot {overshoot} rad");
+    // One substep of one pass is cheaper and looser, and the report says so.
+    let coarse = json(&["bench", "sim", "--steps", "300", "--repeats", "1", "--substeps", "1", "--pgs-iterations", "1", "--json"]);
+    assert_eq!((coarse["substeps"].as_u64(), coarse["pgs_iterations"].as_u64()), (Some(1), Some(1)));
+    assert!(coarse["foot_drift_mm"].as_f64().unwrap() > 2.0 * drift, "{coarse}");
+    assert!(coarse["stop_overshoot_rad"].as_f64().unwrap() > overshoot, "{coarse}");
 }
 
 #[test]
@@ -69,6 +79,9 @@ fn bench_loop_and_control_json_report_the_closed_loop() {
     assert_eq!(v["dt"].as_f64(), Some(0.001));
     assert_eq!(v["success"].as_bool(), Some(true), "the benchmarked trot does not fall");
     assert!((v["mean_speed"].as_f64().unwrap() - 1.0).abs() < 0.1);
+    let share = v["mpc_share"].as_f64().unwrap();
+    assert!(share > 0.0 && share < 1.0, "the MPC takes part of the loop's time: {share}");
+    assert!(v["mpc_solves_per_s"].as_f64().unwrap() >= 1.0 / 0.03, "an MPC solve every 30 ms or sooner");
     let c = json(&["bench", "control", "--json", "--ticks", "300"]);
     assert_eq!(c["ticks"].as_u64(), Some(300));
     assert!(c["mpc_ticks"].as_u64().unwrap() >= 5, "an MPC solve every 30 ticks or sooner");

@@ -35,8 +35,27 @@ fn stages(c: &mut Criterion) {
         })
     });
 
+    // The flat terrain ends 200 m out: a fresh trot (set up untimed) replaces one that has gone 150 s.
     let mut run = trotting(&model);
-    group.bench_function("closed_loop_tick_trotting", |b| b.iter(|| assert!(run.step().unwrap())));
+    group.bench_function("closed_loop_tick_trotting", |b| {
+        b.iter_custom(|ticks| {
+            let mut timed = std::time::Duration::ZERO;
+            let mut left = ticks;
+            while left > 0 {
+                if run.sim.state().time > 150.0 {
+                    run = trotting(&model);
+                }
+                let batch = left.min(10_000);
+                let started = std::time::Instant::now();
+                for _ in 0..batch {
+                    assert!(run.step().unwrap(), "the benchmarked trot fell: {:?}", run.fall());
+                }
+                timed += started.elapsed();
+                left -= batch;
+            }
+            timed
+        })
+    });
 
     group.finish();
 }

@@ -19,7 +19,7 @@ struct TrotCase {
 impl TrotCase {
     fn new(case: usize) -> TrotCase {
         let s = case as f64;
-        let contacts = (0..N).map(|k| if ((k + case % 10) / 5) % 2 == 0 { [true, false, false, true] } else { [false, true, true, false] }).collect();
+        let contacts = (0..N).map(|k| if ((k + case % 10) / 5).is_multiple_of(2) { [true, false, false, true] } else { [false, true, true, false] }).collect();
         let state = BodyState {
             orientation: Vector3::new(0.05 * (0.7 * s).sin(), 0.06 * (1.3 * s).cos(), 0.3 * (0.1 * s).sin()),
             position: Vector3::new(0.1 * s, 0.02 * s.sin(), 0.27 + 0.02 * (0.9 * s).sin()),

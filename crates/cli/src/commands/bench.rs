@@ -39,13 +39,13 @@ pub struct BenchArgs {
     /// control: ticks timed.
     #[arg(long, default_value_t = 5000)]
     ticks: usize,
-    /// loop: time step of the simulator and controller (s).
+    /// sim, loop: time step of the simulator (and the controller) (s).
     #[arg(long, default_value_t = 0.001, allow_negative_numbers = true)]
     dt: f64,
-    /// loop: Rapier solver substeps per step (default: the simulator's, 2).
+    /// sim, loop: Rapier solver substeps per step (default: the simulator's, 2).
     #[arg(long)]
     substeps: Option<usize>,
-    /// loop: Gauss–Seidel passes per substep (default: the simulator's, 3).
+    /// sim, loop: Gauss–Seidel passes per substep (default: the simulator's, 3).
     #[arg(long)]
     pgs_iterations: Option<usize>,
     /// loop: evaluation window of the trot (s; the trial adds 2.5 s of stand, ramp and settling).
@@ -101,13 +101,25 @@ fn run_err(e: impl std::fmt::Display) -> CliError {
     CliError::Run(e.to_string())
 }
 
+/// The simulator settings of `--dt`, `--substeps` and `--pgs-iterations` (the simulator's defaults otherwise).
+fn sim_config(args: &BenchArgs) -> SimConfig {
+    let defaults = SimConfig::default();
+    SimConfig {
+        dt: args.dt,
+        substeps: args.substeps.unwrap_or(defaults.substeps),
+        pgs_iterations: args.pgs_iterations.unwrap_or(defaults.pgs_iterations),
+        ..defaults
+    }
+}
+
 fn sim(args: &BenchArgs, model: &RobotModel) -> Result<SimBench, CliError> {
-    let b = bench::bench_sim(model, Default::default(), args.steps, args.repeats).map_err(run_err)?;
+    let b = bench::bench_sim(model, sim_config(args), args.steps, args.repeats).map_err(run_err)?;
     if !args.json {
         println!(
-            "sim: {:.0} steps/s median over {} × {} steps (min {:.0}, max {:.0}), dt {} s → real-time factor {:.1}",
-            b.steps_per_s, b.repeats, b.steps, b.min_steps_per_s, b.max_steps_per_s, b.dt, b.rtf
+            "sim: {:.0} steps/s median over {} × {} steps (min {:.0}, max {:.0}), dt {} s, {} substeps × {} PGS iterations → real-time factor {:.1}",
+            b.steps_per_s, b.repeats, b.steps, b.min_steps_per_s, b.max_steps_per_s, b.dt, b.substeps, b.pgs_iterations, b.rtf
         );
+        println!("  joints: feet {:.3} mm from their kinematic positions standing, stops overshot by {:.3} rad at full torque", b.foot_drift_mm, b.stop_overshoot_rad);
     }
     Ok(b)
 }
@@ -140,14 +152,7 @@ fn control(args: &BenchArgs, model: &RobotModel) -> Result<ControlBench, CliErro
 }
 
 fn closed_loop(args: &BenchArgs, model: &RobotModel) -> Result<LoopBench, CliError> {
-    let defaults = SimConfig::default();
-    let sim = SimConfig {
-        dt: args.dt,
-        substeps: args.substeps.unwrap_or(defaults.substeps),
-        pgs_iterations: args.pgs_iterations.unwrap_or(defaults.pgs_iterations),
-        ..defaults
-    };
-    let b = bench::bench_loop(model, sim, args.duration, args.repeats).map_err(run_err)?;
+    let b = bench::bench_loop(model, sim_config(args), args.duration, args.repeats).map_err(run_err)?;
     if !args.json {
         println!(
             "loop: real-time factor {:.1} median over {} runs (min {:.1}, max {:.1}) of a {:.1} s trial, dt {} s, {} substeps × {} PGS iterations; trot at {:.3} m/s, CoT {:.4}, STB {:.4}{}; MPC {:.1} solves per simulated s, {:.3} ms each, {:.0} % of the wall time",
