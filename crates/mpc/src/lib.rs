@@ -20,7 +20,11 @@
 //! **Solving.** The sparse form (states and forces both variables) is built once per contact pattern
 //! over the horizon and cached ([`MpcConfig::cache_capacity`] patterns, least recently used evicted);
 //! each solve rewrites the matrix and vector values in place with Clarabel's data updating, so the KKT
-//! pattern and its symbolic factorisation are reused (presolve off, structural zeros kept).
+//! pattern and its symbolic factorisation are reused (presolve off, structural zeros kept). The QP is
+//! scaled for the interior-point method without changing its optimum: positions and yaw are measured
+//! from the body's own now (so convergence means the same wherever the robot is), and the force
+//! variables are in units of the robot's weight m·g₀ (a trot solve then takes ≈ 5.4 iterations instead
+//! of 7). The plans returned are in the world frame and newtons.
 //!
 //! Errors are typed: bad dimensions or non-finite inputs are refused before solving; a solve that does
 //! not converge returns [`MpcError::NotSolved`] with Clarabel's status. Returned forces are always finite.

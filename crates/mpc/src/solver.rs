@@ -176,12 +176,6 @@ pub struct ConvexMpc {
     setups: u64,
 }
 
-/// The QP's origin: the body's position and heading now, as an offset on the state. The dynamics do not
-/// depend on either (positions and yaw only integrate velocities; the linearisation uses the true
-/// angles), so posing the QP relative to them changes no optimum — but it keeps the cost, b and the
-/// solution at the same scale wherever the robot is, and with them Clarabel's relative gap and residual
-/// tests: measured from the world origin, a robot 10 m out had a cost ≈ 10× larger in magnitude and
-/// so a ≈ 10× looser convergence test than one at the start.
 /// Standard gravity (m/s²), for the force unit.
 const STANDARD_GRAVITY: f64 = 9.80665;
 
@@ -193,6 +187,13 @@ fn force_unit(mass: f64) -> f64 {
     mass * STANDARD_GRAVITY
 }
 
+/// The QP's origin: the body's position and heading now, as an offset on the state. The dynamics do not
+/// depend on either (positions and yaw only integrate velocities; the linearisation uses the true
+/// angles), so posing the QP relative to them changes no optimum — but it keeps the cost, b and the
+/// solution at the same scale wherever the robot is, and with them what Clarabel's relative gap and
+/// residual tests allow. Measured from the world origin, their magnitude (and the error they let
+/// through) grew with the distance walked: trot problems up to 6 m out came back more than 0.1 N off
+/// a tight solve (`tests/mpc_numerics.rs`).
 fn qp_origin(state: &BodyState) -> [f64; NX] {
     let mut origin = [0.0; NX];
     origin[2] = state.orientation.z;
