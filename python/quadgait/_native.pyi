@@ -41,7 +41,7 @@ class GaitMap:
 class Sim:
     """The bare simulator: the Go2 (or a quadruped URDF) in Rapier on a terrain."""
 
-    def __init__(self, urdf: Optional[str] = None, terrain: str = "flat", dt: float = 0.001, mu: float = 0.8) -> None: ...
+    def __init__(self, urdf: Optional[str] = None, terrain: str = "flat", dt: float = 0.001, mu: float = 0.8, substeps: Optional[int] = None, pgs_iterations: Optional[int] = None) -> None: ...
     def reset(self, base_pose: Optional[Sequence[float]] = None, q: Optional[Sequence[float]] = None) -> None:
         """Back at rest at time 0: joint angles ``q`` (default home), base at (x, y, z[, qx, qy, qz, qw]) or standing at the origin."""
     def step(self, tau: Sequence[float]) -> npt.NDArray[np.bool_]:

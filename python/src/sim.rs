@@ -26,13 +26,21 @@ fn twelve(argument: &str, values: &[f64]) -> PyResult<[f64; JOINT_COUNT]> {
 #[pymethods]
 impl Sim {
     /// A simulator of `urdf` (default: the embedded Go2) on `terrain`, with time step `dt` (s) and
-    /// friction coefficient `mu`. The robot starts standing in its home pose at the origin.
+    /// friction coefficient `mu`; `substeps` and `pgs_iterations` set Rapier's solver (default: the
+    /// simulator's, 2 substeps of 3 passes). The robot starts standing in its home pose at the origin.
     #[new]
-    #[pyo3(signature = (urdf=None, terrain="flat", dt=0.001, mu=0.8))]
-    fn new(urdf: Option<PathBuf>, terrain: &str, dt: f64, mu: f64) -> PyResult<Sim> {
+    #[pyo3(signature = (urdf=None, terrain="flat", dt=0.001, mu=0.8, substeps=None, pgs_iterations=None))]
+    fn new(urdf: Option<PathBuf>, terrain: &str, dt: f64, mu: f64, substeps: Option<usize>, pgs_iterations: Option<usize>) -> PyResult<Sim> {
         let model = load_model(urdf.as_deref()).map_err(|e| model_error(&e))?;
         let ground = Terrain::parse(terrain).map_err(|e| value_error(format!("terrain: {e}")))?;
-        let config = SimConfig { dt, friction: mu, ..SimConfig::default() };
+        let defaults = SimConfig::default();
+        let config = SimConfig {
+            dt,
+            friction: mu,
+            substeps: substeps.unwrap_or(defaults.substeps),
+            pgs_iterations: pgs_iterations.unwrap_or(defaults.pgs_iterations),
+            ..defaults
+        };
         let mut sim = Simulator::new(&model, &ground, config).map_err(|e| sim_error(&e))?;
         sim.spawn_standing(&home_pose(), 0.0, 0.0).map_err(|e| sim_error(&e))?;
         Ok(Sim { sim, model })

@@ -84,3 +84,20 @@ def test_bad_input_raises_value_error_naming_the_argument(tmp_path):
     broken.write_text("<robot name='x'><link name='a'></robot>")
     with pytest.raises(ValueError, match="broken.urdf"):
         quadgait.Sim(urdf=str(broken))
+
+
+def test_the_solver_settings_default_to_the_simulators_and_are_checked():
+    def stand(**settings):
+        sim = quadgait.Sim(**settings)
+        for k in range(300):
+            sim.step(pd(sim, sim.home_pose + 0.2 * np.sin(0.02 * k)))
+        return sim.state()["q"]
+
+    np.testing.assert_array_equal(stand(), stand(substeps=2, pgs_iterations=3))
+    coarse = stand(substeps=1, pgs_iterations=1)
+    assert not np.array_equal(coarse, stand()), "the setting reaches the solver"
+    np.testing.assert_allclose(coarse, stand(), atol=0.05)  # the same motion, solved more loosely
+    with pytest.raises(ValueError, match="substeps"):
+        quadgait.Sim(substeps=0)
+    with pytest.raises(ValueError, match="pgs_iterations"):
+        quadgait.Sim(pgs_iterations=101)
