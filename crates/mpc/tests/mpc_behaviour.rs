@@ -4,20 +4,12 @@
 #![allow(clippy::needless_range_loop)] // per-leg index loops mirror the tables
 
 use mpc::{discrete_dynamics, BodyState, ConvexMpc, MpcConfig, MpcError, MpcInput, MpcWeights};
-use nalgebra::{Matrix3, SVector, Vector3};
+use nalgebra::{SVector, Vector3};
 
-const MASS: f64 = 16.087;
-const G: f64 = 9.81;
+mod common;
+use common::{feet, go2_input, inertia, G, MASS};
+
 const N: usize = 10;
-
-fn inertia() -> Matrix3<f64> {
-    Matrix3::new(0.1656, 0.0, -0.0156, 0.0, 0.5012, 0.0, -0.0156, 0.0, 0.5621)
-}
-
-/// Feet around the COM at (±0.19, ±0.142, −0.27), FR FL RR RL.
-fn feet() -> [Vector3<f64>; 4] {
-    [Vector3::new(0.19, -0.142, -0.27), Vector3::new(0.19, 0.142, -0.27), Vector3::new(-0.19, -0.142, -0.27), Vector3::new(-0.19, 0.142, -0.27)]
-}
 
 fn rest_state() -> BodyState {
     BodyState { orientation: Vector3::zeros(), position: Vector3::new(0.0, 0.0, 0.27), angular_velocity: Vector3::zeros(), linear_velocity: Vector3::zeros() }
@@ -57,20 +49,7 @@ impl Problem {
     }
 
     fn input(&self) -> MpcInput<'_> {
-        MpcInput {
-            state: self.state,
-            reference: &self.reference,
-            feet: &self.feet,
-            contacts: &self.contacts,
-            normals: [Vector3::z(); 4],
-            mass: MASS,
-            inertia: inertia(),
-            mu: self.mu,
-            f_min: self.f_min,
-            f_max: self.f_max,
-            weights: MpcWeights::default(),
-            gravity: G,
-        }
+        go2_input(self.state, &self.reference, &self.feet, &self.contacts, self.mu, self.f_min, self.f_max)
     }
 }
 

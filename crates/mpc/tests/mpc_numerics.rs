@@ -1,11 +1,13 @@
 //! The MPC's numerics: at the default tolerance the forces are those of a tight solve, and the plan
 //! does not depend on where in the world the robot is.
 
-use mpc::{BodyState, ConvexMpc, MpcConfig, MpcInput, MpcWeights};
-use nalgebra::{Matrix3, Vector3};
+use mpc::{BodyState, ConvexMpc, MpcConfig, MpcInput};
+use nalgebra::Vector3;
+
+mod common;
+use common::{feet, go2_input};
 
 const N: usize = 10;
-const MASS: f64 = 16.087;
 
 /// A trot problem with a disturbed state, varied by `case`: the diagonal pair swaps every 5 steps from
 /// phase `case % 10`, the body tilted, turning, off its height and off the commanded speed.
@@ -33,8 +35,7 @@ impl TrotCase {
                 [0.0, 0.0, state.orientation.z, p.x, p.y, 0.27, 0.0, 0.0, 0.0, v.x, v.y, 0.0]
             })
             .collect();
-        let feet = [Vector3::new(0.19, -0.142, -0.27), Vector3::new(0.19, 0.142, -0.27), Vector3::new(-0.19, -0.142, -0.27), Vector3::new(-0.19, 0.142, -0.27)];
-        TrotCase { state, reference, feet: vec![feet; N], contacts }
+        TrotCase { state, reference, feet: vec![feet(); N], contacts }
     }
 
     /// The same problem with the body (and its reference) moved by `offset`.
@@ -49,21 +50,9 @@ impl TrotCase {
     }
 
     fn input(&self) -> MpcInput<'_> {
-        MpcInput {
-            state: self.state,
-            reference: &self.reference,
-            feet: &self.feet,
-            contacts: &self.contacts,
-            normals: [Vector3::z(); 4],
-            mass: MASS,
-            inertia: Matrix3::new(0.1656, 0.0, -0.0156, 0.0, 0.5012, 0.0, -0.0156, 0.0, 0.5621),
-            mu: 0.6,
-            f_min: 0.0,
-            f_max: 150.0,
-            weights: MpcWeights::default(),
-            gravity: 9.81,
-        }
+        go2_input(self.state, &self.reference, &self.feet, &self.contacts, 0.6, 0.0, 150.0)
     }
+
 }
 
 #[test]
