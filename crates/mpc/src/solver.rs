@@ -346,6 +346,7 @@ impl ConvexMpc {
             });
         }
         let origin = qp_origin(&input.state);
+        let unit = force_unit(input.mass);
         let relative = |x: &[f64; NX]| -> [f64; NX] { std::array::from_fn(|i| x[i] - origin[i]) };
         let x0 = relative(&input.state.to_array());
         self.reference.clear();
@@ -362,14 +363,14 @@ impl ConvexMpc {
         if cache_hit {
             entry.layout.set_stance(input.contacts);
             let layout = &entry.layout;
-            let data = StepData { dynamics: &self.dynamics, x0: &x0, normals: &input.normals, mu: input.mu, f_min: input.f_min, f_max: input.f_max, force_unit: force_unit(input.mass) };
+            let data = StepData { dynamics: &self.dynamics, x0: &x0, normals: &input.normals, mu: input.mu, f_min: input.f_min, f_max: input.f_max, force_unit: unit };
             self.a_values.resize(layout.a.nzval.len(), 0.0);
             self.b.resize(layout.n_eq + layout.n_ineq, 0.0);
             self.p_values.resize(layout.n_vars, 0.0);
             self.q.resize(layout.n_vars, 0.0);
             layout.write_a(&data, &mut self.a_values);
             layout.write_b(&data, &mut self.b);
-            layout.write_cost(&input.weights.state, input.weights.force, force_unit(input.mass), &self.reference, &self.force_reference, &mut self.p_values, &mut self.q);
+            layout.write_cost(&input.weights.state, input.weights.force, unit, &self.reference, &self.force_reference, &mut self.p_values, &mut self.q);
             let update = |e: clarabel::solver::DataUpdateError| MpcError::Setup(e.to_string());
             entry.solver.update_P(&self.p_values).map_err(update)?;
             entry.solver.update_q(&self.q).map_err(update)?;
@@ -394,7 +395,7 @@ impl ConvexMpc {
         for k in 0..n {
             for leg in 0..4 {
                 self.plan_forces[k][leg] = match layout.force_offset[k][leg] {
-                    Some(o) if layout.stance[k][leg] => Vector3::new(z[o], z[o + 1], z[o + 2]) * force_unit(input.mass),
+                    Some(o) if layout.stance[k][leg] => Vector3::new(z[o], z[o + 1], z[o + 2]) * unit,
                     _ => Vector3::zeros(),
                 };
             }
@@ -420,14 +421,15 @@ impl ConvexMpc {
     fn insert(&mut self, key: u128, input: &MpcInput<'_>, x0: &[f64; NX]) -> Result<usize, MpcError> {
         let mut layout = if self.config.fixed_structure { Layout::new(&vec![[true; 4]; input.contacts.len()]) } else { Layout::new(input.contacts) };
         layout.set_stance(input.contacts);
-        let data = StepData { dynamics: &self.dynamics, x0, normals: &input.normals, mu: input.mu, f_min: input.f_min, f_max: input.f_max, force_unit: force_unit(input.mass) };
+        let unit = force_unit(input.mass);
+        let data = StepData { dynamics: &self.dynamics, x0, normals: &input.normals, mu: input.mu, f_min: input.f_min, f_max: input.f_max, force_unit: unit };
         let mut a: CscMatrix<f64> = layout.a.clone();
         layout.write_a(&data, &mut a.nzval);
         let mut b = vec![0.0; layout.n_eq + layout.n_ineq];
         layout.write_b(&data, &mut b);
         let mut p = layout.p.clone();
         let mut q = vec![0.0; layout.n_vars];
-        layout.write_cost(&input.weights.state, input.weights.force, force_unit(input.mass), &self.reference, &self.force_reference, &mut p.nzval, &mut q);
+        layout.write_cost(&input.weights.state, input.weights.force, unit, &self.reference, &self.force_reference, &mut p.nzval, &mut q);
         let solver = DefaultSolver::new(&p, &q, &a, &b, &layout.cones(), settings(&self.config)).map_err(|e| MpcError::Setup(e.to_string()))?;
         self.setups += 1;
         let entry = Entry { key, layout, solver, last_used: self.clock };
