@@ -56,6 +56,8 @@ fn bad_names_numbers_and_gait_parameters() {
         (&["push", "--impulse", "-1"], &["--impulse", "-1 N·s"]),
         (&["push", "--max", "0"], &["--max"]),
         (&["bench", "sim", "--steps", "0"], &["--steps"]),
+        (&["bench", "loop", "--substeps", "0"], &["--substeps", "0 is outside 1..=100"]),
+        (&["bench", "sim", "--pgs-iterations", "101"], &["--pgs-iterations", "101"]),
         (&["strategy", "--map", "/no/such/map.json"], &["--map", "/no/such/map.json"]),
     ];
     for (args, expected) in cases {
