@@ -7,6 +7,8 @@ use quadgait_gait_core::{Contact, GaitId, GaitScheduler, LegContacts};
 use quadgait_model::{Ground, RobotModel, RobotState, JOINT_COUNT, LEG_COUNT};
 use quadgait_mpc::{ConvexMpc, MpcError};
 
+use crate::executor::{InlineMpc, MpcExecutor};
+
 use crate::config::{ConfigError, ControllerConfig};
 use crate::model::ControllerModel;
 use crate::workspace::PlanWorkspace;
@@ -68,11 +70,18 @@ pub struct Telemetry {
 pub struct LocomotionController {
     pub(crate) model: ControllerModel,
     pub(crate) state: ControllerState,
-    pub(crate) mpc: ConvexMpc,
+    /// The inline MPC (taken out of its place only inside `tick`).
+    pub(crate) mpc: Option<InlineMpc>,
     pub(crate) plan: PlanWorkspace,
 }
 
+const INLINE: &str = "the inline MPC is in place outside a tick";
+
 impl LocomotionController {
+    fn inline(&self) -> &InlineMpc {
+        self.mpc.as_ref().expect(INLINE)
+    }
+
     /// A controller for `robot` that starts standing, with `gait` ready to start.
     pub fn new(robot: &RobotModel, config: ControllerConfig, gait: GaitId) -> Result<Self, ControlError> {
         LocomotionController::from_model(ControllerModel::new(robot, config)?, gait)
@@ -85,7 +94,7 @@ impl LocomotionController {
         let mpc = ConvexMpc::new(config.mpc)?;
         let plan = PlanWorkspace::new(config.mpc.horizon);
         let state = ControllerState::initial(scheduler, model.mass * config.gravity);
-        Ok(LocomotionController { model, state, mpc, plan })
+        Ok(LocomotionController { model, state, mpc: Some(InlineMpc::new(mpc)), plan })
     }
 
     /// The settings.
@@ -138,14 +147,14 @@ impl LocomotionController {
     /// data (which problems its cached solvers were built from: Clarabel's answers depend on that in
     /// the last bits).
     pub fn snapshot(&self) -> ControllerSnapshot {
-        ControllerSnapshot { state: self.state.clone(), mpc: self.mpc.cache_state() }
+        ControllerSnapshot { state: self.state.clone(), mpc: self.inline().mpc.cache_state() }
     }
 
     /// Puts back a [`snapshot`](Self::snapshot) of a controller with the same model (this one or
     /// another); the ticks that follow are those that followed the snapshot, bit for bit. Rebuilds the
     /// MPC's cached solvers, so it allocates: not for a real-time loop.
     pub fn restore(&mut self, snapshot: &ControllerSnapshot) -> Result<(), ControlError> {
-        self.mpc.restore_cache(&snapshot.mpc)?;
+        self.mpc.as_mut().expect(INLINE).mpc.restore_cache(&snapshot.mpc)?;
         self.state = snapshot.state.clone();
         Ok(())
     }
@@ -173,11 +182,23 @@ impl LocomotionController {
     /// One control tick: the torques (canonical order, clamped to the effort limits) for the measured
     /// state `m` on `ground`.
     pub fn tick(&mut self, m: &RobotState, ground: &dyn Ground) -> Result<[f64; JOINT_COUNT], ControlError> {
+        let mut inline = self.mpc.take().expect(INLINE);
+        let result = self.tick_with(m, ground, &mut inline);
+        self.mpc = Some(inline);
+        result
+    }
+
+    /// [`tick`](Self::tick) with the MPC solved by `executor` instead of inline. A solution that is not
+    /// ready when the tick polls is applied on the tick it arrives (counted in
+    /// [`ControllerStats::mpc_late`]); meanwhile the forces of the last plan are kept and no new solve
+    /// starts ([`ControllerStats::mpc_skipped`]). An executor that always has the solution at the first
+    /// poll gives exactly [`tick`](Self::tick)'s torques.
+    pub fn tick_with(&mut self, m: &RobotState, ground: &dyn Ground, executor: &mut dyn MpcExecutor) -> Result<[f64; JOINT_COUNT], ControlError> {
         if !m.is_finite() {
             return Err(ControlError::NonFiniteMeasurement(m.time));
         }
         let (body, contacts, previous) = self.schedule(m, ground);
-        self.plan_forces(m, &body, ground, &contacts, &previous)?;
+        self.plan_forces(m, &body, ground, &contacts, &previous, executor)?;
         let mut tau = [0.0; JOINT_COUNT];
         let gravity_base = body.r.transpose() * Vector3::new(0.0, 0.0, -self.model.config.gravity);
         for leg in 0..LEG_COUNT {

@@ -19,6 +19,7 @@ mod balance;
 mod body;
 mod config;
 mod controller;
+mod executor;
 mod legs;
 mod model;
 mod plan;
@@ -29,6 +30,7 @@ mod workspace;
 
 pub use config::{ConfigError, ControllerConfig, InertiaModel, PeriodRule, SwingConfig};
 pub use controller::{ControlError, LocomotionController, Telemetry};
+pub use executor::MpcExecutor;
 pub use model::ControllerModel;
 pub use state::{Command, ControllerSnapshot, ControllerState, ControllerStats, Mode};
 pub use swing::{foothold, swing_point, FootholdInput, SwingPoint};

@@ -9,17 +9,20 @@ use quadgait_mpc::{BodyState, MpcInput, SolveStatus};
 use crate::balance::{balance_forces, BalanceInput};
 use crate::body::BodyFrame;
 use crate::controller::{ControlError, LocomotionController};
+use crate::executor::MpcExecutor;
 use crate::schedule::ground_velocity;
 use crate::state::Mode;
 
 impl LocomotionController {
     /// Runs the stage: after it, `state.forces` hold the forces of this tick.
-    pub(crate) fn plan_forces(&mut self, m: &RobotState, body: &BodyFrame, ground: &dyn Ground, contacts: &LegContacts, previous: &LegContacts) -> Result<(), ControlError> {
+    pub(crate) fn plan_forces(&mut self, m: &RobotState, body: &BodyFrame, ground: &dyn Ground, contacts: &LegContacts, previous: &LegContacts, executor: &mut dyn MpcExecutor) -> Result<(), ControlError> {
+        // A solution that was not ready when its solve was submitted.
+        self.collect_mpc(executor)?;
         let ticks_per_mpc = self.model.config.ticks_per_mpc();
         // A stance never starts on forces planned for another contact pattern.
         let contact_changed = contacts != previous;
         if self.state.forces_age + 1 >= ticks_per_mpc || contact_changed || self.state.tick == 0 {
-            self.run_mpc(m, body, ground, contacts)?;
+            self.run_mpc(m, body, ground, contacts, executor)?;
         } else {
             self.state.forces_age += 1;
         }
@@ -64,7 +67,13 @@ impl LocomotionController {
 
     /// One MPC solve: the contact schedule, the reference and the lever arms over the horizon, the
     /// solve, and what its status means for the forces.
-    fn run_mpc(&mut self, m: &RobotState, body: &BodyFrame, ground: &dyn Ground, contacts: &LegContacts) -> Result<(), ControlError> {
+    fn run_mpc(&mut self, m: &RobotState, body: &BodyFrame, ground: &dyn Ground, contacts: &LegContacts, executor: &mut dyn MpcExecutor) -> Result<(), ControlError> {
+        if self.state.mpc_pending.is_some() {
+            // The last solve is still running: keep its predecessor's forces.
+            self.state.stats.mpc_skipped += 1;
+            self.state.forces_age += 1;
+            return Ok(());
+        }
         self.contact_schedule(contacts);
         self.reference_trajectory(body, ground);
         let normals = self.lever_arms(body, ground);
@@ -87,13 +96,28 @@ impl LocomotionController {
             gravity: config.gravity,
         };
         s.stats.mpc_solves += 1;
-        let solution = self.mpc.solve(&input)?;
+        executor.submit(&input)?;
+        s.mpc_pending = Some(s.tick);
+        self.collect_mpc(executor)
+    }
+
+    /// Applies the pending solve's solution if the executor has it: what its status means for the forces.
+    fn collect_mpc(&mut self, executor: &mut dyn MpcExecutor) -> Result<(), ControlError> {
+        let Some(submitted) = self.state.mpc_pending else { return Ok(()) };
+        let Some(result) = executor.poll() else { return Ok(()) };
+        let s = &mut self.state;
+        s.mpc_pending = None;
+        let solution = result?;
+        let late = (s.tick - submitted) as usize;
+        if late > 0 {
+            s.stats.mpc_late += 1;
+        }
         s.last_mpc_time = solution.solve_time;
         s.stats.mpc_time += solution.solve_time;
         s.stats.mpc_max_time = s.stats.mpc_max_time.max(solution.solve_time);
         if solution.status.has_plan() {
             s.forces = solution.forces;
-            s.forces_age = 0;
+            s.forces_age = late;
             s.mpc_ok = true;
             if solution.status == SolveStatus::SolvedInaccurately {
                 s.stats.mpc_almost_solved += 1;
@@ -103,8 +127,9 @@ impl LocomotionController {
             s.mpc_ok = false;
             s.forces_age += 1;
             // Swing feet never get force, whatever plan is kept.
+            let contacts = self.plan.contacts[0];
             for leg in 0..LEG_COUNT {
-                if !w.contacts[0][leg] {
+                if !contacts[leg] {
                     s.forces[leg] = Vector3::zeros();
                 }
             }

@@ -58,6 +58,10 @@ pub struct ControllerStats {
     pub mpc_max_time: Duration,
     /// Ticks on which at least one torque hit its limit.
     pub saturated_ticks: u64,
+    /// Solutions that arrived after the tick that submitted their problem ([`MpcExecutor`](crate::MpcExecutor) off the loop).
+    pub mpc_late: u64,
+    /// MPC periods without a new solve because the last one was still running.
+    pub mpc_skipped: u64,
 }
 
 /// Everything that changes from tick to tick, but the MPC's solver cache (see [`ControllerSnapshot`]).
@@ -83,6 +87,8 @@ pub struct ControllerState {
     /// Control ticks since `forces` were planned.
     pub(crate) forces_age: usize,
     pub(crate) mpc_ok: bool,
+    /// The tick whose MPC solve has not come back yet.
+    pub(crate) mpc_pending: Option<u64>,
     pub(crate) last_mpc_time: Duration,
     pub(crate) tick: u64,
     pub(crate) stats: ControllerStats,
@@ -117,6 +123,7 @@ impl ControllerState {
             forces: [Vector3::new(0.0, 0.0, weight / 4.0); LEG_COUNT],
             forces_age: 0,
             mpc_ok: true,
+            mpc_pending: None,
             last_mpc_time: Duration::ZERO,
             tick: 0,
             stats: ControllerStats::default(),

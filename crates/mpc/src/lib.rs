@@ -38,8 +38,10 @@
 mod config;
 mod dynamics;
 mod layout;
+mod problem;
 mod solver;
 
 pub use config::{ForceRegularization, MpcConfig, MpcWeights};
 pub use dynamics::{discrete_dynamics, euler_rate_inverse, DiscreteDynamics};
+pub use problem::MpcProblem;
 pub use solver::{BodyState, ConvexMpc, MpcCacheState, MpcError, MpcInput, MpcSolution, SolveStatus, STATE_DIM};

@@ -1,0 +1,40 @@
+//! Where the controller's MPC problems are solved: inline (the default, [`LocomotionController::tick`]
+//! solves in the tick) or elsewhere through an [`MpcExecutor`]
+//! ([`LocomotionController::tick_with`]), e.g. a solver thread of a robot's real-time loop.
+//!
+//! [`LocomotionController::tick`]: crate::LocomotionController::tick
+//! [`LocomotionController::tick_with`]: crate::LocomotionController::tick_with
+
+use quadgait_mpc::{ConvexMpc, MpcError, MpcInput, MpcSolution};
+
+/// Solves the controller's MPC problems. A tick submits a problem and polls at once; a solution that is
+/// not ready is polled again on later ticks (the controller keeps its forces meanwhile, and starts no
+/// new solve while one is pending).
+pub trait MpcExecutor {
+    /// Starts solving `input` (or solves it now).
+    fn submit(&mut self, input: &MpcInput<'_>) -> Result<(), MpcError>;
+    /// The solution of the submitted problem once it is ready; `None` while it is being solved.
+    fn poll(&mut self) -> Option<Result<MpcSolution, MpcError>>;
+}
+
+/// Solves in the calling thread: `submit` solves, `poll` returns the solution.
+pub(crate) struct InlineMpc {
+    pub(crate) mpc: ConvexMpc,
+    result: Option<Result<MpcSolution, MpcError>>,
+}
+
+impl InlineMpc {
+    pub(crate) fn new(mpc: ConvexMpc) -> InlineMpc {
+        InlineMpc { mpc, result: None }
+    }
+}
+
+impl MpcExecutor for InlineMpc {
+    fn submit(&mut self, input: &MpcInput<'_>) -> Result<(), MpcError> {
+        self.result = Some(self.mpc.solve(input));
+        Ok(())
+    }
+    fn poll(&mut self) -> Option<Result<MpcSolution, MpcError>> {
+        self.result.take()
+    }
+}
