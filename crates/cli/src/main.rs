@@ -45,6 +45,12 @@ enum Command {
     Reproduce(commands::reproduce::ReproduceArgs),
     /// Push recovery: the largest lateral (or forward, backward) shove a gait recovers from.
     Push(commands::robustness::PushArgs),
+    /// The controller on a Go2 (or a simulator) over Unitree SDK2's low-level DDS interface, in real time.
+    Daemon(commands::robot::DaemonArgs),
+    /// quadgait's simulated Go2 served over the Go2's low-level DDS topics (lock-step or wall clock).
+    SimServe(commands::robot::SimServeArgs),
+    /// Send a command to a running daemon's socket (`daemon --listen`).
+    Drive(commands::robot::DriveArgs),
 }
 
 /// A failure to report: bad input (exit 2) or a failed run (exit 1).
@@ -88,6 +94,9 @@ fn main() -> ExitCode {
         Command::Strategy(args) => commands::strategy::strategy(&args),
         Command::Reproduce(args) => commands::reproduce::reproduce(&args),
         Command::Push(args) => commands::robustness::push(&args),
+        Command::Daemon(args) => commands::robot::daemon(&args),
+        Command::SimServe(args) => commands::robot::sim_serve(&args),
+        Command::Drive(args) => commands::robot::drive(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -93,7 +93,7 @@ impl DdsNetwork {
 
     /// A server's side (a simulator): LowCmd in, LowState out.
     pub fn server_link(&self) -> Result<ServerLink, TransportError> {
-        Ok(Link { receiver: Box::new(self.reader::<LowCmd>(LOW_CMD_TOPIC, LOW_CMD_TYPE, &self.best_effort)?), sender: Box::new(self.writer::<LowState>(LOW_STATE_TOPIC, LOW_STATE_TYPE, &self.best_effort)?) })
+        Ok(Link { receiver: Box::new(self.reader::<LowCmd>(LOW_CMD_TOPIC, LOW_CMD_TYPE, &self.reliable)?), sender: Box::new(self.writer::<LowState>(LOW_STATE_TOPIC, LOW_STATE_TYPE, &self.best_effort)?) })
     }
 }
 

@@ -8,13 +8,26 @@
 //!   process ([`local_link`]) for tests without a network.
 #![warn(missing_docs)]
 
+mod command;
 mod crc;
+pub mod daemon;
 pub mod dds;
+pub mod mpc_thread;
 mod msg;
+mod pilot;
 mod remote;
+pub mod rt;
+mod safety;
+pub mod socket;
+pub mod sim_serve;
+mod strategy;
 pub mod transport;
 
+pub use command::{Action, CommandLimits, CommandMessage, CommandRefused, DriveCommand, Motion};
 pub use crc::{crc32_core, crc32_of_cmd, crc32_of_state, pack_cmd, pack_state, LOW_CMD_PACKED, LOW_STATE_PACKED};
 pub use msg::*;
 pub use remote::{Key, WirelessRemote};
 pub use transport::{local_link, Link, Receiver, RobotLink, Sender, ServerLink, TransportError};
+pub use pilot::{Phase, Pilot, PilotConfig, PilotTelemetry, LIE_DOWN_LEG};
+pub use safety::{readings, Fault, SafetyLimits, JOINT_NAMES};
+pub use strategy::MapStrategy;

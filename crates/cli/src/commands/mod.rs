@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod introspect;
 pub mod reproduce;
+pub mod robot;
 pub mod robustness;
 pub mod locomotion;
 pub mod sim;

@@ -1,0 +1,284 @@
+//! `quadgait daemon`, `quadgait sim-serve` and `quadgait drive`: the controller on a Go2 (or a
+//! simulator serving one) over Unitree SDK2's low-level DDS interface, and its command client.
+
+use std::io::IsTerminal;
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use quadgait_gait_core::GaitId;
+use quadgait_model::{RobotModel, TerrainSpec};
+use quadgait_robot::daemon::{Daemon, DaemonConfig};
+use quadgait_robot::dds::DdsNetwork;
+use quadgait_robot::sim_serve::{serve, Pacing, ServeConfig, SimServer};
+use quadgait_robot::{Action, CommandMessage, MapStrategy, Motion, PilotConfig};
+
+use super::introspect::parse_gait;
+use super::print_json;
+use crate::CliError;
+
+/// Where DDS runs.
+#[derive(Args, Debug, Clone)]
+pub struct NetworkArgs {
+    /// The network interface DDS uses: `lo` for a simulator on this machine (inside a private network
+    /// namespace: `unshare -n`), the Ethernet interface wired to the robot for a Go2.
+    #[arg(long, default_value = "lo")]
+    network: String,
+    /// The DDS domain: 1 for unitree_mujoco and `quadgait sim-serve`, 0 for a Go2.
+    #[arg(long, default_value_t = 1)]
+    domain: u16,
+}
+
+#[derive(Args, Debug)]
+pub struct DaemonArgs {
+    #[command(flatten)]
+    net: NetworkArgs,
+    /// Control loop rate (Hz).
+    #[arg(long, default_value_t = 500.0)]
+    rate: f64,
+    /// The gait to walk in (without --strategy; a remote's or a client's command changes it).
+    #[arg(long, value_parser = parse_gait)]
+    gait: Option<GaitId>,
+    /// Walk at this forward speed once standing (m/s); without it the robot stands until told to walk.
+    #[arg(long)]
+    speed: Option<f64>,
+    /// Lateral speed (m/s, positive left).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    lateral: f64,
+    /// Yaw rate (rad/s, positive left).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    yaw_rate: f64,
+    /// Stop, lie down and exit after walking this long (s).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Pick the gait from this velocity-gait map (`quadgait map`'s map.json) and the estimated ground.
+    #[arg(long)]
+    strategy: Option<PathBuf>,
+    /// The map's energy–stability weight c, with --strategy.
+    #[arg(long, default_value_t = 0.5)]
+    c: f64,
+    /// The JSON-lines command socket (`quadgait drive`), on 127.0.0.1 only.
+    #[arg(long)]
+    listen: Option<SocketAddr>,
+    /// Lock-step with `sim-serve --lockstep`: each period waits for the answer to the last command.
+    #[arg(long)]
+    lockstep: bool,
+    /// Do not ask for SCHED_FIFO and locked memory.
+    #[arg(long)]
+    no_realtime: bool,
+    /// Damping and exit when no LowState came for this long (ms).
+    #[arg(long, default_value_t = 50.0)]
+    state_timeout: f64,
+    /// How long to wait for the first LowState (s).
+    #[arg(long, default_value_t = 10.0)]
+    wait: f64,
+    /// Contact trust from the foot force sensors (Go2 EDU): 0 below LOW, 1 above HIGH (LowState units).
+    #[arg(long, value_delimiter = ',', num_args = 2)]
+    foot_force_trust: Option<Vec<f64>>,
+    /// Ignore the wireless remote.
+    #[arg(long)]
+    no_remote: bool,
+    /// Write the run summary as JSON to this file too.
+    #[arg(long)]
+    summary: Option<PathBuf>,
+}
+
+fn input(e: impl std::fmt::Display) -> CliError {
+    CliError::Input(e.to_string())
+}
+
+fn network(net: &NetworkArgs) -> Result<DdsNetwork, CliError> {
+    DdsNetwork::join(net.domain, &net.network).map_err(|e| CliError::Input(format!("--network {} --domain {}: {e}", net.network, net.domain)))
+}
+
+fn interrupt_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let set = flag.clone();
+    let _ = ctrlc::set_handler(move || set.store(true, Ordering::SeqCst));
+    flag
+}
+
+pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
+    if !(args.rate.is_finite() && (50.0..=2000.0).contains(&args.rate)) {
+        return Err(input(format!("--rate: {} Hz is outside [50, 2000] Hz", args.rate)));
+    }
+    if args.duration.is_some_and(|d| !(d.is_finite() && d > 0.0)) {
+        return Err(input("--duration: must be a positive number of seconds"));
+    }
+    let mut pilot = PilotConfig::at_rate(args.rate);
+    pilot.start = Motion { forward: args.speed.unwrap_or(0.0), lateral: args.lateral, yaw_rate: args.yaw_rate, gait: args.gait.or(if args.strategy.is_some() { None } else { Some(GaitId::Trot) }) };
+    pilot.walk_at_start = args.speed.is_some();
+    pilot.walk_duration = args.duration;
+    pilot.state_timeout = args.state_timeout / 1e3;
+    pilot.remote = !args.no_remote;
+    pilot.foot_force_trust = args.foot_force_trust.as_ref().map(|v| [v[0], v[1]]);
+    let strategy = match &args.strategy {
+        Some(path) => Some(MapStrategy::load(path, args.c, 1.0).map_err(|e| CliError::Input(format!("--strategy {e}")))?),
+        None => None,
+    };
+    let mut config = DaemonConfig::new(pilot);
+    config.lockstep = args.lockstep;
+    config.real_time_priority = (!args.no_realtime).then_some(80);
+    config.wait_for_state = Duration::from_secs_f64(args.wait.max(0.0));
+    config.listen = args.listen;
+    if let Some(a) = args.listen
+        && !a.ip().is_loopback()
+    {
+        return Err(input(format!("--listen {a}: the command socket listens on 127.0.0.1 only")));
+    }
+    if let Some(p) = &args.summary {
+        super::check_output_file("--summary", p)?;
+    }
+    let model = RobotModel::go2();
+    let dds = network(&args.net)?;
+    let link = dds.robot_link().map_err(|e| CliError::Run(e.to_string()))?;
+    let stop = interrupt_flag();
+    eprintln!("quadgait daemon: waiting for LowState on {} (domain {}) …", args.net.network, args.net.domain);
+    let mut daemon = Daemon::start(&model, config, link, strategy, stop).map_err(|e| match e {
+        quadgait_robot::daemon::DaemonError::Config(m) => CliError::Input(m),
+        other => CliError::Run(other.to_string()),
+    })?;
+    let tty = std::io::stderr().is_terminal();
+    let mut last = Instant::now() - Duration::from_secs(10);
+    while !daemon.is_finished() {
+        std::thread::sleep(Duration::from_millis(100));
+        let every = if tty { Duration::from_millis(200) } else { Duration::from_secs(2) };
+        if last.elapsed() >= every {
+            last = Instant::now();
+            let s = daemon.status();
+            let t = s.telemetry;
+            let line = format!(
+                "{:<8} t {:6.1} s  v {:5.2} m/s (cmd {:4.2})  gait {:<8} incline {:5.1}°  period p99 {:.2} ms  overruns {}",
+                s.phase.map_or("-", |p| p.name()),
+                t.time,
+                t.forward_speed,
+                t.speed_command,
+                t.gait.map_or("-".to_string(), |g| g.to_string()),
+                t.incline_deg,
+                s.period_p99,
+                s.overruns
+            );
+            if tty { eprint!("\r{line}") } else { eprintln!("{line}") }
+        }
+    }
+    if tty {
+        eprintln!();
+    }
+    let summary = daemon.join().map_err(|e| CliError::Run(e.to_string()))?;
+    eprintln!(
+        "quadgait daemon: {} — loop period p50 {:.3} / p99 {:.3} / max {:.3} ms, jitter p99 {:.3} ms, {} overruns; MPC {} solves, mean {:.2} ms, max {:.2} ms; {:.1} m in {:.1} s walking; {:.0} J",
+        summary.exit, summary.period.p50, summary.period.p99, summary.period.max, summary.jitter.p99, summary.overruns, summary.mpc_solves, summary.mpc_mean_ms, summary.mpc_max_ms, summary.distance, summary.walk_time, summary.energy
+    );
+    if let Some(p) = &args.summary {
+        std::fs::write(p, serde_json::to_string_pretty(&summary).expect("serialisable") + "\n").map_err(|e| CliError::Run(format!("--summary {}: {e}", p.display())))?;
+    }
+    print_json(&summary)?;
+    if summary.fault { Err(CliError::Run(format!("damping: {}", summary.exit))) } else { Ok(()) }
+}
+
+#[derive(Args, Debug)]
+pub struct SimServeArgs {
+    #[command(flatten)]
+    net: NetworkArgs,
+    /// One LowState period of physics per LowCmd (deterministic, for tests), instead of the wall clock.
+    #[arg(long)]
+    lockstep: bool,
+    /// Real-time factor of the wall-clock pacing.
+    #[arg(long, default_value_t = 1.0)]
+    rate: f64,
+    /// Terrain: flat, slope:DEG, flat-slope, continuous-slope, up-down, friction-change[:at=3,mu=0.4].
+    #[arg(long, default_value = "flat")]
+    terrain: TerrainSpec,
+    /// Simulated seconds to serve (default: until SIGINT).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Seed of the sensor noise.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Simulate foot force sensors (the Go2 EDU's), reported in newtons in LowState.foot_force.
+    #[arg(long)]
+    foot_forces: bool,
+    /// Stop publishing LowState at this simulated time (s), for --pause-for seconds (a loss test).
+    #[arg(long)]
+    pause_at: Option<f64>,
+    /// Length of the pause (s).
+    #[arg(long, default_value_t = 1.0)]
+    pause_for: f64,
+    /// Falls count after this simulated time (s).
+    #[arg(long, default_value_t = 5.0)]
+    grace: f64,
+    /// Write the true base state at 50 Hz as JSON lines (t, pos, vel).
+    #[arg(long)]
+    log: Option<PathBuf>,
+}
+
+pub fn sim_serve(args: &SimServeArgs) -> Result<(), CliError> {
+    if !(args.rate.is_finite() && args.rate > 0.0) {
+        return Err(input(format!("--rate: {} is not a positive real-time factor", args.rate)));
+    }
+    if let Some(p) = &args.log {
+        super::check_output_file("--log", p)?;
+    }
+    let mut config = ServeConfig { pacing: if args.lockstep { Pacing::LockStep } else { Pacing::WallClock { rate: args.rate } }, terrain: args.terrain.clone(), seed: args.seed, duration: args.duration, pause_at: args.pause_at, pause_for: args.pause_for, fall_grace: args.grace, ..ServeConfig::default() };
+    config.sensors.foot_forces = args.foot_forces;
+    // The LowCmd's way over DDS is the command's delay now: the motors' own 2 ms is not added again.
+    config.sim.actuators.command_delay = 0.0;
+    let model = RobotModel::go2();
+    let server = SimServer::new(&model, config).map_err(input)?;
+    let dds = network(&args.net)?;
+    let link = dds.server_link().map_err(|e| CliError::Run(e.to_string()))?;
+    let stop = interrupt_flag();
+    eprintln!("quadgait sim-serve: the Go2 on {} (domain {}), {}", args.net.network, args.net.domain, if args.lockstep { "lock-step" } else { "wall clock" });
+    let summary = serve(server, link, &stop).map_err(CliError::Run)?;
+    if let Some(p) = &args.log {
+        let text: String = summary.log.iter().map(|s| serde_json::to_string(s).expect("serialisable") + "\n").collect();
+        std::fs::write(p, text).map_err(|e| CliError::Run(format!("--log {}: {e}", p.display())))?;
+    }
+    print_json(&summary)
+}
+
+#[derive(Args, Debug)]
+pub struct DriveArgs {
+    /// The daemon's command socket (its --listen).
+    #[arg(long, default_value = "127.0.0.1:7447")]
+    to: SocketAddr,
+    /// Forward speed (m/s).
+    #[arg(long, allow_negative_numbers = true)]
+    speed: Option<f64>,
+    /// Lateral speed (m/s).
+    #[arg(long, allow_negative_numbers = true)]
+    lateral: Option<f64>,
+    /// Yaw rate (rad/s).
+    #[arg(long, allow_negative_numbers = true)]
+    yaw_rate: Option<f64>,
+    /// Gait.
+    #[arg(long, value_parser = parse_gait)]
+    gait: Option<GaitId>,
+    /// Start walking.
+    #[arg(long)]
+    walk: bool,
+    /// Stop, lie down and exit.
+    #[arg(long)]
+    stop: bool,
+    /// Damping now (emergency stop).
+    #[arg(long)]
+    damp: bool,
+}
+
+pub fn drive(args: &DriveArgs) -> Result<(), CliError> {
+    let action = match (args.walk, args.stop, args.damp) {
+        (false, false, false) => None,
+        (true, false, false) => Some(Action::Walk),
+        (false, true, false) => Some(Action::Stop),
+        (false, false, true) => Some(Action::Damp),
+        _ => return Err(input("--walk, --stop and --damp: give at most one")),
+    };
+    let message = CommandMessage { forward: args.speed, lateral: args.lateral, yaw_rate: args.yaw_rate, gait: args.gait, action };
+    let reply = quadgait_robot::socket::send(args.to, &message).map_err(CliError::Run)?;
+    println!("{reply}");
+    let value: serde_json::Value = serde_json::from_str(&reply).map_err(|e| CliError::Run(format!("reply {reply}: {e}")))?;
+    if value["ok"].as_bool() == Some(true) { Ok(()) } else { Err(CliError::Input(format!("refused: {}", value["error"].as_str().unwrap_or("?")))) }
+}

@@ -1,0 +1,413 @@
+//! The daemon: the pilot in a real-time loop, with the transport, the command socket and the records
+//! on threads of their own. The loop thread runs at the configured rate to absolute deadlines
+//! (`SCHED_FIFO` and locked memory when permitted), counts overruns and skips missed periods instead
+//! of bunching them, and feeds the measured period to the estimator. Between it and every other
+//! thread there are only lock-free hand-offs (triple buffers, SPSC rings): it never allocates, takes
+//! a blocking lock or does I/O. The MPC solves on a thread of its own ([`crate::mpc_thread`]).
+
+use std::net::SocketAddr;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Arc;
+use std::thread;
+use std::time::Duration;
+
+use quadgait_model::RobotModel;
+use serde::Serialize;
+use triple_buffer::triple_buffer;
+
+use crate::command::{Action, CommandMessage};
+use crate::mpc_thread::ThreadedMpc;
+use crate::msg::{LowCmd, LowState};
+use crate::pilot::{Phase, Pilot, PilotConfig, PilotTelemetry};
+use crate::rt::{now_ns, request_real_time, sleep_until, Histogram, RealTimeGrant};
+use crate::strategy::MapStrategy;
+use crate::transport::RobotLink;
+
+/// How the daemon runs.
+#[derive(Clone, Debug)]
+pub struct DaemonConfig {
+    /// The pilot (its period is the loop's).
+    pub pilot: PilotConfig,
+    /// Lock-step: each period waits for the LowState that answers the last LowCmd (against
+    /// `sim-serve --lockstep`: bit-identical runs); the estimator gets the nominal period.
+    pub lockstep: bool,
+    /// Ask for `SCHED_FIFO` at this priority (and locked memory); `None`: normal scheduling.
+    pub real_time_priority: Option<i32>,
+    /// How long to wait for the first LowState.
+    pub wait_for_state: Duration,
+    /// The longest the loop waits for an MPC solution in the period that submitted it.
+    pub mpc_budget: Duration,
+    /// The JSON-lines command socket (127.0.0.1 only).
+    pub listen: Option<SocketAddr>,
+    /// How long damping is held before the daemon exits after a fault (s).
+    pub damping_hold: f64,
+}
+
+impl DaemonConfig {
+    /// The defaults around `pilot`.
+    pub fn new(pilot: PilotConfig) -> DaemonConfig {
+        let budget = Duration::from_secs_f64(pilot.period * 0.6);
+        DaemonConfig { pilot, lockstep: false, real_time_priority: Some(80), wait_for_state: Duration::from_secs(10), mpc_budget: budget, listen: None, damping_hold: 0.5 }
+    }
+}
+
+/// The daemon failed to start or run.
+#[derive(Debug, thiserror::Error)]
+pub enum DaemonError {
+    /// Bad settings.
+    #[error("{0}")]
+    Config(String),
+    /// No LowState came.
+    #[error("no LowState arrived within {0:?} (is the robot or the simulator up, on this interface and domain?)")]
+    NoState(Duration),
+    /// A thread could not start or failed.
+    #[error("{0}")]
+    Thread(String),
+}
+
+/// A duration summary in milliseconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Timing {
+    /// Median (ms).
+    pub p50: f64,
+    /// 99th percentile (ms).
+    pub p99: f64,
+    /// Largest (ms).
+    pub max: f64,
+    /// Samples.
+    pub count: u64,
+}
+
+impl Timing {
+    fn of(h: &Histogram) -> Timing {
+        let ms = |d: Duration| d.as_secs_f64() * 1e3;
+        Timing { p50: ms(h.quantile(0.5)), p99: ms(h.quantile(0.99)), max: ms(h.max()), count: h.count() }
+    }
+}
+
+/// What a daemon run did.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct DaemonSummary {
+    /// How it ended: "finished" or the fault.
+    pub exit: String,
+    /// Whether it ended on a fault (the daemon exits non-zero).
+    pub fault: bool,
+    /// The phase it ended in.
+    pub phase: String,
+    /// Real-time scheduling: `SCHED_FIFO` granted.
+    pub sched_fifo: bool,
+    /// Memory locked.
+    pub memory_locked: bool,
+    /// Warnings about real-time scheduling.
+    pub warnings: Vec<String>,
+    /// Wake-to-wake loop periods.
+    pub period: Timing,
+    /// |period − nominal| (ms), the jitter.
+    pub jitter: Timing,
+    /// Work per period (read, pilot, hand-off).
+    pub compute: Timing,
+    /// Periods that ended after the next deadline.
+    pub overruns: u64,
+    /// Periods skipped after overruns.
+    pub skipped_periods: u64,
+    /// MPC solves.
+    pub mpc_solves: u64,
+    /// Mean MPC solve time (ms).
+    pub mpc_mean_ms: f64,
+    /// Longest MPC solve (ms).
+    pub mpc_max_ms: f64,
+    /// Solutions that came after their period.
+    pub mpc_late: u64,
+    /// LowStates received.
+    pub states_received: u64,
+    /// Distance walked (estimated, m).
+    pub distance: f64,
+    /// Positive mechanical work of the motors (J).
+    pub energy: f64,
+    /// Battery energy (J; zero where the robot does not report power).
+    pub battery_energy: f64,
+    /// Time walking (s).
+    pub walk_time: f64,
+    /// Mean estimated forward speed while walking (m/s).
+    pub mean_speed: f64,
+    /// Gait switches by the strategy.
+    pub strategy_switches: u32,
+    /// PD targets moved to keep their torque within the limits.
+    pub pd_limited: u64,
+}
+
+/// The loop's status, handed to the status line.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LoopStatus {
+    /// The phase.
+    pub phase: Option<Phase>,
+    /// The pilot's telemetry.
+    pub telemetry: PilotTelemetry,
+    /// Period p99 so far (ms).
+    pub period_p99: f64,
+    /// Overruns so far.
+    pub overruns: u64,
+}
+
+#[derive(Clone, Copy)]
+struct Stamped {
+    at_ns: u64,
+    state: LowState,
+}
+
+/// A running daemon: its loop and helper threads.
+pub struct Daemon {
+    stop: Arc<AtomicBool>,
+    status: triple_buffer::Output<LoopStatus>,
+    loop_thread: thread::JoinHandle<Result<DaemonSummary, DaemonError>>,
+    helpers: Vec<thread::JoinHandle<()>>,
+    helpers_stop: Arc<AtomicBool>,
+}
+
+/// Lock-step: a command is sent again when its answer has not come within this (ns).
+const LOCKSTEP_RESEND_NS: u64 = 5_000_000;
+
+/// The command socket's hand-off capacity.
+const COMMAND_QUEUE: usize = 64;
+
+impl Daemon {
+    /// Starts the daemon on `link`: waits for the first LowState, then the loop runs until the pilot
+    /// finishes. `stop` (e.g. set by SIGINT) asks it to stop and lie down.
+    pub fn start(model: &RobotModel, config: DaemonConfig, link: RobotLink, strategy: Option<MapStrategy>, stop: Arc<AtomicBool>) -> Result<Daemon, DaemonError> {
+        let pilot = Pilot::new(model, config.pilot.clone(), strategy).map_err(DaemonError::Config)?;
+        let budget = if config.lockstep { None } else { Some(config.mpc_budget) };
+        let mut mpc = ThreadedMpc::start(config.pilot.controller.mpc, budget).map_err(|e| DaemonError::Config(format!("mpc: {e}")))?;
+        let helpers_stop = Arc::new(AtomicBool::new(false));
+        let mut helpers = Vec::new();
+        let RobotLink { mut receiver, mut sender } = link;
+
+        // The transport's reader: every LowState into the triple buffer, stamped on arrival.
+        let (mut state_in, mut state_out) = triple_buffer(&Stamped { at_ns: 0, state: LowState::default() });
+        let received = Arc::new(AtomicU64::new(0));
+        {
+            let (stop, received) = (helpers_stop.clone(), received.clone());
+            helpers.push(spawn("quadgait-lowstate", move || {
+                let mut seq = 0;
+                while !stop.load(Ordering::Relaxed) {
+                    match receiver.recv(Duration::from_millis(5)) {
+                        Ok(Some(state)) => {
+                            seq += 1;
+                            state_in.write(Stamped { at_ns: now_ns(), state });
+                            received.store(seq, Ordering::Release);
+                        }
+                        Ok(None) => {}
+                        Err(e) => {
+                            eprintln!("quadgait daemon: LowState reader stopped: {e}");
+                            return;
+                        }
+                    }
+                }
+            })?);
+        }
+        // The transport's writer: woken by the loop for each LowCmd.
+        let (mut cmd_in, mut cmd_out) = triple_buffer(&LowCmd::default());
+        let writer = {
+            let stop = helpers_stop.clone();
+            spawn("quadgait-lowcmd", move || {
+                while !stop.load(Ordering::Relaxed) {
+                    if cmd_out.update() {
+                        if let Err(e) = sender.send(cmd_out.output_buffer_mut()) {
+                            eprintln!("quadgait daemon: LowCmd writer stopped: {e}");
+                            return;
+                        }
+                    } else {
+                        thread::park_timeout(Duration::from_millis(5));
+                    }
+                }
+            })?
+        };
+        let writer_thread = writer.thread().clone();
+        helpers.push(writer);
+        // The command socket.
+        let (mut commands_in, mut commands_out) = rtrb::RingBuffer::<CommandMessage>::new(COMMAND_QUEUE);
+        if let Some(addr) = config.listen {
+            let listener = crate::socket::bind(addr).map_err(DaemonError::Config)?;
+            let (stop, limits) = (helpers_stop.clone(), config.pilot.limits);
+            helpers.push(spawn("quadgait-commands", move || crate::socket::serve(listener, limits, &mut commands_in, &stop))?);
+        }
+
+        // Wait for the first LowState.
+        let waited = now_ns();
+        while received.load(Ordering::Acquire) == 0 {
+            if now_ns() - waited > config.wait_for_state.as_nanos() as u64 {
+                helpers_stop.store(true, Ordering::Relaxed);
+                return Err(DaemonError::NoState(config.wait_for_state));
+            }
+            thread::sleep(Duration::from_millis(1));
+        }
+
+        let (mut status_in, status) = triple_buffer(&LoopStatus::default());
+        let loop_stop = stop.clone();
+        let lockstep = config.lockstep;
+        let period = config.pilot.period;
+        let hold = config.damping_hold;
+        let timeout_ns = (config.pilot.state_timeout * 1e9) as u64;
+        let priority = config.real_time_priority;
+        let mut pilot = pilot;
+        let received_in_loop = received.clone();
+        let loop_thread = thread::Builder::new()
+            .name("quadgait-loop".into())
+            .spawn(move || {
+                let grant = priority.map(request_real_time).unwrap_or_else(|| RealTimeGrant { warnings: vec!["real-time scheduling not requested".into()], ..RealTimeGrant::default() });
+                for w in &grant.warnings {
+                    eprintln!("quadgait daemon: warning: {w}");
+                }
+                let period_ns = (period * 1e9) as u64;
+                let mut periods = Histogram::new(Duration::from_micros(5), Duration::from_millis(50));
+                let mut jitter = Histogram::new(Duration::from_micros(1), Duration::from_millis(20));
+                let mut compute = Histogram::new(Duration::from_micros(5), Duration::from_millis(20));
+                let (mut overruns, mut skipped) = (0u64, 0u64);
+                let mut deadline = now_ns();
+                let mut last_wake = 0u64;
+                let mut last_tick: Option<u32> = None;
+                let mut last_cmd = LowCmd::default();
+                let mut finished_at: Option<f64> = None;
+                let (mut walk_time, mut walk_distance) = (0.0, 0.0);
+                loop {
+                    // Wait: for the deadline, or in lock-step for the LowState of the last command.
+                    if lockstep {
+                        let waiting = now_ns();
+                        let mut resent = waiting;
+                        loop {
+                            state_out.update();
+                            let s = state_out.peek_output_buffer();
+                            if Some(s.state.tick) != last_tick || now_ns() - waiting > timeout_ns {
+                                break;
+                            }
+                            if now_ns() - resent > LOCKSTEP_RESEND_NS {
+                                // The command or its answer was lost: the same command again (the
+                                // server applies it only once, by its tick stamp).
+                                resent = now_ns();
+                                *cmd_in.input_buffer_mut() = last_cmd;
+                                cmd_in.publish();
+                                writer_thread.unpark();
+                            }
+                            std::hint::spin_loop();
+                        }
+                    } else {
+                        sleep_until(deadline);
+                    }
+                    let wake = now_ns();
+                    let dt = if lockstep || last_wake == 0 { period } else { (wake - last_wake) as f64 * 1e-9 };
+                    if last_wake != 0 {
+                        periods.add(wake - last_wake);
+                        jitter.add((wake - last_wake).abs_diff(period_ns));
+                    }
+                    last_wake = wake;
+                    state_out.update();
+                    let stamped = *state_out.peek_output_buffer();
+                    last_tick = Some(stamped.state.tick);
+                    let age = (wake.saturating_sub(stamped.at_ns)) as f64 * 1e-9;
+                    while let Ok(message) = commands_out.pop() {
+                        let _ = pilot.drive(&message.drive());
+                        if let Some(a) = message.action {
+                            pilot.act(a);
+                        }
+                    }
+                    // Each stop request (SIGINT) once: the first stops and lies down, a second ends the rest.
+                    if loop_stop.swap(false, Ordering::Relaxed) {
+                        pilot.act(Action::Stop);
+                    }
+                    let cmd = pilot.step(&stamped.state, dt, age, &mut mpc);
+                    *cmd_in.input_buffer_mut() = *cmd;
+                    if lockstep {
+                        // The tick this command answers, for the lock-step server (CRC over it too).
+                        let c = cmd_in.input_buffer_mut();
+                        c.reserve = stamped.state.tick;
+                        c.crc = crate::crc::crc32_of_cmd(c);
+                    }
+                    last_cmd = *cmd_in.input_buffer_mut();
+                    cmd_in.publish();
+                    writer_thread.unpark();
+                    let t = pilot.telemetry();
+                    if matches!(pilot.phase(), Phase::Walk) {
+                        walk_time += dt;
+                        walk_distance = t.distance;
+                    }
+                    *status_in.input_buffer_mut() = LoopStatus { phase: Some(pilot.phase()), telemetry: *t, period_p99: periods.quantile(0.99).as_secs_f64() * 1e3, overruns };
+                    status_in.publish();
+                    let done = now_ns();
+                    compute.add(done - wake);
+                    if pilot.finished() {
+                        let since = *finished_at.get_or_insert(t.time);
+                        if t.time - since >= hold {
+                            break;
+                        }
+                    }
+                    // The next deadline; periods already missed are skipped, not bunched.
+                    deadline += period_ns;
+                    if !lockstep && done > deadline {
+                        overruns += 1;
+                        let behind = (done - deadline) / period_ns + 1;
+                        skipped += behind;
+                        deadline += behind * period_ns;
+                    }
+                }
+                let stats = pilot.controller().stats();
+                let t = pilot.telemetry();
+                let fault = pilot.fault().map(|f| f.to_string());
+                Ok(DaemonSummary {
+                    exit: fault.clone().unwrap_or_else(|| "finished".into()),
+                    fault: fault.is_some(),
+                    phase: pilot.phase().name().into(),
+                    sched_fifo: grant.fifo,
+                    memory_locked: grant.locked,
+                    warnings: grant.warnings,
+                    period: Timing::of(&periods),
+                    jitter: Timing::of(&jitter),
+                    compute: Timing::of(&compute),
+                    overruns,
+                    skipped_periods: skipped,
+                    mpc_solves: stats.mpc_solves,
+                    mpc_mean_ms: if stats.mpc_solves > 0 { stats.mpc_time.as_secs_f64() * 1e3 / stats.mpc_solves as f64 } else { 0.0 },
+                    mpc_max_ms: stats.mpc_max_time.as_secs_f64() * 1e3,
+                    mpc_late: stats.mpc_late,
+                    states_received: received_in_loop.load(Ordering::Acquire),
+                    distance: t.distance,
+                    energy: t.energy,
+                    battery_energy: t.battery_energy,
+                    walk_time,
+                    mean_speed: if walk_time > 0.0 { walk_distance / walk_time } else { 0.0 },
+                    strategy_switches: pilot.strategy_switches(),
+                    pd_limited: pilot.pd_limited(),
+                })
+            })
+            .map_err(|e| DaemonError::Thread(format!("loop thread: {e}")))?;
+        Ok(Daemon { stop, status, loop_thread, helpers, helpers_stop })
+    }
+
+    /// The loop's latest status.
+    pub fn status(&mut self) -> LoopStatus {
+        *self.status.read()
+    }
+
+    /// Asks the daemon to stop walking and lie down.
+    pub fn request_stop(&self) {
+        self.stop.store(true, Ordering::Relaxed);
+    }
+
+    /// Whether the loop has ended.
+    pub fn is_finished(&self) -> bool {
+        self.loop_thread.is_finished()
+    }
+
+    /// Waits for the loop to end and the helpers to stop; the run's summary.
+    pub fn join(self) -> Result<DaemonSummary, DaemonError> {
+        let result = self.loop_thread.join().map_err(|_| DaemonError::Thread("the loop thread panicked".into()))?;
+        self.helpers_stop.store(true, Ordering::Relaxed);
+        for h in self.helpers {
+            h.thread().unpark();
+            let _ = h.join();
+        }
+        result
+    }
+}
+
+fn spawn(name: &str, f: impl FnOnce() + Send + 'static) -> Result<thread::JoinHandle<()>, DaemonError> {
+    thread::Builder::new().name(name.into()).spawn(f).map_err(|e| DaemonError::Thread(format!("{name}: {e}")))
+}

@@ -1,0 +1,538 @@
+//! The pilot: one control period from a LowState to a LowCmd, with no thread, clock or I/O of its own
+//! (the daemon's real-time loop calls it; tests call it directly). It stands the robot up with joint
+//! PD, hands over to the estimator and the locomotion controller, walks as commanded, stops and lies
+//! down, and goes into damping on any fault. Allocation-free after start-up.
+
+use nalgebra::Vector3;
+use quadgait_control::{Command, ControllerConfig, LocomotionController, Mode, MpcExecutor};
+use quadgait_estimation::{force_trust, EstimatorConfig, EstimatorInput, ImuReading, JointReading, StartPose, StateEstimator};
+use quadgait_gait_core::GaitId;
+use quadgait_harness::schedule_contact_trust;
+use quadgait_model::{home_pose, RobotModel, JOINT_COUNT, LEG_COUNT};
+use serde::Serialize;
+
+use crate::command::{Action, CommandLimits, CommandRefused, DriveCommand, Motion};
+use crate::crc::crc32_of_cmd;
+use crate::msg::{LowCmd, LowState};
+use crate::remote::{Key, WirelessRemote};
+use crate::safety::{damping, joint_pd, readings, torques, Fault, SafetyLimits};
+use crate::strategy::MapStrategy;
+
+/// The crouch the robot lies down to, per leg hip, thigh, calf (the hip's sign alternates right/left):
+/// knees bent to a base height of about 0.2 m, so that the body stays off the ground while the joints
+/// hold it. (unitree_mujoco's `stand_go2.py` stands down further, to 1.22 / −2.44 rad, where the
+/// body nearly touches.)
+pub const LIE_DOWN_LEG: [f64; 3] = [0.0, 1.05, -2.1];
+
+/// How the pilot stands up, walks and stops.
+#[derive(Clone, Debug)]
+pub struct PilotConfig {
+    /// The control period (s).
+    pub period: f64,
+    /// Time to move the joints from where they are to the stand pose (s).
+    pub stand_up_time: f64,
+    /// Time held in the stand pose before the controller takes over (s).
+    pub settle_time: f64,
+    /// Time the controller balances standing before walking (s).
+    pub balance_time: f64,
+    /// Time to lie down (s).
+    pub lie_down_time: f64,
+    /// Time the crouch is held after lying down, before damping (s).
+    pub rest_time: f64,
+    /// Joint PD gains while standing up and lying down (unitree_mujoco's `stand_go2.py`: Kp 50, Kd 3.5).
+    pub stand_gains: [f64; 2],
+    /// kd of damping mode (N·m·s/rad).
+    pub damping_kd: f64,
+    /// The first motion, and whether to walk as soon as the robot stands.
+    pub start: Motion,
+    /// Walk at once after balancing (scripted runs); otherwise wait for `walk`.
+    pub walk_at_start: bool,
+    /// Stop and lie down after walking this long (s).
+    pub walk_duration: Option<f64>,
+    /// Command ranges.
+    pub limits: CommandLimits,
+    /// Largest tilt (deg), joint range margin (rad), LowState timeout (s).
+    pub max_tilt_deg: f64,
+    /// Joint range margin (rad).
+    pub joint_margin: f64,
+    /// LowState timeout (s).
+    pub state_timeout: f64,
+    /// Foot force thresholds (LowState units) for contact trust from the foot sensors; `None`: from the schedule.
+    pub foot_force_trust: Option<[f64; 2]>,
+    /// Commands from the wireless remote.
+    pub remote: bool,
+    /// The controller's settings (its `dt` is set to `period`).
+    pub controller: ControllerConfig,
+    /// The estimator's settings.
+    pub estimator: EstimatorConfig,
+}
+
+impl PilotConfig {
+    /// The defaults at `rate` Hz.
+    pub fn at_rate(rate: f64) -> PilotConfig {
+        // The MPC solves on its own thread (see `mpc_thread`), so it keeps the faster solver cache per
+        // contact pattern (its setups allocate, off the loop).
+        let controller = ControllerConfig { dt: 1.0 / rate, ..ControllerConfig::default() };
+        PilotConfig {
+            period: 1.0 / rate,
+            stand_up_time: 2.0,
+            settle_time: 0.5,
+            balance_time: 1.0,
+            lie_down_time: 2.0,
+            rest_time: 1.0,
+            stand_gains: [50.0, 3.5],
+            damping_kd: 2.0,
+            start: Motion { forward: 0.0, lateral: 0.0, yaw_rate: 0.0, gait: Some(GaitId::Trot) },
+            walk_at_start: false,
+            walk_duration: None,
+            limits: CommandLimits::default(),
+            max_tilt_deg: 45.0,
+            joint_margin: 0.1,
+            state_timeout: 0.05,
+            foot_force_trust: None,
+            remote: true,
+            controller,
+            estimator: EstimatorConfig::default(),
+        }
+    }
+}
+
+/// Where the pilot is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Phase {
+    /// Joint PD from wherever the joints are to the stand pose.
+    StandUp,
+    /// The controller standing on four feet.
+    Balance,
+    /// Walking.
+    Walk,
+    /// Slowing to a stop before lying down.
+    Stopping,
+    /// Joint PD to the crouch.
+    LieDown,
+    /// Lying, done (damping).
+    Done,
+    /// A fault: damping.
+    Damping,
+}
+
+impl Phase {
+    /// The name in status lines.
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::StandUp => "stand-up",
+            Phase::Balance => "balance",
+            Phase::Walk => "walk",
+            Phase::Stopping => "stopping",
+            Phase::LieDown => "lie-down",
+            Phase::Done => "done",
+            Phase::Damping => "damping",
+        }
+    }
+}
+
+/// What one period did, for the status line and the records.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct PilotTelemetry {
+    /// Time since the first LowState (s).
+    pub time: f64,
+    /// Estimated base position (world, m).
+    pub position: [f64; 3],
+    /// Estimated base velocity (world, m/s).
+    pub velocity: [f64; 3],
+    /// Forward speed along the heading (estimated, m/s).
+    pub forward_speed: f64,
+    /// The ramped speed command (m/s).
+    pub speed_command: f64,
+    /// The gait now.
+    pub gait: Option<GaitId>,
+    /// The estimated incline along the heading (deg).
+    pub incline_deg: f64,
+    /// Distance walked (estimated, m).
+    pub distance: f64,
+    /// Positive mechanical work of the motors (J).
+    pub energy: f64,
+    /// Battery energy (J; from LowState's power_v·power_a, zero where the robot does not report it).
+    pub battery_energy: f64,
+    /// Torques that hit a limit this period.
+    pub saturated: u32,
+}
+
+/// The pilot.
+pub struct Pilot {
+    config: PilotConfig,
+    model: RobotModel,
+    limits: SafetyLimits,
+    controller: LocomotionController,
+    estimator: Option<StateEstimator>,
+    strategy: Option<MapStrategy>,
+    phase: Phase,
+    phase_start: f64,
+    time: f64,
+    from: [f64; JOINT_COUNT],
+    motion: Motion,
+    walk_requested: bool,
+    stop_requested: bool,
+    stop_again: bool,
+    fault: Option<Fault>,
+    remote: WirelessRemote,
+    cmd: LowCmd,
+    telemetry: PilotTelemetry,
+    walk_start: f64,
+    last_xy: [f64; 2],
+    last_q: [f64; JOINT_COUNT],
+    foot_forces: [f64; LEG_COUNT],
+    requested: Option<GaitId>,
+    pd_limited: u64,
+}
+
+/// [`LIE_DOWN_LEG`] for all twelve joints.
+fn lie_pose() -> [f64; JOINT_COUNT] {
+    std::array::from_fn(|i| if (i / 3) % 2 == 0 && i % 3 == 0 { -LIE_DOWN_LEG[0] } else { LIE_DOWN_LEG[i % 3] })
+}
+
+fn smoothstep(s: f64) -> f64 {
+    let s = s.clamp(0.0, 1.0);
+    s * s * (3.0 - 2.0 * s)
+}
+
+impl Pilot {
+    /// A pilot for `model`, with `strategy` picking gaits where no gait is commanded.
+    pub fn new(model: &RobotModel, config: PilotConfig, strategy: Option<MapStrategy>) -> Result<Pilot, String> {
+        config.limits.check(&DriveCommand { forward: Some(config.start.forward), lateral: Some(config.start.lateral), yaw_rate: Some(config.start.yaw_rate), gait: None }).map_err(|e| format!("start command {e}"))?;
+        let mut controller_config = config.controller;
+        controller_config.dt = config.period;
+        let gait = config.start.gait.unwrap_or(GaitId::Trot);
+        let controller = LocomotionController::new(model, controller_config, gait).map_err(|e| format!("controller: {e}"))?;
+        config.estimator.validate().map_err(|e| format!("estimator: {e}"))?;
+        let limits = SafetyLimits::new(model, config.joint_margin, config.max_tilt_deg.to_radians(), config.state_timeout);
+        Ok(Pilot {
+            motion: config.start,
+            walk_requested: config.walk_at_start,
+            config,
+            model: model.clone(),
+            limits,
+            controller,
+            estimator: None,
+            strategy,
+            phase: Phase::StandUp,
+            phase_start: 0.0,
+            time: 0.0,
+            from: [0.0; JOINT_COUNT],
+            stop_requested: false,
+            stop_again: false,
+            fault: None,
+            remote: WirelessRemote::default(),
+            cmd: LowCmd::default(),
+            telemetry: PilotTelemetry::default(),
+            walk_start: 0.0,
+            last_xy: [0.0; 2],
+            last_q: [0.0; JOINT_COUNT],
+            foot_forces: [0.0; LEG_COUNT],
+            requested: Some(gait),
+            pd_limited: 0,
+        })
+    }
+
+    /// Where it is.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// The fault that put it into damping.
+    pub fn fault(&self) -> Option<&Fault> {
+        self.fault.as_ref()
+    }
+
+    /// What the last period did.
+    pub fn telemetry(&self) -> &PilotTelemetry {
+        &self.telemetry
+    }
+
+    /// The controller (its statistics: MPC solves, solve times).
+    pub fn controller(&self) -> &LocomotionController {
+        &self.controller
+    }
+
+    /// The estimator, once the controller has taken over.
+    pub fn estimator(&self) -> Option<&StateEstimator> {
+        self.estimator.as_ref()
+    }
+
+    /// The motion commanded now.
+    pub fn motion(&self) -> Motion {
+        self.motion
+    }
+
+    /// The gait strategy's switches.
+    pub fn strategy_switches(&self) -> u32 {
+        self.strategy.as_ref().map_or(0, |s| s.switches)
+    }
+
+    /// PD targets moved to keep their torque within the limits.
+    pub fn pd_limited(&self) -> u64 {
+        self.pd_limited
+    }
+
+    /// Takes a motion command; refuses it (unchanged motion) when a field is out of range.
+    pub fn drive(&mut self, command: &DriveCommand) -> Result<(), CommandRefused> {
+        self.config.limits.check(command)?;
+        self.motion = self.motion.with(command);
+        Ok(())
+    }
+
+    /// Takes an action.
+    pub fn act(&mut self, action: Action) {
+        match action {
+            Action::Walk => self.walk_requested = true,
+            Action::Stop => {
+                // A second stop while resting ends the rest.
+                self.stop_again = self.stop_requested && self.phase == Phase::LieDown;
+                self.stop_requested = true;
+            }
+            Action::Damp => self.enter_fault(Fault::Commanded),
+        }
+    }
+
+    /// True once it has finished (lying down) or is in damping after a fault.
+    pub fn finished(&self) -> bool {
+        matches!(self.phase, Phase::Done | Phase::Damping)
+    }
+
+    fn enter(&mut self, phase: Phase) {
+        self.phase = phase;
+        self.phase_start = self.time;
+    }
+
+    fn enter_fault(&mut self, fault: Fault) {
+        if self.fault.is_none() {
+            self.fault = Some(fault);
+        }
+        self.enter(Phase::Damping);
+    }
+
+    /// The remote's sticks and keys: Start walks, Select stops, L2 + B damps; A trot, B bound, X walk,
+    /// Y run, up trot-run; the left stick forward/sideways, the right stick turns. Sticks take over
+    /// only when they move.
+    fn read_remote(&mut self, state: &LowState) {
+        let r = WirelessRemote::decode(&state.wireless_remote);
+        let before = self.remote;
+        let pressed = |k: Key| r.pressed(k) && !before.pressed(k);
+        if r.pressed(Key::L2) && pressed(Key::B) {
+            self.act(Action::Damp);
+        } else {
+            if pressed(Key::Start) {
+                self.act(Action::Walk);
+            }
+            if pressed(Key::Select) {
+                self.act(Action::Stop);
+            }
+            let gait = [(Key::A, GaitId::Trot), (Key::B, GaitId::Bound), (Key::X, GaitId::Walk), (Key::Y, GaitId::Run), (Key::Up, GaitId::TrotRun)].into_iter().find(|(k, _)| pressed(*k)).map(|(_, g)| g);
+            if gait.is_some() {
+                self.motion.gait = gait;
+            }
+        }
+        let moved = (r.ly - self.remote.ly).abs() > 0.02 || (r.lx - self.remote.lx).abs() > 0.02 || (r.rx - self.remote.rx).abs() > 0.02;
+        if moved {
+            let l = &self.config.limits;
+            let ly = f64::from(r.ly).clamp(0.0, 1.0);
+            let command = DriveCommand { forward: Some(l.forward[0] + ly * (l.forward[1] - l.forward[0])), lateral: Some(-f64::from(r.lx).clamp(-1.0, 1.0) * l.lateral), yaw_rate: Some(-f64::from(r.rx).clamp(-1.0, 1.0) * l.yaw_rate), gait: None };
+            self.motion = self.motion.with(&command);
+        }
+        self.remote = r;
+    }
+
+    /// One period: `state` (arrived `age` seconds ago), `dt` the measured period (s). Returns the
+    /// command to send (CRC set).
+    pub fn step(&mut self, state: &LowState, dt: f64, age: f64, mpc: &mut dyn MpcExecutor) -> &LowCmd {
+        self.time += dt;
+        let (imu, joints) = readings(state);
+        self.foot_forces = state.foot_force.map(f64::from);
+        if self.config.remote && !self.finished() {
+            self.read_remote(state);
+        }
+        if !self.finished()
+            && let Some(fault) = self.limits.check(state, &imu, &joints, age)
+        {
+            self.enter_fault(fault);
+        }
+        if self.phase == Phase::StandUp && self.time <= dt * 1.5 {
+            self.from = joints.q;
+        }
+        let tau = self.command(&imu, &joints, dt, mpc);
+        self.account(state, &joints, &tau, dt);
+        self.cmd.crc = crc32_of_cmd(&self.cmd);
+        &self.cmd
+    }
+
+    fn pd(&mut self, target: &[f64; JOINT_COUNT], joints: &JointReading) -> [f64; JOINT_COUNT] {
+        let [kp, kd] = self.config.stand_gains;
+        let (tau, limited) = joint_pd(&mut self.cmd, target, joints, kp, kd, &self.limits.effort);
+        self.pd_limited += u64::from(limited);
+        tau
+    }
+
+    fn interpolated(&self, target: &[f64; JOINT_COUNT], duration: f64) -> [f64; JOINT_COUNT] {
+        let s = smoothstep((self.time - self.phase_start) / duration);
+        std::array::from_fn(|i| self.from[i] + s * (target[i] - self.from[i]))
+    }
+
+    fn command(&mut self, imu: &ImuReading, joints: &JointReading, dt: f64, mpc: &mut dyn MpcExecutor) -> [f64; JOINT_COUNT] {
+        let in_phase = self.time - self.phase_start;
+        match self.phase {
+            Phase::StandUp => {
+                let target = self.interpolated(&home_pose(), self.config.stand_up_time);
+                let tau = self.pd(&target, joints);
+                if in_phase >= self.config.stand_up_time + self.config.settle_time {
+                    match self.take_over(imu, joints) {
+                        Ok(()) => self.enter(Phase::Balance),
+                        Err(f) => self.enter_fault(f),
+                    }
+                }
+                tau
+            }
+            Phase::Balance | Phase::Walk | Phase::Stopping => self.locomote(imu, joints, dt, mpc),
+            Phase::LieDown => {
+                let target = self.interpolated(&lie_pose(), self.config.lie_down_time);
+                let tau = self.pd(&target, joints);
+                if in_phase >= self.config.lie_down_time + self.config.rest_time || (self.stop_again && in_phase >= self.config.lie_down_time) {
+                    self.enter(Phase::Done);
+                }
+                tau
+            }
+            // Done: the crouch stays held by the motors' PD (the drivers keep the last command).
+            Phase::Done => {
+                self.pd(&lie_pose(), joints)
+            }
+            Phase::Damping => self.command_damping(joints),
+        }
+    }
+
+    /// The estimator starts where the robot stands (its height from the leg kinematics, feet on the
+    /// ground) and the controller takes over standing.
+    fn take_over(&mut self, imu: &ImuReading, joints: &JointReading) -> Result<(), Fault> {
+        let r = imu.orientation;
+        let mut depth = 0.0;
+        for leg in 0..LEG_COUNT {
+            let k = self.model.leg_kinematics(leg, [joints.q[3 * leg], joints.q[3 * leg + 1], joints.q[3 * leg + 2]]);
+            depth += (r * k.foot).z / LEG_COUNT as f64;
+        }
+        let height = -depth + self.model.legs[0].foot_radius;
+        let start = StartPose { position: Vector3::new(0.0, 0.0, height), imu: *imu, joints: *joints };
+        let estimator = StateEstimator::new(&self.model, self.config.estimator, &start).map_err(|e| Fault::Controller(e.to_string()))?;
+        self.last_xy = [0.0, 0.0];
+        self.estimator = Some(estimator);
+        self.controller.set_mode(Mode::Stand);
+        Ok(())
+    }
+
+    fn locomote(&mut self, imu: &ImuReading, joints: &JointReading, dt: f64, mpc: &mut dyn MpcExecutor) -> [f64; JOINT_COUNT] {
+        let trust = match self.config.foot_force_trust {
+            Some([low, high]) => self.foot_forces.map(|f| force_trust(f, low, high)),
+            None => schedule_contact_trust(&self.controller),
+        };
+        let estimator = self.estimator.as_mut().expect("the estimator runs from the take-over");
+        let input = EstimatorInput { dt, imu: Some(*imu), joints: *joints, contact_trust: trust };
+        if let Err(e) = estimator.update(&input) {
+            self.enter_fault(Fault::Controller(e.to_string()));
+            return self.command_damping(joints);
+        }
+        if estimator.diverged() {
+            self.enter_fault(Fault::EstimatorDiverged);
+            return self.command_damping(joints);
+        }
+        let measured = estimator.robot_state(self.time, joints);
+        let ground = estimator.estimate().ground;
+        self.transitions(&ground, measured.base_orientation.euler_angles().2);
+        match self.controller.tick_with(&measured, &ground, mpc) {
+            Ok(tau) => {
+                torques(&mut self.cmd, &tau);
+                tau
+            }
+            Err(e) => {
+                self.enter_fault(Fault::Controller(e.to_string()));
+                self.command_damping(joints)
+            }
+        }
+    }
+
+    fn command_damping(&mut self, joints: &JointReading) -> [f64; JOINT_COUNT] {
+        damping(&mut self.cmd, self.config.damping_kd);
+        joints.qd.map(|qd| -self.config.damping_kd * qd)
+    }
+
+    /// Balance → walk → stopping → lie down, and the motion and gait handed to the controller.
+    fn transitions(&mut self, ground: &quadgait_model::GroundPlane, yaw: f64) {
+        let in_phase = self.time - self.phase_start;
+        match self.phase {
+            Phase::Balance if self.stop_requested => {
+                self.from = self.joint_angles();
+                self.enter(Phase::LieDown);
+            }
+            Phase::Balance if in_phase >= self.config.balance_time && self.walk_requested => {
+                self.controller.set_mode(Mode::Locomote);
+                self.walk_start = self.time;
+                self.enter(Phase::Walk);
+            }
+            Phase::Walk => {
+                let over = self.config.walk_duration.is_some_and(|d| self.time - self.walk_start >= d);
+                if over || self.stop_requested {
+                    self.enter(Phase::Stopping);
+                }
+            }
+            Phase::Stopping if in_phase >= 0.5 && self.controller.speed_command().abs() < 0.02 => {
+                self.from = self.joint_angles();
+                self.enter(Phase::LieDown);
+                return;
+            }
+            _ => {}
+        }
+        if matches!(self.phase, Phase::Walk | Phase::Stopping) {
+            let forward = if self.phase == Phase::Stopping { 0.0 } else { self.motion.forward };
+            let (lateral, yaw_rate) = if self.phase == Phase::Stopping { (0.0, 0.0) } else { (self.motion.lateral, self.motion.yaw_rate) };
+            self.controller.set_command(Command { forward_speed: forward, lateral_speed: lateral, yaw_rate, body_height: None });
+            let picked = match (self.motion.gait, self.strategy.as_mut()) {
+                (Some(g), _) => Some(g),
+                (None, Some(s)) => s.pick(ground, yaw, forward.max(self.controller.speed_command()), self.time),
+                (None, None) => None,
+            };
+            if let Some(g) = picked
+                && Some(g) != self.requested
+            {
+                self.requested = Some(g);
+                if let Err(e) = self.controller.request_gait(g) {
+                    self.enter_fault(Fault::Controller(e.to_string()));
+                }
+            }
+        }
+    }
+
+    fn joint_angles(&self) -> [f64; JOINT_COUNT] {
+        self.last_q
+    }
+
+    fn account(&mut self, state: &LowState, joints: &JointReading, tau: &[f64; JOINT_COUNT], dt: f64) {
+        self.last_q = joints.q;
+        let t = &mut self.telemetry;
+        t.time = self.time;
+        t.energy += tau.iter().zip(&joints.qd).map(|(t, qd)| (t * qd).max(0.0)).sum::<f64>() * dt;
+        t.battery_energy += f64::from(state.power_v) * f64::from(state.power_a) * dt;
+        t.speed_command = self.controller.speed_command();
+        t.gait = (self.phase != Phase::StandUp).then(|| self.controller.scheduler().gait());
+        t.saturated = u32::from(self.controller.telemetry().saturated.count_ones());
+        if let Some(e) = self.estimator.as_ref() {
+            let e = e.estimate();
+            let p = e.position;
+            let yaw = e.orientation.euler_angles().2;
+            t.position = [p.x, p.y, p.z];
+            t.velocity = [e.velocity.x, e.velocity.y, e.velocity.z];
+            t.forward_speed = e.velocity.x * yaw.cos() + e.velocity.y * yaw.sin();
+            t.incline_deg = e.ground.incline_along(yaw).to_degrees();
+            if matches!(self.phase, Phase::Walk | Phase::Stopping) {
+                t.distance += (p.x - self.last_xy[0]).hypot(p.y - self.last_xy[1]);
+            }
+            self.last_xy = [p.x, p.y];
+        }
+    }
+}

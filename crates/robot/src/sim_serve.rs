@@ -1,0 +1,295 @@
+//! `quadgait sim-serve`: quadgait's own simulator (Rapier, the Go2's motors, its simulated sensors)
+//! behind the robot's low-level interface: it publishes LowState and applies each LowCmd's motor
+//! law τ = tau + kp (q − q_meas) + kd (dq − dq_meas) at every physics step, as the Go2's motor drivers
+//! do (they run the law far faster than the command rate). Lock-step (one LowState period of physics
+//! per LowCmd: deterministic) or paced by the wall clock. It knows nothing of the controller.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use nalgebra::Vector3;
+use quadgait_harness::{fall_check, FallThresholds, SensorConfig, SimulatedSensors};
+use quadgait_model::{RobotModel, RobotState, Terrain, TerrainSpec, JOINT_COUNT, LEG_COUNT};
+use quadgait_sim_rapier::{ActuatorConfig, JointCommand, SimConfig, Simulator};
+use serde::Serialize;
+
+use crate::crc::crc32_of_cmd;
+use crate::msg::{LowCmd, LowState, GO2_MOTORS, MOTOR_SERVO};
+use crate::rt::{now_ns, sleep_until};
+use crate::transport::ServerLink;
+
+/// The pose the robot starts in, lying (unitree_mujoco's `stand_go2.py` stand-down pose, hip, thigh, calf).
+const LYING_LEG: [f64; 3] = [0.0473455, 1.22187, -2.44375];
+
+/// How the server advances.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Pacing {
+    /// One LowState period of physics per LowCmd received, then the new LowState: bit-identical runs.
+    LockStep,
+    /// Physics paced by the wall clock at `rate` × real time; the latest LowCmd holds.
+    WallClock {
+        /// Real-time factor.
+        rate: f64,
+    },
+}
+
+/// What the server simulates and how.
+#[derive(Clone, Debug)]
+pub struct ServeConfig {
+    /// Lock-step or wall clock.
+    pub pacing: Pacing,
+    /// The terrain.
+    pub terrain: TerrainSpec,
+    /// The simulator (the Go2's motors by default).
+    pub sim: SimConfig,
+    /// The robot's sensors.
+    pub sensors: SensorConfig,
+    /// Seed of the sensor noise.
+    pub seed: u64,
+    /// LowState period (s): 0.002, the Go2's 500 Hz.
+    pub state_period: f64,
+    /// Simulated seconds to serve (`None`: until stopped).
+    pub duration: Option<f64>,
+    /// Stop publishing LowState at this simulated time for `pause_for` wall seconds (a loss test).
+    pub pause_at: Option<f64>,
+    /// How long the pause lasts (s).
+    pub pause_for: f64,
+    /// Falls count after this simulated time (s), once the robot had time to stand.
+    pub fall_grace: f64,
+}
+
+impl Default for ServeConfig {
+    fn default() -> Self {
+        ServeConfig {
+            pacing: Pacing::LockStep,
+            terrain: "flat".parse().expect("flat terrain"),
+            // The Go2's motors; the LowCmd's way to the server is the command's delay, so the motors' own
+            // 2 ms delay is not added again.
+            sim: SimConfig { actuators: ActuatorConfig { command_delay: 0.0, ..ActuatorConfig::default() }, ..SimConfig::default() },
+            sensors: SensorConfig::default(),
+            seed: 0,
+            state_period: 0.002,
+            duration: None,
+            pause_at: None,
+            pause_for: 0.0,
+            fall_grace: 5.0,
+        }
+    }
+}
+
+/// One line of the server's state log (50 Hz): the true base state.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TruthSample {
+    /// Simulated time (s).
+    pub t: f64,
+    /// Base position (m).
+    pub pos: [f64; 3],
+    /// Base velocity (m/s).
+    pub vel: [f64; 3],
+}
+
+/// What a served run did (the fields of unitree_mujoco's `headless.py` summary, and more).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ServeSummary {
+    /// Simulated time (s).
+    pub sim_time: f64,
+    /// Whether the robot fell after the grace time.
+    pub fell: bool,
+    /// Why, and when (s).
+    pub fall: Option<String>,
+    /// Base displacement along x (m).
+    pub distance_x: f64,
+    /// Mean forward velocity over the last half (m/s).
+    pub mean_vx_last_half: f64,
+    /// LowCmd messages received.
+    pub lowcmd_received: u64,
+    /// LowCmd messages dropped for a wrong CRC (as the robot drops them).
+    pub crc_rejected: u64,
+    /// Lock-step: commands that did not answer the current LowState (repeats), not applied.
+    pub stale_commands: u64,
+    /// The true base state at 50 Hz.
+    #[serde(skip)]
+    pub log: Vec<TruthSample>,
+}
+
+/// The simulated Go2 behind the interface.
+pub struct SimServer {
+    sim: Simulator,
+    sensors: SimulatedSensors,
+    commands: [JointCommand; JOINT_COUNT],
+    config: ServeConfig,
+    summary: ServeSummary,
+    start_x: f64,
+    half_sum: f64,
+    half_n: u64,
+    tick_ms: u32,
+}
+
+impl SimServer {
+    /// The Go2 of `model` lying on the ground (the crouch of unitree_mujoco's stand-down pose).
+    pub fn new(model: &RobotModel, config: ServeConfig) -> Result<SimServer, String> {
+        let terrain = Terrain::new(&config.terrain);
+        let mut sim = Simulator::new(model, &terrain, config.sim).map_err(|e| format!("simulator: {e}"))?;
+        if !(config.state_period > 0.0 && ((config.state_period / config.sim.dt).round() * config.sim.dt - config.state_period).abs() < 1e-9) {
+            return Err(format!("state_period: {} s is not a whole number of physics steps of {} s", config.state_period, config.sim.dt));
+        }
+        let lying: [f64; JOINT_COUNT] = std::array::from_fn(|i| if (i / 3) % 2 == 0 && i % 3 == 0 { -LYING_LEG[0] } else { LYING_LEG[i % 3] });
+        sim.spawn_standing(&lying, 0.0, 0.0).map_err(|e| format!("spawn: {e}"))?;
+        let sensors = SimulatedSensors::new(config.sensors, config.seed, Vector3::from(quadgait_harness::EstimatorConfig::default().imu_position));
+        let start_x = sim.state().base_position.x;
+        Ok(SimServer { sim, sensors, commands: [JointCommand::torque(0.0); JOINT_COUNT], config, summary: ServeSummary::default(), start_x, half_sum: 0.0, half_n: 0, tick_ms: 0 })
+    }
+
+    /// The true state.
+    pub fn truth(&self) -> &RobotState {
+        self.sim.state()
+    }
+
+    /// What the run did so far.
+    pub fn summary(&self) -> &ServeSummary {
+        &self.summary
+    }
+
+    /// The LowState of now: the simulated sensors' readings.
+    pub fn low_state(&mut self) -> LowState {
+        let truth = *self.sim.state();
+        let forces = if self.sensors.config().foot_forces { self.sim.foot_contacts().map(|c| c.normal_force) } else { [0.0; LEG_COUNT] };
+        let frame = self.sensors.read(&truth, &forces, self.sim.config().gravity);
+        let mut s = LowState { head: [0xFE, 0xEF], tick: self.tick_ms, ..LowState::default() };
+        if let Some(imu) = frame.imu {
+            let q = imu.orientation.quaternion();
+            s.imu_state.quaternion = [q.w as f32, q.i as f32, q.j as f32, q.k as f32];
+            s.imu_state.gyroscope = [imu.gyroscope.x as f32, imu.gyroscope.y as f32, imu.gyroscope.z as f32];
+            s.imu_state.accelerometer = [imu.accelerometer.x as f32, imu.accelerometer.y as f32, imu.accelerometer.z as f32];
+            let (r, p, y) = imu.orientation.euler_angles();
+            s.imu_state.rpy = [r as f32, p as f32, y as f32];
+        }
+        let applied = self.sim.applied_torques();
+        for i in 0..GO2_MOTORS {
+            let m = &mut s.motor_state[i];
+            m.mode = MOTOR_SERVO;
+            m.q = frame.joints.q[i] as f32;
+            m.dq = frame.joints.qd[i] as f32;
+            m.tau_est = applied[i] as f32;
+        }
+        if let Some(f) = frame.foot_forces {
+            s.foot_force = f.map(|n| n.round().clamp(0.0, f64::from(i16::MAX)) as i16);
+        }
+        s.crc = crate::crc::crc32_of_state(&s);
+        s
+    }
+
+    /// Takes a LowCmd (dropped, and counted, if its CRC is wrong).
+    pub fn apply(&mut self, cmd: &LowCmd) {
+        self.summary.lowcmd_received += 1;
+        if crc32_of_cmd(cmd) != cmd.crc {
+            self.summary.crc_rejected += 1;
+            return;
+        }
+        for i in 0..GO2_MOTORS {
+            let m = &cmd.motor_cmd[i];
+            self.commands[i] = if m.mode == MOTOR_SERVO {
+                JointCommand { tau: f64::from(m.tau), q: f64::from(m.q), qd: f64::from(m.dq), kp: f64::from(m.kp).max(0.0), kd: f64::from(m.kd).max(0.0) }
+            } else {
+                JointCommand::torque(0.0)
+            };
+        }
+    }
+
+    /// One physics step with the commands held.
+    pub fn step(&mut self) -> Result<(), String> {
+        self.sim.step_commands(&self.commands).map_err(|e| format!("simulator: {e}"))?;
+        let t = self.sim.state().time;
+        self.tick_ms = (t * 1000.0).round() as u32;
+        let s = *self.sim.state();
+        let steps_per_log = (0.02 / self.sim.config().dt).round().max(1.0) as u64;
+        if ((t / self.sim.config().dt).round() as u64).is_multiple_of(steps_per_log) {
+            self.summary.log.push(TruthSample { t, pos: s.base_position.into(), vel: s.base_linear_velocity.into() });
+        }
+        self.summary.sim_time = t;
+        self.summary.distance_x = s.base_position.x - self.start_x;
+        if let Some(d) = self.config.duration
+            && t >= d / 2.0
+        {
+            self.half_sum += s.base_linear_velocity.x;
+            self.half_n += 1;
+            self.summary.mean_vx_last_half = self.half_sum / self.half_n as f64;
+        }
+        if t > self.config.fall_grace
+            && !self.summary.fell
+            && let Some(why) = fall_check(&self.sim, &FallThresholds::default())
+        {
+            self.summary.fell = true;
+            self.summary.fall = Some(format!("{why} at t = {t:.2} s"));
+        }
+        Ok(())
+    }
+
+    fn steps_per_state(&self) -> usize {
+        (self.config.state_period / self.sim.config().dt).round() as usize
+    }
+
+    fn done(&self) -> bool {
+        self.config.duration.is_some_and(|d| self.sim.state().time >= d - 1e-9)
+    }
+
+    fn paused(&self) -> bool {
+        self.config.pause_at.is_some_and(|t| self.sim.state().time >= t)
+    }
+}
+
+/// Serves `server` over `link` until its duration is over or `stop` is set.
+pub fn serve(mut server: SimServer, mut link: ServerLink, stop: &AtomicBool) -> Result<ServeSummary, String> {
+    let io = |e: crate::transport::TransportError| format!("transport: {e}");
+    let per_state = server.steps_per_state();
+    match server.config.pacing {
+        Pacing::LockStep => {
+            let mut state = server.low_state();
+            link.sender.send(&state).map_err(io)?;
+            while !stop.load(Ordering::Relaxed) && !server.done() {
+                match link.receiver.recv(Duration::from_millis(5)).map_err(io)? {
+                    // A command answers the LowState whose tick it carries in `reserve` (the daemon's
+                    // lock-step stamp); a repeat of an older one is dropped, so each step happens once.
+                    Some(cmd) if cmd.reserve != state.tick => server.summary.stale_commands += 1,
+                    Some(cmd) => {
+                        server.apply(&cmd);
+                        if server.paused() {
+                            std::thread::sleep(Duration::from_secs_f64(server.config.pause_for));
+                            server.config.pause_at = None;
+                        }
+                        for _ in 0..per_state {
+                            server.step()?;
+                        }
+                        state = server.low_state();
+                        link.sender.send(&state).map_err(io)?;
+                    }
+                    // Nothing came: the state again (same tick), in case it was lost on the way.
+                    None => link.sender.send(&state).map_err(io)?,
+                }
+            }
+        }
+        Pacing::WallClock { rate } => {
+            let dt_ns = (server.sim.config().dt / rate * 1e9) as u64;
+            let start = now_ns();
+            let mut k = 0u64;
+            let mut pause_until = None;
+            while !stop.load(Ordering::Relaxed) && !server.done() {
+                while let Some(cmd) = link.receiver.recv(Duration::ZERO).map_err(io)? {
+                    server.apply(&cmd);
+                }
+                server.step()?;
+                k += 1;
+                if server.paused() && pause_until.is_none() {
+                    pause_until = Some(now_ns() + (server.config.pause_for * 1e9) as u64);
+                }
+                let publishing = pause_until.is_none_or(|u| now_ns() >= u);
+                if (k as usize).is_multiple_of(per_state) && publishing {
+                    let state = server.low_state();
+                    link.sender.send(&state).map_err(io)?;
+                }
+                sleep_until(start + k * dt_ns);
+            }
+        }
+    }
+    Ok(server.summary.clone())
+}
