@@ -112,32 +112,49 @@ pub struct StateEstimator {
     lever_velocity: Vector3<f64>,
 }
 
+/// The filter, the ground, the IMU lever velocity and the estimate of an estimator starting at `start`.
+fn initial(model: &RobotModel, config: &EstimatorConfig, start: &StartPose) -> Result<(KalmanFilter, GroundEstimator, Vector3<f64>, Estimate), EstimatorError> {
+    check_imu(&start.imu)?;
+    check_joints(&start.joints)?;
+    let r = start.imu.orientation.to_rotation_matrix();
+    let feet: [Vector3<f64>; LEG_COUNT] = std::array::from_fn(|leg| start.position + r * model.leg_kinematics(leg, leg_q(&start.joints, leg)).foot);
+    let (sp, sv, sf) = INITIAL_SIGMA;
+    let filter = KalmanFilter::new(&start.position, &feet, sp, sv, sf);
+    let mut ground = GroundEstimator::new(GroundPlane::LEVEL, config.ground_time_constant, config.ground_step.to_radians());
+    let points: [Vector3<f64>; LEG_COUNT] = std::array::from_fn(|leg| feet[leg] - Vector3::new(0.0, 0.0, model.legs[leg].foot_radius));
+    // An infinite step takes the fit through the standing feet at once.
+    ground.update(&points, &[true; LEG_COUNT], f64::INFINITY);
+    let lever_velocity = (r * start.imu.gyroscope).cross(&(r * config.imu_offset()));
+    let estimate = Estimate {
+        time: 0.0,
+        position: start.position,
+        velocity: Vector3::zeros(),
+        orientation: start.imu.orientation,
+        angular_velocity: r * start.imu.gyroscope,
+        feet,
+        contact_trust: [1.0; LEG_COUNT],
+        ground: *ground.plane(),
+    };
+    Ok((filter, ground, lever_velocity, estimate))
+}
+
 impl StateEstimator {
     /// An estimator for `model` starting at `start`; the ground starts as the plane through the feet.
     pub fn new(model: &RobotModel, config: EstimatorConfig, start: &StartPose) -> Result<StateEstimator, EstimatorError> {
         config.validate()?;
-        check_imu(&start.imu)?;
-        check_joints(&start.joints)?;
-        let r = start.imu.orientation.to_rotation_matrix();
-        let feet: [Vector3<f64>; LEG_COUNT] = std::array::from_fn(|leg| start.position + r * model.leg_kinematics(leg, leg_q(&start.joints, leg)).foot);
-        let (sp, sv, sf) = INITIAL_SIGMA;
-        let filter = KalmanFilter::new(&start.position, &feet, sp, sv, sf);
-        let mut ground = GroundEstimator::new(GroundPlane::LEVEL, config.ground_time_constant, config.ground_step.to_radians());
-        let points: [Vector3<f64>; LEG_COUNT] = std::array::from_fn(|leg| feet[leg] - Vector3::new(0.0, 0.0, model.legs[leg].foot_radius));
-        // An infinite step takes the fit through the standing feet at once.
-        ground.update(&points, &[true; LEG_COUNT], f64::INFINITY);
-        let lever_velocity = (r * start.imu.gyroscope).cross(&(r * config.imu_offset()));
-        let estimate = Estimate {
-            time: 0.0,
-            position: start.position,
-            velocity: Vector3::zeros(),
-            orientation: start.imu.orientation,
-            angular_velocity: r * start.imu.gyroscope,
-            feet,
-            contact_trust: [1.0; LEG_COUNT],
-            ground: *ground.plane(),
-        };
+        let (filter, ground, lever_velocity, estimate) = initial(model, &config, start)?;
         Ok(StateEstimator { model: model.clone(), config, filter, ground, imu: start.imu, estimate, stats: EstimatorStats::default(), rejection_streak: 0, lever_velocity })
+    }
+
+    /// Starts again at `start`, as [`new`](Self::new) would, without allocating (a robot's real-time
+    /// loop builds its estimator before it runs and restarts it when the robot stands).
+    pub fn restart(&mut self, start: &StartPose) -> Result<(), EstimatorError> {
+        let (filter, ground, lever_velocity, estimate) = initial(&self.model, &self.config, start)?;
+        (self.filter, self.ground, self.lever_velocity, self.estimate) = (filter, ground, lever_velocity, estimate);
+        self.imu = start.imu;
+        self.stats = EstimatorStats::default();
+        self.rejection_streak = 0;
+        Ok(())
     }
 
     /// The settings.
@@ -335,4 +352,32 @@ fn check_imu(imu: &ImuReading) -> Result<(), EstimatorError> {
 
 fn check_joints(joints: &JointReading) -> Result<(), EstimatorError> {
     if joints.q.iter().chain(joints.qd.iter()).all(|v| v.is_finite()) { Ok(()) } else { Err(EstimatorError::NonFinite("joint")) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::UnitQuaternion;
+    use quadgait_model::{home_pose, JOINT_COUNT};
+
+    fn start(z: f64, pitch: f64) -> StartPose {
+        let imu = ImuReading { orientation: UnitQuaternion::from_euler_angles(0.0, pitch, 0.0), gyroscope: Vector3::zeros(), accelerometer: Vector3::new(0.0, 0.0, 9.81) };
+        StartPose { position: Vector3::new(0.0, 0.0, z), imu, joints: JointReading { q: home_pose(), qd: [0.0; JOINT_COUNT] } }
+    }
+
+    #[test]
+    fn a_restart_is_a_new_estimator() {
+        let model = RobotModel::go2();
+        let mut used = StateEstimator::new(&model, EstimatorConfig::default(), &start(0.3, 0.0)).unwrap();
+        let input = EstimatorInput { dt: 0.002, imu: Some(start(0.3, 0.0).imu), joints: start(0.3, 0.0).joints, contact_trust: [1.0; LEG_COUNT] };
+        for _ in 0..100 {
+            used.update(&input).unwrap();
+        }
+        used.restart(&start(0.28, 0.05)).unwrap();
+        let fresh = StateEstimator::new(&model, EstimatorConfig::default(), &start(0.28, 0.05)).unwrap();
+        assert_eq!(used.estimate(), fresh.estimate());
+        assert_eq!(used.stats(), fresh.stats());
+        let (mut a, mut b) = (used, fresh);
+        assert_eq!(a.update(&input).unwrap(), b.update(&input).unwrap(), "and it goes on the same");
+    }
 }

@@ -41,13 +41,30 @@ pub struct DaemonConfig {
     pub listen: Option<SocketAddr>,
     /// How long damping is held before the daemon exits after a fault (s).
     pub damping_hold: f64,
+    /// Called by the loop thread around each period's work (not around its wait): for tests that
+    /// count what the loop does (e.g. its heap allocations), and for profilers.
+    pub period_hook: Option<fn(PeriodEvent)>,
+}
+
+/// What the loop tells [`DaemonConfig::period_hook`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PeriodEvent {
+    /// A period's work begins: its index (from 0) and the phase the pilot is in.
+    Begin {
+        /// Periods before this one.
+        index: u64,
+        /// The pilot's phase.
+        phase: Phase,
+    },
+    /// The period's work is done.
+    End,
 }
 
 impl DaemonConfig {
     /// The defaults around `pilot`.
     pub fn new(pilot: PilotConfig) -> DaemonConfig {
         let budget = Duration::from_secs_f64(pilot.period * 0.6);
-        DaemonConfig { pilot, lockstep: false, real_time_priority: Some(80), wait_for_state: Duration::from_secs(10), mpc_budget: budget, listen: None, damping_hold: 0.5 }
+        DaemonConfig { pilot, lockstep: false, real_time_priority: Some(80), wait_for_state: Duration::from_secs(10), mpc_budget: budget, listen: None, damping_hold: 0.5, period_hook: None }
     }
 }
 
@@ -134,6 +151,8 @@ pub struct DaemonSummary {
     pub strategy_switches: u32,
     /// PD targets moved to keep their torque within the limits.
     pub pd_limited: u64,
+    /// The gaits walked (each held outside a transition at least one period).
+    pub gaits_walked: Vec<String>,
 }
 
 /// The loop's status, handed to the status line.
@@ -248,6 +267,7 @@ impl Daemon {
         let hold = config.damping_hold;
         let timeout_ns = (config.pilot.state_timeout * 1e9) as u64;
         let priority = config.real_time_priority;
+        let hook = config.period_hook;
         let mut pilot = pilot;
         let received_in_loop = received.clone();
         let loop_thread = thread::Builder::new()
@@ -293,6 +313,9 @@ impl Daemon {
                         sleep_until(deadline);
                     }
                     let wake = now_ns();
+                    if let Some(h) = hook {
+                        h(PeriodEvent::Begin { index: periods.count(), phase: pilot.phase() });
+                    }
                     let dt = if lockstep || last_wake == 0 { period } else { (wake - last_wake) as f64 * 1e-9 };
                     if last_wake != 0 {
                         periods.add(wake - last_wake);
@@ -333,6 +356,9 @@ impl Daemon {
                     status_in.publish();
                     let done = now_ns();
                     compute.add(done - wake);
+                    if let Some(h) = hook {
+                        h(PeriodEvent::End);
+                    }
                     if pilot.finished() {
                         let since = *finished_at.get_or_insert(t.time);
                         if t.time - since >= hold {
@@ -375,6 +401,7 @@ impl Daemon {
                     mean_speed: if walk_time > 0.0 { walk_distance / walk_time } else { 0.0 },
                     strategy_switches: pilot.strategy_switches(),
                     pd_limited: pilot.pd_limited(),
+                    gaits_walked: quadgait_gait_core::GaitId::ALL.iter().filter(|g| t.gaits_walked & (1 << g.index()) != 0).map(|g| g.to_string()).collect(),
                 })
             })
             .map_err(|e| DaemonError::Thread(format!("loop thread: {e}")))?;

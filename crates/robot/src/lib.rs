@@ -7,6 +7,8 @@
 //! - [`transport`]: a receiver and a sender per direction, over DDS ([`dds::DdsNetwork`]) or in
 //!   process ([`local_link`]) for tests without a network.
 #![warn(missing_docs)]
+// Per-joint index loops mirror the motor slots (joint i of LowCmd and of the model).
+#![allow(clippy::needless_range_loop)]
 
 mod command;
 mod crc;

@@ -49,6 +49,9 @@ pub struct PilotConfig {
     pub walk_at_start: bool,
     /// Stop and lie down after walking this long (s).
     pub walk_duration: Option<f64>,
+    /// A scripted gait sequence while walking: each gait from its start time (s after walking began),
+    /// in order (e.g. the paper's Fig. 5 sequences).
+    pub sequence: Vec<(f64, GaitId)>,
     /// Command ranges.
     pub limits: CommandLimits,
     /// Largest tilt (deg), joint range margin (rad), LowState timeout (s).
@@ -85,6 +88,7 @@ impl PilotConfig {
             start: Motion { forward: 0.0, lateral: 0.0, yaw_rate: 0.0, gait: Some(GaitId::Trot) },
             walk_at_start: false,
             walk_duration: None,
+            sequence: Vec::new(),
             limits: CommandLimits::default(),
             max_tilt_deg: 45.0,
             joint_margin: 0.1,
@@ -157,6 +161,8 @@ pub struct PilotTelemetry {
     pub battery_energy: f64,
     /// Torques that hit a limit this period.
     pub saturated: u32,
+    /// The gaits walked so far (bit `GaitId::index()`).
+    pub gaits_walked: u8,
 }
 
 /// The pilot.
@@ -165,7 +171,9 @@ pub struct Pilot {
     model: RobotModel,
     limits: SafetyLimits,
     controller: LocomotionController,
-    estimator: Option<StateEstimator>,
+    estimator: StateEstimator,
+    /// Whether the estimator runs (from the take-over on).
+    estimating: bool,
     strategy: Option<MapStrategy>,
     phase: Phase,
     phase_start: f64,
@@ -207,6 +215,10 @@ impl Pilot {
         let controller = LocomotionController::new(model, controller_config, gait).map_err(|e| format!("controller: {e}"))?;
         config.estimator.validate().map_err(|e| format!("estimator: {e}"))?;
         let limits = SafetyLimits::new(model, config.joint_margin, config.max_tilt_deg.to_radians(), config.state_timeout);
+        // Built now, restarted where the robot stands at the take-over (the loop allocates nothing).
+        let imu = ImuReading { orientation: nalgebra::UnitQuaternion::identity(), gyroscope: Vector3::zeros(), accelerometer: Vector3::new(0.0, 0.0, 9.81) };
+        let placeholder = StartPose { position: Vector3::new(0.0, 0.0, 0.3), imu, joints: JointReading { q: home_pose(), qd: [0.0; JOINT_COUNT] } };
+        let estimator = StateEstimator::new(model, config.estimator, &placeholder).map_err(|e| format!("estimator: {e}"))?;
         Ok(Pilot {
             motion: config.start,
             walk_requested: config.walk_at_start,
@@ -214,7 +226,8 @@ impl Pilot {
             model: model.clone(),
             limits,
             controller,
-            estimator: None,
+            estimator,
+            estimating: false,
             strategy,
             phase: Phase::StandUp,
             phase_start: 0.0,
@@ -257,7 +270,7 @@ impl Pilot {
 
     /// The estimator, once the controller has taken over.
     pub fn estimator(&self) -> Option<&StateEstimator> {
-        self.estimator.as_ref()
+        self.estimating.then_some(&self.estimator)
     }
 
     /// The motion commanded now.
@@ -420,9 +433,9 @@ impl Pilot {
         }
         let height = -depth + self.model.legs[0].foot_radius;
         let start = StartPose { position: Vector3::new(0.0, 0.0, height), imu: *imu, joints: *joints };
-        let estimator = StateEstimator::new(&self.model, self.config.estimator, &start).map_err(|e| Fault::Controller(e.to_string()))?;
+        self.estimator.restart(&start).map_err(|e| Fault::Controller(e.to_string()))?;
+        self.estimating = true;
         self.last_xy = [0.0, 0.0];
-        self.estimator = Some(estimator);
         self.controller.set_mode(Mode::Stand);
         Ok(())
     }
@@ -432,7 +445,7 @@ impl Pilot {
             Some([low, high]) => self.foot_forces.map(|f| force_trust(f, low, high)),
             None => schedule_contact_trust(&self.controller),
         };
-        let estimator = self.estimator.as_mut().expect("the estimator runs from the take-over");
+        let estimator = &mut self.estimator;
         let input = EstimatorInput { dt, imu: Some(*imu), joints: *joints, contact_trust: trust };
         if let Err(e) = estimator.update(&input) {
             self.enter_fault(Fault::Controller(e.to_string()));
@@ -476,6 +489,10 @@ impl Pilot {
                 self.enter(Phase::Walk);
             }
             Phase::Walk => {
+                let walking = self.time - self.walk_start;
+                if let Some((_, g)) = self.config.sequence.iter().rev().find(|(at, _)| walking >= *at) {
+                    self.motion.gait = Some(*g);
+                }
                 let over = self.config.walk_duration.is_some_and(|d| self.time - self.walk_start >= d);
                 if over || self.stop_requested {
                     self.enter(Phase::Stopping);
@@ -520,9 +537,12 @@ impl Pilot {
         t.battery_energy += f64::from(state.power_v) * f64::from(state.power_a) * dt;
         t.speed_command = self.controller.speed_command();
         t.gait = (self.phase != Phase::StandUp).then(|| self.controller.scheduler().gait());
-        t.saturated = u32::from(self.controller.telemetry().saturated.count_ones());
-        if let Some(e) = self.estimator.as_ref() {
-            let e = e.estimate();
+        if self.phase == Phase::Walk && self.controller.scheduler().action().is_none() {
+            t.gaits_walked |= 1 << self.controller.scheduler().gait().index();
+        }
+        t.saturated = self.controller.telemetry().saturated.count_ones();
+        if self.estimating {
+            let e = self.estimator.estimate();
             let p = e.position;
             let yaw = e.orientation.euler_angles().2;
             t.position = [p.x, p.y, p.z];

@@ -107,6 +107,9 @@ pub struct ServeSummary {
     pub crc_rejected: u64,
     /// Lock-step: commands that did not answer the current LowState (repeats), not applied.
     pub stale_commands: u64,
+    /// After `pause_at`: wall time from the last LowState published to the first damping command
+    /// (every motor kp = 0, kd > 0) received (ms).
+    pub pause_to_damping_ms: Option<f64>,
     /// The true base state at 50 Hz.
     #[serde(skip)]
     pub log: Vec<TruthSample>,
@@ -123,6 +126,8 @@ pub struct SimServer {
     half_sum: f64,
     half_n: u64,
     tick_ms: u32,
+    last_published_ns: u64,
+    pause_started_ns: Option<u64>,
 }
 
 impl SimServer {
@@ -137,7 +142,7 @@ impl SimServer {
         sim.spawn_standing(&lying, 0.0, 0.0).map_err(|e| format!("spawn: {e}"))?;
         let sensors = SimulatedSensors::new(config.sensors, config.seed, Vector3::from(quadgait_harness::EstimatorConfig::default().imu_position));
         let start_x = sim.state().base_position.x;
-        Ok(SimServer { sim, sensors, commands: [JointCommand::torque(0.0); JOINT_COUNT], config, summary: ServeSummary::default(), start_x, half_sum: 0.0, half_n: 0, tick_ms: 0 })
+        Ok(SimServer { sim, sensors, commands: [JointCommand::torque(0.0); JOINT_COUNT], config, summary: ServeSummary::default(), start_x, half_sum: 0.0, half_n: 0, tick_ms: 0, last_published_ns: 0, pause_started_ns: None })
     }
 
     /// The true state.
@@ -186,6 +191,13 @@ impl SimServer {
             self.summary.crc_rejected += 1;
             return;
         }
+        let damping = cmd.motor_cmd[..GO2_MOTORS].iter().all(|m| m.kp == 0.0 && m.kd > 0.0 && m.tau == 0.0);
+        if let Some(paused) = self.pause_started_ns
+            && damping
+            && self.summary.pause_to_damping_ms.is_none()
+        {
+            self.summary.pause_to_damping_ms = Some((now_ns() - paused) as f64 * 1e-6);
+        }
         for i in 0..GO2_MOTORS {
             let m = &cmd.motor_cmd[i];
             self.commands[i] = if m.mode == MOTOR_SERVO {
@@ -203,7 +215,7 @@ impl SimServer {
         self.tick_ms = (t * 1000.0).round() as u32;
         let s = *self.sim.state();
         let steps_per_log = (0.02 / self.sim.config().dt).round().max(1.0) as u64;
-        if ((t / self.sim.config().dt).round() as u64).is_multiple_of(steps_per_log) {
+        if ((t / self.sim.config().dt).round() as u64) % steps_per_log == 0 {
             self.summary.log.push(TruthSample { t, pos: s.base_position.into(), vel: s.base_linear_velocity.into() });
         }
         self.summary.sim_time = t;
@@ -238,9 +250,19 @@ impl SimServer {
     }
 }
 
-/// Serves `server` over `link` until its duration is over or `stop` is set.
-pub fn serve(mut server: SimServer, mut link: ServerLink, stop: &AtomicBool) -> Result<ServeSummary, String> {
-    let io = |e: crate::transport::TransportError| format!("transport: {e}");
+/// Serves `server` over `link` until its duration is over, `stop` is set or the other end closes.
+pub fn serve(server: SimServer, link: ServerLink, stop: &AtomicBool) -> Result<ServeSummary, String> {
+    let mut server = server;
+    match serve_until(&mut server, link, stop) {
+        Ok(()) | Err(crate::transport::TransportError::Closed) => Ok(server.summary.clone()),
+        Err(crate::transport::TransportError::Endpoint(e)) => Err(e),
+        Err(e) => Err(format!("transport: {e}")),
+    }
+}
+
+fn serve_until(server: &mut SimServer, mut link: ServerLink, stop: &AtomicBool) -> Result<(), crate::transport::TransportError> {
+    let io = |e: crate::transport::TransportError| e;
+    let sim = crate::transport::TransportError::Endpoint;
     let per_state = server.steps_per_state();
     match server.config.pacing {
         Pacing::LockStep => {
@@ -254,14 +276,22 @@ pub fn serve(mut server: SimServer, mut link: ServerLink, stop: &AtomicBool) -> 
                     Some(cmd) => {
                         server.apply(&cmd);
                         if server.paused() {
-                            std::thread::sleep(Duration::from_secs_f64(server.config.pause_for));
+                            server.pause_started_ns = Some(server.last_published_ns);
+                            let until = now_ns() + (server.config.pause_for * 1e9) as u64;
+                            // Paused: no LowState, but the commands still come in (and are timed).
+                            while now_ns() < until {
+                                if let Some(cmd) = link.receiver.recv(Duration::from_millis(1)).map_err(io)? {
+                                    server.apply(&cmd);
+                                }
+                            }
                             server.config.pause_at = None;
                         }
                         for _ in 0..per_state {
-                            server.step()?;
+                            server.step().map_err(sim)?;
                         }
                         state = server.low_state();
                         link.sender.send(&state).map_err(io)?;
+                        server.last_published_ns = now_ns();
                     }
                     // Nothing came: the state again (same tick), in case it was lost on the way.
                     None => link.sender.send(&state).map_err(io)?,
@@ -277,19 +307,21 @@ pub fn serve(mut server: SimServer, mut link: ServerLink, stop: &AtomicBool) -> 
                 while let Some(cmd) = link.receiver.recv(Duration::ZERO).map_err(io)? {
                     server.apply(&cmd);
                 }
-                server.step()?;
+                server.step().map_err(sim)?;
                 k += 1;
                 if server.paused() && pause_until.is_none() {
                     pause_until = Some(now_ns() + (server.config.pause_for * 1e9) as u64);
+                    server.pause_started_ns = Some(server.last_published_ns);
                 }
                 let publishing = pause_until.is_none_or(|u| now_ns() >= u);
-                if (k as usize).is_multiple_of(per_state) && publishing {
+                if (k as usize) % per_state == 0 && publishing {
                     let state = server.low_state();
                     link.sender.send(&state).map_err(io)?;
+                    server.last_published_ns = now_ns();
                 }
                 sleep_until(start + k * dt_ns);
             }
         }
     }
-    Ok(server.summary.clone())
+    Ok(())
 }

@@ -21,6 +21,9 @@ pub enum TransportError {
         /// Why.
         reason: String,
     },
+    /// The side behind the link failed (e.g. the simulator diverged).
+    #[error("{0}")]
+    Endpoint(String),
     /// The other end is gone.
     #[error("the other end of the link closed")]
     Closed,

@@ -222,7 +222,7 @@ pub fn sim_serve(args: &SimServeArgs) -> Result<(), CliError> {
     if let Some(p) = &args.log {
         super::check_output_file("--log", p)?;
     }
-    let mut config = ServeConfig { pacing: if args.lockstep { Pacing::LockStep } else { Pacing::WallClock { rate: args.rate } }, terrain: args.terrain.clone(), seed: args.seed, duration: args.duration, pause_at: args.pause_at, pause_for: args.pause_for, fall_grace: args.grace, ..ServeConfig::default() };
+    let mut config = ServeConfig { pacing: if args.lockstep { Pacing::LockStep } else { Pacing::WallClock { rate: args.rate } }, terrain: args.terrain, seed: args.seed, duration: args.duration, pause_at: args.pause_at, pause_for: args.pause_for, fall_grace: args.grace, ..ServeConfig::default() };
     config.sensors.foot_forces = args.foot_forces;
     // The LowCmd's way over DDS is the command's delay now: the motors' own 2 ms is not added again.
     config.sim.actuators.command_delay = 0.0;

@@ -1,0 +1,53 @@
+//! The daemon (real-time loop, hand-offs, MPC thread, pilot) against quadgait's own simulator over the
+//! in-process link: it stands the Go2 up, trots and runs a gait-transition sequence without falling,
+//! is bit-identical in lock-step, and goes into damping with a non-zero exit when LowState stops.
+
+#[path = "support/local.rs"]
+mod local;
+
+use quadgait_gait_core::GaitId;
+use quadgait_robot::sim_serve::{Pacing, ServeConfig};
+
+/// Stand-up (2 s), settle (0.5 s) and balance (1 s) before walking starts.
+const WALK_STARTS: f64 = 3.5;
+
+#[test]
+fn trots_at_1_m_s_for_20_s_and_is_bit_identical_in_lock_step() {
+    let (daemon, served) = local::run(local::scripted(GaitId::Trot, 1.0, 20.0), ServeConfig::default());
+    assert!(!daemon.fault, "{}", daemon.exit);
+    assert_eq!(daemon.phase, "done");
+    assert!(!served.fell, "{:?}", served.fall);
+    let v = local::mean_speed(&served.log, WALK_STARTS + 3.0, WALK_STARTS + 20.0);
+    eprintln!("trot 1.0 m/s: true mean speed {v:.3} m/s, {:.1} m; loop {:?}", served.distance_x, daemon.period);
+    assert!((v - 1.0).abs() <= 0.1, "true mean speed {v:.3} m/s for a 1.0 m/s command");
+    assert!(served.distance_x > 17.0, "walked {:.1} m", served.distance_x);
+    assert_eq!(served.crc_rejected, 0);
+    // The same run again: the same physics, bit for bit.
+    let (_, again) = local::run(local::scripted(GaitId::Trot, 1.0, 20.0), ServeConfig::default());
+    assert_eq!(again.log, served.log, "lock-step runs are bit-identical");
+}
+
+#[test]
+fn runs_the_gait_transition_sequence_of_fig_5a() {
+    let mut config = local::scripted(GaitId::Trot, 1.2, 16.0);
+    config.pilot.sequence = vec![(0.0, GaitId::Trot), (4.0, GaitId::Walk), (8.0, GaitId::Trot), (12.0, GaitId::TrotRun)];
+    let (daemon, served) = local::run(config, ServeConfig::default());
+    assert!(!daemon.fault, "{}", daemon.exit);
+    assert!(!served.fell, "{:?}", served.fall);
+    assert_eq!(daemon.gaits_walked, ["walk", "trot", "trot-run"], "every gait of the sequence was reached");
+}
+
+#[test]
+fn lost_low_state_means_damping_within_50_ms_and_a_fault_exit() {
+    let mut config = local::scripted(GaitId::Trot, 0.5, 30.0);
+    config.lockstep = false;
+    let serve = ServeConfig { pacing: Pacing::WallClock { rate: 1.0 }, pause_at: Some(6.0), pause_for: 1.0, ..ServeConfig::default() };
+    let (daemon, served) = local::run(config, serve);
+    assert!(daemon.fault, "the daemon reports a fault");
+    assert!(daemon.exit.starts_with("no LowState for"), "{}", daemon.exit);
+    let ms = served.pause_to_damping_ms.expect("a damping command came during the pause");
+    eprintln!("last LowState → damping command: {ms:.1} ms");
+    // The timeout (50 ms) and at most one loop period (2 ms) for the loop to see it, and the way back.
+    assert!(ms <= 50.0 + 2.0 + 3.0, "damping {ms:.1} ms after the last LowState");
+    assert!(ms >= 50.0, "damping {ms:.1} ms after the last LowState: not before the timeout");
+}

@@ -1,0 +1,46 @@
+//! The daemon against quadgait's simulator in the same process, over the in-process link (no network).
+#![allow(dead_code)]
+
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+use quadgait_gait_core::GaitId;
+use quadgait_model::RobotModel;
+use quadgait_robot::daemon::{Daemon, DaemonConfig, DaemonSummary};
+use quadgait_robot::local_link;
+use quadgait_robot::sim_serve::{serve, ServeConfig, ServeSummary, SimServer};
+use quadgait_robot::{Motion, PilotConfig};
+
+/// A scripted daemon: `gait` at `speed` for `walk` seconds, lock-step unless `config` says otherwise.
+pub fn scripted(gait: GaitId, speed: f64, walk: f64) -> DaemonConfig {
+    let mut pilot = PilotConfig::at_rate(500.0);
+    pilot.start = Motion { forward: speed, lateral: 0.0, yaw_rate: 0.0, gait: Some(gait) };
+    pilot.walk_at_start = true;
+    pilot.walk_duration = Some(walk);
+    pilot.remote = false;
+    let mut config = DaemonConfig::new(pilot);
+    config.lockstep = true;
+    config.real_time_priority = None;
+    config
+}
+
+/// Runs `daemon` against a server of `serve` until the daemon exits; both summaries.
+pub fn run(daemon: DaemonConfig, serve_config: ServeConfig) -> (DaemonSummary, ServeSummary) {
+    let model = RobotModel::go2();
+    let (robot, server_link) = local_link();
+    let server = SimServer::new(&model, serve_config).expect("a server");
+    let server_stop = Arc::new(AtomicBool::new(false));
+    let stop = server_stop.clone();
+    let server_thread = std::thread::spawn(move || serve(server, server_link, &stop));
+    let daemon = Daemon::start(&model, daemon, robot, None, Arc::new(AtomicBool::new(false))).expect("the daemon starts");
+    let summary = daemon.join().expect("the daemon runs");
+    server_stop.store(true, std::sync::atomic::Ordering::SeqCst);
+    let served = server_thread.join().expect("the server thread").expect("the server runs");
+    (summary, served)
+}
+
+/// Mean true forward speed over [from, to] (s) of the server's log.
+pub fn mean_speed(log: &[quadgait_robot::sim_serve::TruthSample], from: f64, to: f64) -> f64 {
+    let window: Vec<f64> = log.iter().filter(|s| s.t >= from && s.t <= to).map(|s| s.vel[0]).collect();
+    window.iter().sum::<f64>() / window.len() as f64
+}
