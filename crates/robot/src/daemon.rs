@@ -35,12 +35,15 @@ pub struct DaemonConfig {
     pub real_time_priority: Option<i32>,
     /// How long to wait for the first LowState.
     pub wait_for_state: Duration,
-    /// The longest the loop waits for an MPC solution in the period that submitted it.
-    pub mpc_budget: Duration,
     /// The JSON-lines command socket (127.0.0.1 only).
     pub listen: Option<SocketAddr>,
     /// How long damping is held before the daemon exits after a fault (s).
     pub damping_hold: f64,
+    /// The robot's LowState period (s): the interval between samples the estimator takes when
+    /// LowState's tick does not advance (unitree_mujoco leaves it 0). The Go2: 0.002.
+    pub state_period: f64,
+    /// Record every period to this `.mcap` or `.jsonl` file ([`crate::record`]).
+    pub record: Option<std::path::PathBuf>,
     /// Called by the loop thread around each period's work (not around its wait): for tests that
     /// count what the loop does (e.g. its heap allocations), and for profilers.
     pub period_hook: Option<fn(PeriodEvent)>,
@@ -63,8 +66,7 @@ pub enum PeriodEvent {
 impl DaemonConfig {
     /// The defaults around `pilot`.
     pub fn new(pilot: PilotConfig) -> DaemonConfig {
-        let budget = Duration::from_secs_f64(pilot.period * 0.6);
-        DaemonConfig { pilot, lockstep: false, real_time_priority: Some(80), wait_for_state: Duration::from_secs(10), mpc_budget: budget, listen: None, damping_hold: 0.5, period_hook: None }
+        DaemonConfig { pilot, lockstep: false, real_time_priority: Some(80), wait_for_state: Duration::from_secs(10), listen: None, damping_hold: 0.5, state_period: 0.002, record: None, period_hook: None }
     }
 }
 
@@ -153,6 +155,8 @@ pub struct DaemonSummary {
     pub pd_limited: u64,
     /// The gaits walked (each held outside a transition at least one period).
     pub gaits_walked: Vec<String>,
+    /// The recording: samples written and dropped (`None` without `--record`).
+    pub record: Option<crate::record::RecordStats>,
 }
 
 /// The loop's status, handed to the status line.
@@ -181,10 +185,14 @@ pub struct Daemon {
     loop_thread: thread::JoinHandle<Result<DaemonSummary, DaemonError>>,
     helpers: Vec<thread::JoinHandle<()>>,
     helpers_stop: Arc<AtomicBool>,
+    recorder: Option<thread::JoinHandle<Result<u64, String>>>,
 }
 
 /// Lock-step: a command is sent again when its answer has not come within this (ns).
 const LOCKSTEP_RESEND_NS: u64 = 5_000_000;
+
+/// LowStates the loop can take per period (more are taken as the latest only).
+const SAMPLE_RING: usize = 64;
 
 /// The command socket's hand-off capacity.
 const COMMAND_QUEUE: usize = 64;
@@ -194,14 +202,15 @@ impl Daemon {
     /// finishes. `stop` (e.g. set by SIGINT) asks it to stop and lie down.
     pub fn start(model: &RobotModel, config: DaemonConfig, link: RobotLink, strategy: Option<MapStrategy>, stop: Arc<AtomicBool>) -> Result<Daemon, DaemonError> {
         let pilot = Pilot::new(model, config.pilot.clone(), strategy).map_err(DaemonError::Config)?;
-        let budget = if config.lockstep { None } else { Some(config.mpc_budget) };
-        let mut mpc = ThreadedMpc::start(config.pilot.controller.mpc, budget).map_err(|e| DaemonError::Config(format!("mpc: {e}")))?;
+        let mut mpc = ThreadedMpc::start(config.pilot.controller.mpc, config.lockstep, config.real_time_priority.map(|p| p - 1)).map_err(|e| DaemonError::Config(format!("mpc: {e}")))?;
         let helpers_stop = Arc::new(AtomicBool::new(false));
         let mut helpers = Vec::new();
         let RobotLink { mut receiver, mut sender } = link;
 
         // The transport's reader: every LowState into the triple buffer, stamped on arrival.
         let (mut state_in, mut state_out) = triple_buffer(&Stamped { at_ns: 0, state: LowState::default() });
+        // Every LowState also goes through a ring, so that the estimator integrates each sample once.
+        let (mut samples_ring_in, mut samples_ring) = rtrb::RingBuffer::<Stamped>::new(SAMPLE_RING);
         let received = Arc::new(AtomicU64::new(0));
         {
             let (stop, received) = (helpers_stop.clone(), received.clone());
@@ -211,7 +220,9 @@ impl Daemon {
                     match receiver.recv(Duration::from_millis(5)) {
                         Ok(Some(state)) => {
                             seq += 1;
-                            state_in.write(Stamped { at_ns: now_ns(), state });
+                            let stamped = Stamped { at_ns: now_ns(), state };
+                            let _ = samples_ring_in.push(stamped);
+                            state_in.write(stamped);
                             received.store(seq, Ordering::Release);
                         }
                         Ok(None) => {}
@@ -250,6 +261,14 @@ impl Daemon {
             helpers.push(spawn("quadgait-commands", move || crate::socket::serve(listener, limits, &mut commands_in, &stop))?);
         }
 
+        // The recorder.
+        let (mut samples_in, samples_out) = rtrb::RingBuffer::<crate::record::LoopSample>::new(crate::record::RING);
+        let recorder = match &config.record {
+            Some(path) => Some(crate::record::start(path.clone(), model, samples_out, helpers_stop.clone()).map_err(DaemonError::Config)?),
+            None => None,
+        };
+        let recording = recorder.is_some();
+
         // Wait for the first LowState.
         let waited = now_ns();
         while received.load(Ordering::Acquire) == 0 {
@@ -268,6 +287,7 @@ impl Daemon {
         let timeout_ns = (config.pilot.state_timeout * 1e9) as u64;
         let priority = config.real_time_priority;
         let hook = config.period_hook;
+        let state_period = config.state_period;
         let mut pilot = pilot;
         let received_in_loop = received.clone();
         let loop_thread = thread::Builder::new()
@@ -286,6 +306,12 @@ impl Daemon {
                 let mut last_wake = 0u64;
                 let mut last_tick: Option<u32> = None;
                 let mut last_cmd = LowCmd::default();
+                let mut dropped = 0u64;
+                let mut last_sample_tick: Option<u32> = None;
+                let mut current = Stamped { at_ns: now_ns(), state: LowState::default() };
+                while let Ok(first) = samples_ring.pop() {
+                    current = first;
+                }
                 let mut finished_at: Option<f64> = None;
                 let (mut walk_time, mut walk_distance) = (0.0, 0.0);
                 loop {
@@ -322,8 +348,22 @@ impl Daemon {
                         jitter.add((wake - last_wake).abs_diff(period_ns));
                     }
                     last_wake = wake;
-                    state_out.update();
-                    let stamped = *state_out.peek_output_buffer();
+                    // The samples that came since the last period: all but the newest to the estimator
+                    // alone, the newest to this period; none: the last one again, not re-estimated.
+                    let mut sample: Option<f64> = None;
+                    while let Ok(next) = samples_ring.pop() {
+                        if let Some(interval) = sample {
+                            pilot.absorb(&current.state, interval);
+                        }
+                        let interval = match last_sample_tick {
+                            Some(t) if next.state.tick > t => f64::from(next.state.tick - t) * 1e-3,
+                            _ => state_period,
+                        };
+                        last_sample_tick = Some(next.state.tick);
+                        current = next;
+                        sample = Some(interval);
+                    }
+                    let stamped = current;
                     last_tick = Some(stamped.state.tick);
                     let age = (wake.saturating_sub(stamped.at_ns)) as f64 * 1e-9;
                     while let Ok(message) = commands_out.pop() {
@@ -336,7 +376,7 @@ impl Daemon {
                     if loop_stop.swap(false, Ordering::Relaxed) {
                         pilot.act(Action::Stop);
                     }
-                    let cmd = pilot.step(&stamped.state, dt, age, &mut mpc);
+                    let cmd = pilot.step(&stamped.state, dt, age, sample, &mut mpc);
                     *cmd_in.input_buffer_mut() = *cmd;
                     if lockstep {
                         // The tick this command answers, for the lock-step server (CRC over it too).
@@ -356,6 +396,12 @@ impl Daemon {
                     status_in.publish();
                     let done = now_ns();
                     compute.add(done - wake);
+                    if recording {
+                        let sample = crate::record::LoopSample { phase: pilot.phase(), period_ms: dt * 1e3, compute_ms: (done - wake) as f64 * 1e-6, overruns, state_age_ms: age * 1e3, telemetry: *t };
+                        if samples_in.push(sample).is_err() {
+                            dropped += 1;
+                        }
+                    }
                     if let Some(h) = hook {
                         h(PeriodEvent::End);
                     }
@@ -401,11 +447,12 @@ impl Daemon {
                     mean_speed: if walk_time > 0.0 { walk_distance / walk_time } else { 0.0 },
                     strategy_switches: pilot.strategy_switches(),
                     pd_limited: pilot.pd_limited(),
+                    record: recording.then_some(crate::record::RecordStats { written: 0, dropped }),
                     gaits_walked: quadgait_gait_core::GaitId::ALL.iter().filter(|g| t.gaits_walked & (1 << g.index()) != 0).map(|g| g.to_string()).collect(),
                 })
             })
             .map_err(|e| DaemonError::Thread(format!("loop thread: {e}")))?;
-        Ok(Daemon { stop, status, loop_thread, helpers, helpers_stop })
+        Ok(Daemon { stop, status, loop_thread, helpers, helpers_stop, recorder })
     }
 
     /// The loop's latest status.
@@ -426,12 +473,19 @@ impl Daemon {
     /// Waits for the loop to end and the helpers to stop; the run's summary.
     pub fn join(self) -> Result<DaemonSummary, DaemonError> {
         let result = self.loop_thread.join().map_err(|_| DaemonError::Thread("the loop thread panicked".into()))?;
-        self.helpers_stop.store(true, Ordering::Relaxed);
+        self.helpers_stop.store(true, Ordering::Release);
         for h in self.helpers {
             h.thread().unpark();
             let _ = h.join();
         }
-        result
+        let mut summary = result?;
+        if let Some(r) = self.recorder {
+            let written = r.join().map_err(|_| DaemonError::Thread("the recorder thread panicked".into()))?.map_err(DaemonError::Thread)?;
+            if let Some(stats) = summary.record.as_mut() {
+                stats.written = written;
+            }
+        }
+        Ok(summary)
     }
 }
 

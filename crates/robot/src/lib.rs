@@ -17,6 +17,7 @@ pub mod dds;
 pub mod mpc_thread;
 mod msg;
 mod pilot;
+pub mod record;
 mod remote;
 pub mod rt;
 mod safety;

@@ -1,9 +1,10 @@
 //! The MPC on its own thread. Clarabel allocates in every solve (its timers; see the control crate's
-//! allocation test), so the real-time loop hands each problem to a solver thread through a lock-free
-//! triple buffer and takes the solution back through another. The loop waits for the solution up to a
-//! budget within its period: when it comes in time (the usual case: a solve takes ≈ 0.4 ms of a 2 ms
-//! period) the forces apply in the same tick, as inline; when not, the controller keeps its forces and
-//! takes the solution on a later tick. In lock-step the wait has no budget, so runs are bit-identical.
+//! allocation test), and a solve's worst case (≈ 1.5 ms under load, of a 2 ms period) does not fit
+//! beside the rest of a period, so the real-time loop hands each problem to a solver thread through a
+//! lock-free triple buffer and takes the solution back through another, one period later: the loop
+//! never waits for the solver. A solution that is not back by then is taken when it comes (counted as
+//! late); meanwhile the controller keeps its forces. In lock-step the next period waits for the
+//! solution instead, so runs are bit-identical.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -14,7 +15,6 @@ use quadgait_control::MpcExecutor;
 use quadgait_mpc::{ConvexMpc, MpcConfig, MpcError, MpcInput, MpcProblem, MpcSolution};
 use triple_buffer::{triple_buffer, Input, Output};
 
-use crate::rt::now_ns;
 
 type Answer = (u64, Option<Result<MpcSolution, MpcError>>);
 
@@ -26,15 +26,16 @@ pub struct ThreadedMpc {
     handle: Option<JoinHandle<()>>,
     stop: Arc<AtomicBool>,
     submitted: u64,
-    /// How long `poll` right after `submit` waits (`None`: until the solution comes).
-    budget: Option<Duration>,
-    waiting_since: u64,
+    /// Lock-step: a poll after the submitting period waits for the solution.
+    wait: bool,
+    /// Polls since the last submit (the submitting period's own poll is the first).
+    polls: u32,
 }
 
 impl ThreadedMpc {
-    /// Starts the solver thread with its own solver of `config`; `budget` is the longest wait for a
-    /// solution in the tick that submitted it (`None`: wait for it, for lock-step runs).
-    pub fn start(config: MpcConfig, budget: Option<Duration>) -> Result<ThreadedMpc, MpcError> {
+    /// Starts the solver thread with its own solver of `config` (at `SCHED_FIFO` `priority` if given
+    /// and permitted); `wait`: the period after a submit waits for the solution (lock-step runs).
+    pub fn start(config: MpcConfig, wait: bool, priority: Option<i32>) -> Result<ThreadedMpc, MpcError> {
         let mut mpc = ConvexMpc::new(config)?;
         let (problems, mut problems_out) = triple_buffer(&(0u64, MpcProblem::new(config.horizon)));
         let (mut answers_in, answers) = triple_buffer(&(0u64, None));
@@ -43,6 +44,14 @@ impl ThreadedMpc {
         let handle = thread::Builder::new()
             .name("quadgait-mpc".into())
             .spawn(move || {
+                if let Some(p) = priority {
+                    // SAFETY: sets this thread's own scheduling; refused silently without the permission
+                    // (the loop's grant reports it).
+                    unsafe {
+                        let param = libc::sched_param { sched_priority: p };
+                        libc::pthread_setschedparam(libc::pthread_self(), libc::SCHED_FIFO, &param);
+                    }
+                }
                 let mut done = 0u64;
                 while !stopping.load(Ordering::Acquire) {
                     let (id, problem) = problems_out.read();
@@ -56,7 +65,7 @@ impl ThreadedMpc {
                 }
             })
             .map_err(|e| MpcError::Config { field: "solver thread", reason: e.to_string() })?;
-        Ok(ThreadedMpc { problems, answers, solver: handle.thread().clone(), handle: Some(handle), stop, submitted: 0, budget, waiting_since: 0 })
+        Ok(ThreadedMpc { problems, answers, solver: handle.thread().clone(), handle: Some(handle), stop, submitted: 0, wait, polls: 0 })
     }
 }
 
@@ -68,11 +77,16 @@ impl MpcExecutor for ThreadedMpc {
         slot.1.copy_from(input);
         self.problems.publish();
         self.solver.unpark();
-        self.waiting_since = now_ns();
+        self.polls = 0;
         Ok(())
     }
 
     fn poll(&mut self) -> Option<Result<MpcSolution, MpcError>> {
+        self.polls += 1;
+        // The submitting period's own poll: the solution is taken from the next period on.
+        if self.polls == 1 {
+            return None;
+        }
         loop {
             self.answers.update();
             let answer = self.answers.output_buffer_mut();
@@ -81,10 +95,10 @@ impl MpcExecutor for ThreadedMpc {
             {
                 return Some(result);
             }
-            match self.budget {
-                Some(b) if now_ns().saturating_sub(self.waiting_since) >= b.as_nanos() as u64 => return None,
-                _ => std::hint::spin_loop(),
+            if !self.wait {
+                return None;
             }
+            std::hint::spin_loop();
         }
     }
 }

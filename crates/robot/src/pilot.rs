@@ -163,6 +163,22 @@ pub struct PilotTelemetry {
     pub saturated: u32,
     /// The gaits walked so far (bit `GaitId::index()`).
     pub gaits_walked: u8,
+    /// Estimated base orientation (w, x, y, z).
+    pub orientation: [f64; 4],
+    /// Joint angles as read (rad).
+    pub q: [f64; JOINT_COUNT],
+    /// Joint velocities as read (rad/s).
+    pub qd: [f64; JOINT_COUNT],
+    /// The torques commanded, or predicted from the PD gains (N·m).
+    pub tau: [f64; JOINT_COUNT],
+    /// The estimator's contact trust per foot.
+    pub contact_trust: [f64; LEG_COUNT],
+    /// The last MPC solve's time (ms).
+    pub mpc_ms: f64,
+    /// The IMU's specific force as read (m/s², IMU frame).
+    pub accelerometer: [f64; 3],
+    /// The IMU's angular velocity as read (rad/s, IMU frame).
+    pub gyroscope: [f64; 3],
 }
 
 /// The pilot.
@@ -193,6 +209,7 @@ pub struct Pilot {
     foot_forces: [f64; LEG_COUNT],
     requested: Option<GaitId>,
     pd_limited: u64,
+    sample: Option<f64>,
 }
 
 /// [`LIE_DOWN_LEG`] for all twelve joints.
@@ -245,6 +262,7 @@ impl Pilot {
             foot_forces: [0.0; LEG_COUNT],
             requested: Some(gait),
             pd_limited: 0,
+            sample: None,
         })
     }
 
@@ -356,9 +374,31 @@ impl Pilot {
         self.remote = r;
     }
 
-    /// One period: `state` (arrived `age` seconds ago), `dt` the measured period (s). Returns the
-    /// command to send (CRC set).
-    pub fn step(&mut self, state: &LowState, dt: f64, age: f64, mpc: &mut dyn MpcExecutor) -> &LowCmd {
+    /// A LowState that came between two periods (the robot publishes at its own rate): the estimator
+    /// takes it, `interval` seconds after the one before, so that every sample is integrated once.
+    pub fn absorb(&mut self, state: &LowState, interval: f64) {
+        if !self.estimating || !matches!(self.phase, Phase::Balance | Phase::Walk | Phase::Stopping) {
+            return;
+        }
+        let (imu, joints) = readings(state);
+        let trust = self.contact_trust();
+        if let Err(e) = self.estimator.update(&EstimatorInput { dt: interval, imu: Some(imu), joints, contact_trust: trust }) {
+            self.enter_fault(Fault::Controller(e.to_string()));
+        }
+    }
+
+    fn contact_trust(&self) -> [f64; LEG_COUNT] {
+        match self.config.foot_force_trust {
+            Some([low, high]) => self.foot_forces.map(|f| force_trust(f, low, high)),
+            None => schedule_contact_trust(&self.controller),
+        }
+    }
+
+    /// One period: `state` (arrived `age` seconds ago), `dt` the measured period (s), `sample` the
+    /// interval since the LowState before it if it is new (`None`: no new LowState came this period,
+    /// and the estimator is not run on it again). Returns the command to send (CRC set).
+    pub fn step(&mut self, state: &LowState, dt: f64, age: f64, sample: Option<f64>, mpc: &mut dyn MpcExecutor) -> &LowCmd {
+        self.sample = sample;
         self.time += dt;
         let (imu, joints) = readings(state);
         self.foot_forces = state.foot_force.map(f64::from);
@@ -366,7 +406,7 @@ impl Pilot {
             self.read_remote(state);
         }
         if !self.finished()
-            && let Some(fault) = self.limits.check(state, &imu, &joints, age)
+            && let Some(fault) = self.limits.check(state, &imu, &joints, age, self.phase != Phase::StandUp)
         {
             self.enter_fault(fault);
         }
@@ -374,6 +414,8 @@ impl Pilot {
             self.from = joints.q;
         }
         let tau = self.command(&imu, &joints, dt, mpc);
+        self.telemetry.accelerometer = imu.accelerometer.into();
+        self.telemetry.gyroscope = imu.gyroscope.into();
         self.account(state, &joints, &tau, dt);
         self.cmd.crc = crc32_of_cmd(&self.cmd);
         &self.cmd
@@ -441,15 +483,15 @@ impl Pilot {
     }
 
     fn locomote(&mut self, imu: &ImuReading, joints: &JointReading, dt: f64, mpc: &mut dyn MpcExecutor) -> [f64; JOINT_COUNT] {
-        let trust = match self.config.foot_force_trust {
-            Some([low, high]) => self.foot_forces.map(|f| force_trust(f, low, high)),
-            None => schedule_contact_trust(&self.controller),
-        };
+        let trust = self.contact_trust();
+        let _ = dt;
         let estimator = &mut self.estimator;
-        let input = EstimatorInput { dt, imu: Some(*imu), joints: *joints, contact_trust: trust };
-        if let Err(e) = estimator.update(&input) {
-            self.enter_fault(Fault::Controller(e.to_string()));
-            return self.command_damping(joints);
+        if let Some(interval) = self.sample {
+            let input = EstimatorInput { dt: interval, imu: Some(*imu), joints: *joints, contact_trust: trust };
+            if let Err(e) = estimator.update(&input) {
+                self.enter_fault(Fault::Controller(e.to_string()));
+                return self.command_damping(joints);
+            }
         }
         if estimator.diverged() {
             self.enter_fault(Fault::EstimatorDiverged);
@@ -532,6 +574,10 @@ impl Pilot {
     fn account(&mut self, state: &LowState, joints: &JointReading, tau: &[f64; JOINT_COUNT], dt: f64) {
         self.last_q = joints.q;
         let t = &mut self.telemetry;
+        t.q = joints.q;
+        t.qd = joints.qd;
+        t.tau = *tau;
+        t.mpc_ms = self.controller.telemetry().mpc_time.as_secs_f64() * 1e3;
         t.time = self.time;
         t.energy += tau.iter().zip(&joints.qd).map(|(t, qd)| (t * qd).max(0.0)).sum::<f64>() * dt;
         t.battery_energy += f64::from(state.power_v) * f64::from(state.power_a) * dt;
@@ -546,6 +592,9 @@ impl Pilot {
             let p = e.position;
             let yaw = e.orientation.euler_angles().2;
             t.position = [p.x, p.y, p.z];
+            let o = e.orientation.quaternion();
+            t.orientation = [o.w, o.i, o.j, o.k];
+            t.contact_trust = e.contact_trust;
             t.velocity = [e.velocity.x, e.velocity.y, e.velocity.z];
             t.forward_speed = e.velocity.x * yaw.cos() + e.velocity.y * yaw.sin();
             t.incline_deg = e.ground.incline_along(yaw).to_degrees();

@@ -94,8 +94,9 @@ impl SafetyLimits {
         }
     }
 
-    /// The first fault of `state` (`age`: seconds since it arrived), if any.
-    pub fn check(&self, state: &LowState, imu: &ImuReading, joints: &JointReading, age: f64) -> Option<Fault> {
+    /// The first fault of `state` (`age`: seconds since it arrived), if any; joint ranges only if
+    /// `joint_ranges` (not while standing up from wherever the joints lay).
+    pub fn check(&self, state: &LowState, imu: &ImuReading, joints: &JointReading, age: f64, joint_ranges: bool) -> Option<Fault> {
         if age > self.state_timeout {
             return Some(Fault::StateLost { age });
         }
@@ -109,7 +110,7 @@ impl SafetyLimits {
         if tilt > self.max_tilt {
             return Some(Fault::Tilt { degrees: tilt.to_degrees() });
         }
-        for (i, q) in joints.q.iter().enumerate() {
+        for (i, q) in joints.q.iter().enumerate().filter(|_| joint_ranges) {
             let r = self.joint_range[i];
             if *q < r[0] || *q > r[1] {
                 return Some(Fault::JointLimit { joint: JOINT_NAMES[i], q: *q, range: r });

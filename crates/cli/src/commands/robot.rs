@@ -54,6 +54,12 @@ pub struct DaemonArgs {
     /// Stop, lie down and exit after walking this long (s).
     #[arg(long)]
     duration: Option<f64>,
+    /// After lying down, hold the crouch this long before exiting (s); a second SIGINT ends it sooner.
+    #[arg(long, default_value_t = 1.0)]
+    rest: f64,
+    /// A scripted gait sequence while walking, GAIT:START (s after walking began), e.g. trot:0,walk:4,trot:8.
+    #[arg(long, value_delimiter = ',', value_parser = parse_step)]
+    sequence: Vec<(f64, GaitId)>,
     /// Pick the gait from this velocity-gait map (`quadgait map`'s map.json) and the estimated ground.
     #[arg(long)]
     strategy: Option<PathBuf>,
@@ -81,9 +87,22 @@ pub struct DaemonArgs {
     /// Ignore the wireless remote.
     #[arg(long)]
     no_remote: bool,
+    /// Record every loop period to this file: `.mcap` (the channels of a simulated run's recording and
+    /// the loop's timing) or `.jsonl`.
+    #[arg(long)]
+    record: Option<PathBuf>,
     /// Write the run summary as JSON to this file too.
     #[arg(long)]
     summary: Option<PathBuf>,
+}
+
+fn parse_step(s: &str) -> Result<(f64, GaitId), String> {
+    let (gait, at) = s.split_once(':').ok_or_else(|| format!("'{s}' is not GAIT:START"))?;
+    let at: f64 = at.parse().map_err(|_| format!("'{at}' in '{s}' is not a time in seconds"))?;
+    if !(at.is_finite() && at >= 0.0) {
+        return Err(format!("'{s}': the start must be a non-negative time"));
+    }
+    Ok((at, parse_gait(gait)?))
 }
 
 fn input(e: impl std::fmt::Display) -> CliError {
@@ -112,6 +131,11 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
     pilot.start = Motion { forward: args.speed.unwrap_or(0.0), lateral: args.lateral, yaw_rate: args.yaw_rate, gait: args.gait.or(if args.strategy.is_some() { None } else { Some(GaitId::Trot) }) };
     pilot.walk_at_start = args.speed.is_some();
     pilot.walk_duration = args.duration;
+    if !(args.rest.is_finite() && args.rest >= 0.0) {
+        return Err(input(format!("--rest: {} s is not a non-negative time", args.rest)));
+    }
+    pilot.rest_time = args.rest;
+    pilot.sequence = args.sequence.clone();
     pilot.state_timeout = args.state_timeout / 1e3;
     pilot.remote = !args.no_remote;
     pilot.foot_force_trust = args.foot_force_trust.as_ref().map(|v| [v[0], v[1]]);
@@ -124,6 +148,11 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
     config.real_time_priority = (!args.no_realtime).then_some(80);
     config.wait_for_state = Duration::from_secs_f64(args.wait.max(0.0));
     config.listen = args.listen;
+    if let Some(p) = &args.record {
+        quadgait_robot::record::check_path(p).map_err(|e| CliError::Input(format!("--record {e}")))?;
+        super::check_output_file("--record", p)?;
+    }
+    config.record = args.record.clone();
     if let Some(a) = args.listen
         && !a.ip().is_loopback()
     {

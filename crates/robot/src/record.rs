@@ -1,0 +1,192 @@
+//! `daemon --record`: what the loop did, period by period, written by a thread of its own from a
+//! lock-free ring the loop fills (a full ring drops samples, counted, and never stalls the loop).
+//! A `.mcap` file gets the channels of a simulated run's recording (`/tf` of the estimated base and
+//! every link, `/joint_states`, `/base`, `/estimate`, `/gait`, `/mpc`) and the loop's timing (`/loop`);
+//! a `.jsonl` file one JSON object per period with the same fields.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::thread::JoinHandle;
+use std::time::Duration;
+
+use foxglove::messages::{FrameTransform, FrameTransforms, Quaternion, Timestamp, Vector3 as FoxVector3};
+use foxglove::{Context, McapWriteOptions, PartialMetadata, RawChannel, Schema};
+use nalgebra::{Isometry3, Quaternion as NaQuaternion, Translation3, UnitQuaternion};
+use quadgait_model::RobotModel;
+use serde::Serialize;
+use serde_json::json;
+
+use crate::pilot::{Phase, PilotTelemetry};
+use crate::safety::JOINT_NAMES;
+
+/// One loop period, as recorded.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct LoopSample {
+    /// The pilot's phase.
+    pub phase: Phase,
+    /// Wake-to-wake period (ms).
+    pub period_ms: f64,
+    /// The period's work (ms).
+    pub compute_ms: f64,
+    /// Overruns so far.
+    pub overruns: u64,
+    /// Age of the LowState used (ms).
+    pub state_age_ms: f64,
+    /// The pilot's telemetry.
+    pub telemetry: PilotTelemetry,
+}
+
+/// Samples the ring holds (8 s at 500 Hz).
+pub const RING: usize = 4096;
+
+/// How a recording went.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct RecordStats {
+    /// Samples written.
+    pub written: u64,
+    /// Samples the loop could not hand over (the ring was full).
+    pub dropped: u64,
+}
+
+enum Sink {
+    Json(BufWriter<File>),
+    Mcap(Box<McapSink>),
+}
+
+struct McapSink {
+    writer: foxglove::McapWriterHandle<BufWriter<File>>,
+    tf: foxglove::Channel<FrameTransforms>,
+    joints: Arc<RawChannel>,
+    base: Arc<RawChannel>,
+    estimate: Arc<RawChannel>,
+    gait: Arc<RawChannel>,
+    mpc: Arc<RawChannel>,
+    timing: Arc<RawChannel>,
+    model: RobotModel,
+    poses: Vec<Isometry3<f64>>,
+    links: Vec<(String, usize, Isometry3<f64>)>,
+    base_link: String,
+}
+
+fn schema(name: &str) -> Schema {
+    Schema::new(name, "jsonschema", format!(r#"{{"title":"{name}","type":"object"}}"#).into_bytes())
+}
+
+impl McapSink {
+    fn new(path: &Path, model: &RobotModel) -> Result<McapSink, String> {
+        let ctx = Context::new();
+        let writer = ctx.mcap_writer_with_options(McapWriteOptions::default().compression(Some(foxglove::McapCompression::Zstd))).create_new_buffered_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let raw = |topic: &str, name: &str| ctx.channel_builder(topic).message_encoding("json").schema(schema(name)).build_raw().map_err(|e| e.to_string());
+        let mut links = Vec::new();
+        for (bi, body) in model.bodies.iter().enumerate() {
+            for link in &body.links {
+                if !(bi == 0 && link.name == body.name) {
+                    links.push((link.name.clone(), bi, link.pose));
+                }
+            }
+        }
+        Ok(McapSink {
+            tf: ctx.channel_builder("/tf").build::<FrameTransforms>(),
+            joints: raw("/joint_states", "quadgait.JointStates")?,
+            base: raw("/base", "quadgait.BaseState")?,
+            estimate: raw("/estimate", "quadgait.Estimate")?,
+            gait: raw("/gait", "quadgait.Gait")?,
+            mpc: raw("/mpc", "quadgait.Mpc")?,
+            timing: raw("/loop", "quadgait.LoopTiming")?,
+            writer,
+            poses: vec![Isometry3::identity(); model.bodies.len()],
+            base_link: model.bodies[0].name.clone(),
+            model: model.clone(),
+            links,
+        })
+    }
+
+    fn write(&mut self, s: &LoopSample, ns: u64) {
+        let meta = || PartialMetadata::with_log_time(ns);
+        let t = &s.telemetry;
+        let [w, x, y, z] = t.orientation;
+        let rotation = UnitQuaternion::from_quaternion(NaQuaternion::new(w, x, y, z));
+        let base = Isometry3::from_parts(Translation3::new(t.position[0], t.position[1], t.position[2]), rotation);
+        self.model.body_poses(&base, &t.q, &mut self.poses);
+        let stamp = Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32);
+        let frame = |parent: &str, child: &str, p: &Isometry3<f64>| FrameTransform {
+            timestamp: Some(stamp),
+            parent_frame_id: parent.into(),
+            child_frame_id: child.into(),
+            translation: Some(FoxVector3 { x: p.translation.x, y: p.translation.y, z: p.translation.z }),
+            rotation: Some(Quaternion { x: p.rotation.i, y: p.rotation.j, z: p.rotation.k, w: p.rotation.w }),
+        };
+        let mut transforms = vec![frame("world", &self.base_link, &base)];
+        let inverse = base.inverse();
+        for (name, body, in_body) in &self.links {
+            transforms.push(frame(&self.base_link, name, &(inverse * self.poses[*body] * in_body)));
+        }
+        self.tf.log_with_meta(&FrameTransforms { transforms }, meta());
+        let log = |c: &RawChannel, v: serde_json::Value| c.log_with_meta(v.to_string().as_bytes(), meta());
+        log(&self.joints, json!({"name": JOINT_NAMES, "position": t.q, "velocity": t.qd, "effort": t.tau}));
+        log(&self.base, json!({"position": t.position, "velocity": t.velocity, "orientation": t.orientation, "forward_speed": t.forward_speed, "source": "estimate"}));
+        log(&self.estimate, json!({"position": t.position, "velocity": t.velocity, "contact_trust": t.contact_trust, "incline_deg": t.incline_deg}));
+        log(&self.gait, json!({"phase": s.phase, "gait": t.gait, "speed_command": t.speed_command}));
+        log(&self.mpc, json!({"solve_time_ms": t.mpc_ms}));
+        log(&self.timing, json!({"period_ms": s.period_ms, "compute_ms": s.compute_ms, "overruns": s.overruns, "state_age_ms": s.state_age_ms}));
+    }
+}
+
+/// Checks that `path` can be recorded to: a new `.mcap` or `.jsonl` file.
+pub fn check_path(path: &Path) -> Result<(), String> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("mcap") | Some("jsonl") => {}
+        _ => return Err(format!("{}: a recording is a .mcap or .jsonl file", path.display())),
+    }
+    if path.exists() {
+        return Err(format!("{}: the file exists; choose another name", path.display()));
+    }
+    Ok(())
+}
+
+/// Starts the recorder thread on `path`, reading `samples` until `stop` is set and the ring is empty.
+pub fn start(path: PathBuf, model: &RobotModel, mut samples: rtrb::Consumer<LoopSample>, stop: Arc<AtomicBool>) -> Result<JoinHandle<Result<u64, String>>, String> {
+    check_path(&path)?;
+    let mut sink = if path.extension().and_then(|e| e.to_str()) == Some("mcap") {
+        Sink::Mcap(Box::new(McapSink::new(&path, model)?))
+    } else {
+        Sink::Json(BufWriter::new(File::create_new(&path).map_err(|e| format!("{}: {e}", path.display()))?))
+    };
+    std::thread::Builder::new()
+        .name("quadgait-record".into())
+        .spawn(move || {
+            let start = crate::rt::now_ns();
+            let mut written = 0u64;
+            loop {
+                let mut any = false;
+                while let Ok(sample) = samples.pop() {
+                    any = true;
+                    written += 1;
+                    let ns = (sample.telemetry.time * 1e9) as u64;
+                    match &mut sink {
+                        Sink::Json(w) => {
+                            serde_json::to_writer(&mut *w, &sample).map_err(|e| format!("{}: {e}", path.display()))?;
+                            w.write_all(b"\n").map_err(|e| format!("{}: {e}", path.display()))?;
+                        }
+                        Sink::Mcap(m) => m.write(&sample, ns),
+                    }
+                }
+                if !any {
+                    if stop.load(Ordering::Acquire) {
+                        break;
+                    }
+                    std::thread::sleep(Duration::from_millis(10));
+                }
+            }
+            let _ = start;
+            match sink {
+                Sink::Json(mut w) => w.flush().map_err(|e| format!("{}: {e}", path.display()))?,
+                Sink::Mcap(m) => m.writer.close().map(|_| ()).map_err(|e| format!("{}: {e}", path.display()))?,
+            }
+            Ok(written)
+        })
+        .map_err(|e| format!("recorder thread: {e}"))
+}
