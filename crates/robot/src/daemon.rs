@@ -202,7 +202,7 @@ impl Daemon {
     /// finishes. `stop` (e.g. set by SIGINT) asks it to stop and lie down.
     pub fn start(model: &RobotModel, config: DaemonConfig, link: RobotLink, strategy: Option<MapStrategy>, stop: Arc<AtomicBool>) -> Result<Daemon, DaemonError> {
         let pilot = Pilot::new(model, config.pilot.clone(), strategy).map_err(DaemonError::Config)?;
-        let mut mpc = ThreadedMpc::start(config.pilot.controller.mpc, config.lockstep, config.real_time_priority.map(|p| p - 1)).map_err(|e| DaemonError::Config(format!("mpc: {e}")))?;
+        let mut mpc = ThreadedMpc::start(config.pilot.controller.mpc, config.lockstep, config.real_time_priority.filter(|_| !config.lockstep).map(|p| p - 1)).map_err(|e| DaemonError::Config(format!("mpc: {e}")))?;
         let helpers_stop = Arc::new(AtomicBool::new(false));
         let mut helpers = Vec::new();
         let RobotLink { mut receiver, mut sender } = link;
@@ -285,7 +285,8 @@ impl Daemon {
         let period = config.pilot.period;
         let hold = config.damping_hold;
         let timeout_ns = (config.pilot.state_timeout * 1e9) as u64;
-        let priority = config.real_time_priority;
+        // Lock-step runs are not real time (the server steps when the command comes).
+        let priority = if config.lockstep { None } else { config.real_time_priority };
         let hook = config.period_hook;
         let state_period = config.state_period;
         let mut pilot = pilot;
@@ -312,6 +313,9 @@ impl Daemon {
                 while let Ok(first) = samples_ring.pop() {
                     current = first;
                 }
+                if lockstep {
+                    last_sample_tick = Some(current.state.tick);
+                }
                 let mut finished_at: Option<f64> = None;
                 let (mut walk_time, mut walk_distance) = (0.0, 0.0);
                 loop {
@@ -325,6 +329,8 @@ impl Daemon {
                             if Some(s.state.tick) != last_tick || now_ns() - waiting > timeout_ns {
                                 break;
                             }
+                            // Lock-step is not real time: wait without holding a core from the transport.
+                            std::thread::sleep(Duration::from_micros(20));
                             if now_ns() - resent > LOCKSTEP_RESEND_NS {
                                 // The command or its answer was lost: the same command again (the
                                 // server applies it only once, by its tick stamp).
@@ -333,7 +339,6 @@ impl Daemon {
                                 cmd_in.publish();
                                 writer_thread.unpark();
                             }
-                            std::hint::spin_loop();
                         }
                     } else {
                         sleep_until(deadline);
@@ -352,6 +357,10 @@ impl Daemon {
                     // alone, the newest to this period; none: the last one again, not re-estimated.
                     let mut sample: Option<f64> = None;
                     while let Ok(next) = samples_ring.pop() {
+                        // Lock-step: the server repeats a LowState (same tick) while it waits; once is enough.
+                        if lockstep && last_sample_tick == Some(next.state.tick) {
+                            continue;
+                        }
                         if let Some(interval) = sample {
                             pilot.absorb(&current.state, interval);
                         }

@@ -105,6 +105,8 @@ impl PilotConfig {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Phase {
+    /// Waiting for a LowState that can be used (a unit IMU quaternion, finite values): damping.
+    Wait,
     /// Joint PD from wherever the joints are to the stand pose.
     StandUp,
     /// The controller standing on four feet.
@@ -125,6 +127,7 @@ impl Phase {
     /// The name in status lines.
     pub fn name(self) -> &'static str {
         match self {
+            Phase::Wait => "wait",
             Phase::StandUp => "stand-up",
             Phase::Balance => "balance",
             Phase::Walk => "walk",
@@ -212,6 +215,9 @@ pub struct Pilot {
     sample: Option<f64>,
 }
 
+/// How long the pilot waits for a usable LowState (s).
+const WAIT_LIMIT: f64 = 10.0;
+
 /// [`LIE_DOWN_LEG`] for all twelve joints.
 fn lie_pose() -> [f64; JOINT_COUNT] {
     std::array::from_fn(|i| if (i / 3) % 2 == 0 && i % 3 == 0 { -LIE_DOWN_LEG[0] } else { LIE_DOWN_LEG[i % 3] })
@@ -246,7 +252,7 @@ impl Pilot {
             estimator,
             estimating: false,
             strategy,
-            phase: Phase::StandUp,
+            phase: Phase::Wait,
             phase_start: 0.0,
             time: 0.0,
             from: [0.0; JOINT_COUNT],
@@ -405,13 +411,20 @@ impl Pilot {
         if self.config.remote && !self.finished() {
             self.read_remote(state);
         }
-        if !self.finished()
+        if self.phase == Phase::Wait {
+            // A simulator may publish before its first step (a zero quaternion): wait for a real state.
+            let q = state.imu_state.quaternion;
+            let norm = q.iter().map(|v| f64::from(*v).powi(2)).sum::<f64>().sqrt();
+            if (norm - 1.0).abs() < 0.01 && self.limits.check(state, &imu, &joints, age, false).is_none() {
+                self.from = joints.q;
+                self.enter(Phase::StandUp);
+            } else if self.time > WAIT_LIMIT {
+                self.enter_fault(Fault::NonFinite);
+            }
+        } else if !self.finished()
             && let Some(fault) = self.limits.check(state, &imu, &joints, age, self.phase != Phase::StandUp)
         {
             self.enter_fault(fault);
-        }
-        if self.phase == Phase::StandUp && self.time <= dt * 1.5 {
-            self.from = joints.q;
         }
         let tau = self.command(&imu, &joints, dt, mpc);
         self.telemetry.accelerometer = imu.accelerometer.into();
@@ -457,10 +470,8 @@ impl Pilot {
                 tau
             }
             // Done: the crouch stays held by the motors' PD (the drivers keep the last command).
-            Phase::Done => {
-                self.pd(&lie_pose(), joints)
-            }
-            Phase::Damping => self.command_damping(joints),
+            Phase::Done => self.pd(&lie_pose(), joints),
+            Phase::Wait | Phase::Damping => self.command_damping(joints),
         }
     }
 
@@ -582,7 +593,7 @@ impl Pilot {
         t.energy += tau.iter().zip(&joints.qd).map(|(t, qd)| (t * qd).max(0.0)).sum::<f64>() * dt;
         t.battery_energy += f64::from(state.power_v) * f64::from(state.power_a) * dt;
         t.speed_command = self.controller.speed_command();
-        t.gait = (self.phase != Phase::StandUp).then(|| self.controller.scheduler().gait());
+        t.gait = self.estimating.then(|| self.controller.scheduler().gait());
         if self.phase == Phase::Walk && self.controller.scheduler().action().is_none() {
             t.gaits_walked |= 1 << self.controller.scheduler().gait().index();
         }

@@ -1,7 +1,8 @@
 //! `daemon --record`: what the loop did, period by period, written by a thread of its own from a
 //! lock-free ring the loop fills (a full ring drops samples, counted, and never stalls the loop).
 //! A `.mcap` file gets the channels of a simulated run's recording (`/tf` of the estimated base and
-//! every link, `/joint_states`, `/base`, `/estimate`, `/gait`, `/mpc`) and the loop's timing (`/loop`);
+//! every link, `/joint_states`, `/base`, `/estimate`, `/gait`, `/mpc`, at 100 Hz) and the loop's timing
+//! (`/loop`, every period);
 //! a `.jsonl` file one JSON object per period with the same fields.
 
 use std::fs::File;
@@ -69,7 +70,11 @@ struct McapSink {
     poses: Vec<Isometry3<f64>>,
     links: Vec<(String, usize, Isometry3<f64>)>,
     base_link: String,
+    count: u64,
 }
+
+/// The robot's channels are written every this many periods (100 Hz at 500 Hz).
+const STATE_EVERY: u64 = 5;
 
 fn schema(name: &str) -> Schema {
     Schema::new(name, "jsonschema", format!(r#"{{"title":"{name}","type":"object"}}"#).into_bytes())
@@ -101,11 +106,19 @@ impl McapSink {
             base_link: model.bodies[0].name.clone(),
             model: model.clone(),
             links,
+            count: 0,
         })
     }
 
     fn write(&mut self, s: &LoopSample, ns: u64) {
         let meta = || PartialMetadata::with_log_time(ns);
+        let log = |c: &RawChannel, v: serde_json::Value| c.log_with_meta(v.to_string().as_bytes(), meta());
+        log(&self.timing, json!({"period_ms": s.period_ms, "compute_ms": s.compute_ms, "overruns": s.overruns, "state_age_ms": s.state_age_ms}));
+        // The robot's channels at 100 Hz (every period's timing above).
+        self.count += 1;
+        if (self.count - 1) % STATE_EVERY != 0 {
+            return;
+        }
         let t = &s.telemetry;
         let [w, x, y, z] = t.orientation;
         let rotation = UnitQuaternion::from_quaternion(NaQuaternion::new(w, x, y, z));
@@ -125,13 +138,11 @@ impl McapSink {
             transforms.push(frame(&self.base_link, name, &(inverse * self.poses[*body] * in_body)));
         }
         self.tf.log_with_meta(&FrameTransforms { transforms }, meta());
-        let log = |c: &RawChannel, v: serde_json::Value| c.log_with_meta(v.to_string().as_bytes(), meta());
         log(&self.joints, json!({"name": JOINT_NAMES, "position": t.q, "velocity": t.qd, "effort": t.tau}));
         log(&self.base, json!({"position": t.position, "velocity": t.velocity, "orientation": t.orientation, "forward_speed": t.forward_speed, "source": "estimate"}));
         log(&self.estimate, json!({"position": t.position, "velocity": t.velocity, "contact_trust": t.contact_trust, "incline_deg": t.incline_deg}));
         log(&self.gait, json!({"phase": s.phase, "gait": t.gait, "speed_command": t.speed_command}));
         log(&self.mpc, json!({"solve_time_ms": t.mpc_ms}));
-        log(&self.timing, json!({"period_ms": s.period_ms, "compute_ms": s.compute_ms, "overruns": s.overruns, "state_age_ms": s.state_age_ms}));
     }
 }
 

@@ -48,7 +48,7 @@ impl fmt::Display for Fault {
             Fault::Tilt { degrees } => write!(f, "tilt {degrees:.0}° beyond the limit"),
             Fault::JointLimit { joint, q, range } => write!(f, "joint {joint} at {q:.3} rad is outside [{:.3}, {:.3}] rad", range[0], range[1]),
             Fault::EstimatorDiverged => f.write_str("the state estimate diverged"),
-            Fault::NonFinite => f.write_str("a LowState value is not finite"),
+            Fault::NonFinite => f.write_str("a LowState value is not finite (or its IMU quaternion is not a unit quaternion)"),
             Fault::Controller(e) => write!(f, "controller: {e}"),
             Fault::Commanded => f.write_str("damping commanded"),
         }

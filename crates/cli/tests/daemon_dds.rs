@@ -1,0 +1,198 @@
+//! `quadgait daemon` over DDS (RustDDS), each test inside a private network namespace of its own
+//! (`unshare -n`, loopback with multicast; no packet reaches the machine's interfaces): against
+//! `quadgait sim-serve` (lock-step: trot 1 m/s for 20 s, no fall, bit-identical; wall clock: LowState
+//! loss → damping and a non-zero exit; commands from `quadgait drive`, out-of-range ones refused) and
+//! against Unitree's own simulator, unitree_mujoco (`headless.py`): stand up, balance, lie down on
+//! SIGINT, no fall. Skipped, with a message, where `unshare -n` is not permitted or Unitree's SDK and
+//! the Python with mujoco and cyclonedds are absent.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const QUADGAIT: &str = env!("CARGO_BIN_EXE_quadgait");
+
+fn workspace() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn private_network(test: &str) -> bool {
+    let ok = Command::new("unshare").args(["-n", "true"]).output().map(|o| o.status.success()).unwrap_or(false);
+    if !ok {
+        eprintln!("skipped {test}: `unshare -n` is not permitted here (DDS runs only inside a private network namespace)");
+    }
+    ok
+}
+
+/// The tests here run one at a time: each is a real-time run (or two) on a 2-core machine.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Runs `script` (bash) in a new network namespace with multicast on its loopback; its output.
+fn in_namespace(script: &str, dir: &Path) -> std::process::Output {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let full = format!("set -u\nip link set lo up\nip link set lo multicast on\nip route add 224.0.0.0/4 dev lo\nQ={QUADGAIT}\ncd {}\n{script}", dir.display());
+    let path = dir.join("run.sh");
+    std::fs::write(&path, full).unwrap();
+    Command::new("timeout").args(["300", "unshare", "-n", "bash"]).arg(&path).output().expect("unshare runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("quadgait-dds-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).or_else(|_| serde_json::from_str(text.lines().last().unwrap_or(""))).unwrap_or_else(|e| panic!("{}: {e}: {text}", path.display()))
+}
+
+fn show(out: &std::process::Output, dir: &Path) -> String {
+    let mut s = format!("status {:?}\n{}\n{}", out.status, String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    for f in ["daemon.err", "serve.err", "headless.err"] {
+        if let Ok(t) = std::fs::read_to_string(dir.join(f)) {
+            s += &format!("\n--- {f}\n{}", t.lines().rev().take(8).collect::<Vec<_>>().join("\n"));
+        }
+    }
+    s
+}
+
+#[test]
+fn trots_at_1_m_s_against_sim_serve_bit_identically_in_lock_step() {
+    if !private_network("trots_at_1_m_s_against_sim_serve_bit_identically_in_lock_step") {
+        return;
+    }
+    let dir = scratch("lockstep");
+    let run = |n: u32| {
+        let script = format!(
+            "$Q sim-serve --lockstep --log state{n}.jsonl > serve{n}.json 2> serve.err &\nSP=$!\n\
+             $Q daemon --lockstep --speed 1.0 --gait trot --duration 20 > daemon{n}.json 2> daemon.err; echo \"daemon $?\" > daemon{n}.code\n\
+             kill -INT $SP; wait $SP"
+        );
+        let out = in_namespace(&script, &dir);
+        let code = std::fs::read_to_string(dir.join(format!("daemon{n}.code"))).unwrap_or_default();
+        assert_eq!(code.trim(), "daemon 0", "{}", show(&out, &dir));
+        (json(&dir.join(format!("daemon{n}.json"))), json(&dir.join(format!("serve{n}.json"))), std::fs::read_to_string(dir.join(format!("state{n}.jsonl"))).unwrap())
+    };
+    let (daemon, served, log) = run(1);
+    assert_eq!(daemon["phase"], "done");
+    assert_eq!(served["fell"], false, "{served}");
+    assert_eq!(served["crc_rejected"], 0);
+    let distance = served["distance_x"].as_f64().unwrap();
+    assert!((18.0..=22.0).contains(&distance), "walked {distance:.2} m in 20 s at 1 m/s");
+    let (_, _, again) = run(2);
+    assert!(log == again, "two lock-step runs over DDS give the same true states, bit for bit");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn lost_low_state_over_dds_means_damping_and_a_fault_exit() {
+    if !private_network("lost_low_state_over_dds_means_damping_and_a_fault_exit") {
+        return;
+    }
+    let dir = scratch("loss");
+    let script = "$Q sim-serve --duration 12 --pause-at 7 --pause-for 2 > serve.json 2> serve.err &\nSP=$!\nsleep 0.5\n\
+                  $Q daemon --speed 0.5 --gait trot > daemon.json 2> daemon.err; echo \"daemon $?\" > daemon.code\nwait $SP";
+    let out = in_namespace(script, &dir);
+    let code = std::fs::read_to_string(dir.join("daemon.code")).unwrap_or_default();
+    assert_eq!(code.trim(), "daemon 1", "a fault is a non-zero exit: {}", show(&out, &dir));
+    let daemon = json(&dir.join("daemon.json"));
+    assert_eq!(daemon["fault"], true);
+    assert!(daemon["exit"].as_str().unwrap().starts_with("no LowState for"), "{daemon}");
+    let served = json(&dir.join("serve.json"));
+    let ms = served["pause_to_damping_ms"].as_f64().expect("damping came while LowState was paused");
+    eprintln!("over DDS: last LowState → damping command {ms:.1} ms");
+    assert!((50.0..=60.0).contains(&ms), "damping {ms:.1} ms after the last LowState");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn drive_commands_walk_and_stop_the_daemon_and_out_of_range_ones_are_refused() {
+    if !private_network("drive_commands_walk_and_stop_the_daemon_and_out_of_range_ones_are_refused") {
+        return;
+    }
+    let dir = scratch("drive");
+    let script = "$Q sim-serve --duration 40 > serve.json 2> serve.err &\nSP=$!\nsleep 0.5\n\
+                  $Q daemon --listen 127.0.0.1:7447 --record run.mcap > daemon.json 2> daemon.err &\nDP=$!\nsleep 5\n\
+                  $Q drive --to 127.0.0.1:7447 --speed 3.5 > refused.out 2> refused.err; echo \"refused $?\" > refused.code\n\
+                  $Q drive --to 127.0.0.1:7447 --walk --speed 0.6 --gait trot > walk.out 2>&1\nsleep 6\n\
+                  $Q drive --to 127.0.0.1:7447 --stop > stop.out 2>&1\n\
+                  wait $DP; echo \"daemon $?\" > daemon.code\nkill -INT $SP; wait $SP";
+    let out = in_namespace(script, &dir);
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap_or_default();
+    assert_eq!(read("refused.code").trim(), "refused 2", "{}", show(&out, &dir));
+    assert!(read("refused.out").contains("forward: 3.5 m/s is outside [0, 2.7] m/s"), "{}", read("refused.out"));
+    assert!(read("walk.out").contains(r#""ok":true"#), "{}", read("walk.out"));
+    assert_eq!(read("daemon.code").trim(), "daemon 0", "{}", show(&out, &dir));
+    let daemon = json(&dir.join("daemon.json"));
+    assert_eq!(daemon["phase"], "done");
+    let walked = daemon["distance"].as_f64().unwrap();
+    assert!(walked > 2.0, "walked {walked:.2} m after `drive --walk --speed 0.6`");
+    assert_eq!(json(&dir.join("serve.json"))["fell"], false);
+    assert!(daemon["record"]["written"].as_u64().unwrap() > 1000 && daemon["record"]["dropped"] == 0, "{daemon}");
+    let mcap = std::fs::read(dir.join("run.mcap")).unwrap();
+    assert_eq!(&mcap[..8], b"\x89MCAP0\r\n", "an MCAP file");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Unitree's SDK and simulator, and a Python that runs them, or `None` with a message.
+fn unitree(test: &str) -> Option<(PathBuf, PathBuf)> {
+    let shared = std::env::var_os("QUADGAIT_SHARED").map(PathBuf::from).unwrap_or_else(|| workspace().join("../shared"));
+    let third_party = shared.join("third_party");
+    if !third_party.join("unitree_mujoco/headless.py").is_file() {
+        eprintln!("skipped {test}: unitree_mujoco is absent ({} not found; set QUADGAIT_SHARED)", third_party.display());
+        return None;
+    }
+    let python = std::env::var_os("QUADGAIT_UNITREE_PYTHON").map(PathBuf::from).unwrap_or_else(|| workspace().join("target/unitree-env/bin/python"));
+    let ok = Command::new(&python).args(["-c", "import cyclonedds, mujoco, numpy"]).output().map(|o| o.status.success()).unwrap_or(false);
+    if !ok {
+        eprintln!("skipped {test}: {} cannot import cyclonedds, mujoco and numpy (.ci/run installs them; set QUADGAIT_UNITREE_PYTHON)", python.display());
+        return None;
+    }
+    Some((third_party, python))
+}
+
+/// The daemon against unitree_mujoco: headless.py for `sim` seconds; the daemon with `args`, sent
+/// SIGINT after `stop_after` seconds (it stops and lies down) and again when headless.py is done.
+fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> Option<(serde_json::Value, serde_json::Value, String, PathBuf)> {
+    if !private_network(test) {
+        return None;
+    }
+    let (third_party, python) = unitree(test)?;
+    let dir = scratch(test);
+    let script = format!(
+        "export PYTHONPATH={tp}/unitree_sdk2_python\n{py} {tp}/unitree_mujoco/headless.py --duration {sim} --log truth.jsonl > headless.out 2> headless.err &\nHP=$!\nsleep 1\n\
+         $Q daemon {args} --rest 60 --summary summary.json > daemon.json 2> daemon.err &\nDP=$!\nsleep {stop_after}\nkill -INT $DP\nwait $HP\nkill -INT $DP\nwait $DP; echo \"daemon $?\" > daemon.code",
+        tp = third_party.display(),
+        py = python.display()
+    );
+    let out = in_namespace(&script, &dir);
+    let code = std::fs::read_to_string(dir.join("daemon.code")).unwrap_or_default();
+    let detail = show(&out, &dir);
+    assert!(dir.join("headless.out").exists(), "{detail}");
+    Some((json(&dir.join("headless.out")), json(&dir.join("summary.json")), format!("{} | {detail}", code.trim()), dir))
+}
+
+#[test]
+fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
+    let Some((headless, daemon, code, dir)) = against_unitree_mujoco("stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint", 22, "", 14.0) else { return };
+    assert!(code.starts_with("daemon 0"), "{code}");
+    assert_eq!(headless["fell"], false, "{headless}");
+    assert_eq!(daemon["phase"], "done", "{daemon}");
+    assert!(headless["lowcmd_received"].as_u64().unwrap() > 8000, "{headless}");
+    eprintln!("unitree_mujoco: loop period {} ms, jitter {} ms, overruns {}", daemon["period"], daemon["jitter"], daemon["overruns"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Known to fail (issue 19): on unitree_mujoco the estimated vertical velocity drifts by about
+/// −0.1 m/s once the robot trots, the controller lifts the body to its estimated height, and a calf
+/// reaches its joint limit within seconds (damping). Run it with `-- --ignored`.
+#[test]
+#[ignore = "fails on unitree_mujoco: the estimate's vertical velocity drifts while trotting (issue 19)"]
+fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s() {
+    let Some((headless, daemon, code, _)) = against_unitree_mujoco("trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s", 32, "--speed 0.5 --gait trot", 24.5) else { return };
+    assert!(code.starts_with("daemon 0"), "{code}");
+    assert_eq!(headless["fell"], false, "{headless}");
+    let walked = daemon["distance"].as_f64().unwrap();
+    assert!((walked / 20.0 - 0.5).abs() <= 0.075, "mean speed {:.2} m/s", walked / 20.0);
+}
