@@ -105,7 +105,8 @@ impl PilotConfig {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Phase {
-    /// Waiting for a LowState that can be used (a unit IMU quaternion, finite values): damping.
+    /// Waiting for a LowState that can be used (a unit IMU quaternion, finite values) of a robot at
+    /// rest for 0.3 s: damping.
     Wait,
     /// Joint PD from wherever the joints are to the stand pose.
     StandUp,
@@ -213,10 +214,13 @@ pub struct Pilot {
     requested: Option<GaitId>,
     pd_limited: u64,
     sample: Option<f64>,
+    rest_since: Option<f64>,
 }
 
-/// How long the pilot waits for a usable LowState (s).
+/// How long the pilot waits for a usable LowState of a robot at rest (s).
 const WAIT_LIMIT: f64 = 10.0;
+/// How long the robot must have been at rest before it stands up (s).
+const REST_BEFORE_STANDING: f64 = 0.3;
 
 /// [`LIE_DOWN_LEG`] for all twelve joints.
 fn lie_pose() -> [f64; JOINT_COUNT] {
@@ -269,6 +273,7 @@ impl Pilot {
             requested: Some(gait),
             pd_limited: 0,
             sample: None,
+            rest_since: None,
         })
     }
 
@@ -415,7 +420,11 @@ impl Pilot {
             // A simulator may publish before its first step (a zero quaternion): wait for a real state.
             let q = state.imu_state.quaternion;
             let norm = q.iter().map(|v| f64::from(*v).powi(2)).sum::<f64>().sqrt();
-            if (norm - 1.0).abs() < 0.01 && self.limits.check(state, &imu, &joints, age, false).is_none() {
+            // … and for the robot to be at rest (a simulator may drop it onto the floor first).
+            let resting = imu.gyroscope.norm() < 0.2 && (imu.accelerometer.norm() - 9.81).abs() < 1.0;
+            let usable = (norm - 1.0).abs() < 0.01 && self.limits.check(state, &imu, &joints, age, false).is_none();
+            self.rest_since = if usable && resting { self.rest_since.or(Some(self.time)) } else { None };
+            if self.rest_since.is_some_and(|t0| self.time - t0 >= REST_BEFORE_STANDING) {
                 self.from = joints.q;
                 self.enter(Phase::StandUp);
             } else if self.time > WAIT_LIMIT {

@@ -110,6 +110,8 @@ pub struct ServeSummary {
     /// After `pause_at`: wall time from the last LowState published to the first damping command
     /// (every motor kp = 0, kd > 0) received (ms).
     pub pause_to_damping_ms: Option<f64>,
+    /// Wall clock: the longest time between two LowStates published, pauses aside (ms).
+    pub max_publish_gap_ms: f64,
     /// The true base state at 50 Hz.
     #[serde(skip)]
     pub log: Vec<TruthSample>,
@@ -317,7 +319,11 @@ fn serve_until(server: &mut SimServer, mut link: ServerLink, stop: &AtomicBool) 
                 if (k as usize) % per_state == 0 && publishing {
                     let state = server.low_state();
                     link.sender.send(&state).map_err(io)?;
-                    server.last_published_ns = now_ns();
+                    let now = now_ns();
+                    if server.last_published_ns > 0 && server.pause_started_ns.is_none() {
+                        server.summary.max_publish_gap_ms = server.summary.max_publish_gap_ms.max((now - server.last_published_ns) as f64 * 1e-6);
+                    }
+                    server.last_published_ns = now;
                 }
                 sleep_until(start + k * dt_ns);
             }

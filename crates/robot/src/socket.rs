@@ -79,7 +79,15 @@ pub fn send(addr: SocketAddr, message: &CommandMessage) -> Result<String, String
     if !addr.ip().is_loopback() {
         return Err(format!("{addr}: the daemon's command socket is on 127.0.0.1 only"));
     }
-    let mut stream = TcpStream::connect_timeout(&addr, Duration::from_secs(2)).map_err(|e| format!("{addr}: {e} (is `quadgait daemon --listen {addr}` running?)"))?;
+    // A daemon that is starting may not listen yet: try for a few seconds.
+    let deadline = std::time::Instant::now() + Duration::from_secs(5);
+    let mut stream = loop {
+        match TcpStream::connect_timeout(&addr, Duration::from_secs(2)) {
+            Ok(s) => break s,
+            Err(e) if std::time::Instant::now() < deadline && e.kind() == std::io::ErrorKind::ConnectionRefused => std::thread::sleep(Duration::from_millis(100)),
+            Err(e) => return Err(format!("{addr}: {e} (is `quadgait daemon --listen {addr}` running?)")),
+        }
+    };
     stream.set_read_timeout(Some(Duration::from_secs(2))).map_err(|e| e.to_string())?;
     let line = serde_json::to_string(message).map_err(|e| e.to_string())?;
     writeln!(stream, "{line}").map_err(|e| format!("{addr}: {e}"))?;

@@ -17,7 +17,7 @@ pub struct MapStrategy {
     dwell: f64,
     last_switch: f64,
     chosen: Option<GaitId>,
-    /// Gait switches it asked for.
+    /// Gait switches it asked for (the first choice is not one).
     pub switches: u32,
 }
 
@@ -52,9 +52,9 @@ impl MapStrategy {
         let class = if self.map.row(self.class, self.c).is_ok() { self.class } else { TerrainClass::Flat };
         let gait = self.map.lookup(class, self.c, speed).ok()?;
         if self.chosen != Some(gait) && t - self.last_switch >= self.dwell {
+            self.switches += u32::from(self.chosen.is_some());
             self.chosen = Some(gait);
             self.last_switch = t;
-            self.switches += 1;
         }
         self.chosen
     }

@@ -1,0 +1,87 @@
+//! The pilot's commands without a network or threads: the wireless remote's keys and sticks as
+//! unitree_mujoco's bridge packs them into LowState, refused out-of-range commands, and the
+//! `--strategy` map picking the gait from the estimated ground.
+
+use quadgait_gait_core::{GaitId, GaitMap, TerrainClass};
+use quadgait_model::{GroundPlane, RobotModel};
+use quadgait_robot::mpc_thread::ThreadedMpc;
+use quadgait_robot::sim_serve::{ServeConfig, SimServer};
+use quadgait_robot::{DriveCommand, Key, MapStrategy, Phase, Pilot, PilotConfig, WirelessRemote};
+
+/// Steps `pilot` against `server` in lock-step for `seconds`, with `remote` pressed in the LowState.
+fn drive(pilot: &mut Pilot, server: &mut SimServer, mpc: &mut ThreadedMpc, seconds: f64, remote: WirelessRemote) {
+    for _ in 0..(seconds / 0.002).round() as usize {
+        let mut state = server.low_state();
+        state.wireless_remote = remote.encode();
+        let cmd = *pilot.step(&state, 0.002, 0.0, Some(0.002), mpc);
+        server.apply(&cmd);
+        server.step().unwrap();
+        server.step().unwrap();
+    }
+}
+
+#[test]
+fn the_remote_starts_steers_and_stops_the_robot() {
+    let model = RobotModel::go2();
+    let config = PilotConfig::at_rate(500.0);
+    let mut mpc = ThreadedMpc::start(config.controller.mpc, true, None).unwrap();
+    let mut pilot = Pilot::new(&model, config, None).unwrap();
+    let mut server = SimServer::new(&model, ServeConfig::default()).unwrap();
+    let idle = WirelessRemote::default();
+    drive(&mut pilot, &mut server, &mut mpc, 4.0, idle);
+    assert_eq!(pilot.phase(), Phase::Balance, "standing, waiting to be told to walk");
+    // Start, the left stick a third forward (of 0 … 2.7 m/s): 0.9 m/s.
+    let go = WirelessRemote { ly: 1.0 / 3.0, ..idle }.with(Key::Start);
+    drive(&mut pilot, &mut server, &mut mpc, 0.1, go);
+    drive(&mut pilot, &mut server, &mut mpc, 5.0, WirelessRemote { ly: 1.0 / 3.0, ..idle });
+    assert_eq!(pilot.phase(), Phase::Walk);
+    assert!((pilot.motion().forward - 0.9).abs() < 1e-6, "{:?}", pilot.motion());
+    let v = server.truth().base_linear_velocity.x;
+    assert!((v - 0.9).abs() < 0.25, "walking at {v:.2} m/s");
+    // Y: run … is not asked for here; X: walk.
+    drive(&mut pilot, &mut server, &mut mpc, 0.1, WirelessRemote { ly: 1.0 / 3.0, ..idle }.with(Key::X));
+    assert_eq!(pilot.motion().gait, Some(GaitId::Walk));
+    // Select: stop and lie down.
+    drive(&mut pilot, &mut server, &mut mpc, 0.1, WirelessRemote { ly: 1.0 / 3.0, ..idle }.with(Key::Select));
+    drive(&mut pilot, &mut server, &mut mpc, 6.0, idle);
+    assert_eq!(pilot.phase(), Phase::Done);
+    assert!(pilot.fault().is_none());
+}
+
+#[test]
+fn l2_and_b_on_the_remote_is_damping_and_out_of_range_commands_are_refused() {
+    let model = RobotModel::go2();
+    let config = PilotConfig::at_rate(500.0);
+    let mut mpc = ThreadedMpc::start(config.controller.mpc, true, None).unwrap();
+    let mut pilot = Pilot::new(&model, config, None).unwrap();
+    let mut server = SimServer::new(&model, ServeConfig::default()).unwrap();
+    let refused = pilot.drive(&DriveCommand { forward: Some(3.0), ..DriveCommand::default() }).unwrap_err();
+    assert_eq!(refused.field, "forward");
+    assert_eq!(pilot.motion().forward, 0.0, "a refused command changes nothing");
+    drive(&mut pilot, &mut server, &mut mpc, 3.0, WirelessRemote::default());
+    drive(&mut pilot, &mut server, &mut mpc, 0.1, WirelessRemote::default().with(Key::L2).with(Key::B));
+    assert_eq!(pilot.phase(), Phase::Damping);
+    assert!(pilot.fault().unwrap().to_string().contains("damping commanded"));
+}
+
+#[test]
+fn the_map_strategy_picks_by_speed_and_estimated_incline_with_a_dwell() {
+    let mut map = GaitMap::new(&[0.5, 1.0, 2.0]).unwrap();
+    map.insert(TerrainClass::Flat, 0.5, &[GaitId::Walk, GaitId::Trot, GaitId::TrotRun]).unwrap();
+    map.insert(TerrainClass::Slope, 0.5, &[GaitId::Trot, GaitId::Trot, GaitId::Trot]).unwrap();
+    let mut s = MapStrategy::new(map, 0.5, 1.0).unwrap();
+    let flat = GroundPlane::LEVEL;
+    let slope = GroundPlane { incline: 12f64.to_radians(), ..GroundPlane::LEVEL };
+    let gentle = GroundPlane { incline: 4f64.to_radians(), ..GroundPlane::LEVEL };
+    assert_eq!(s.pick(&flat, 0.0, 2.0, 0.0), Some(GaitId::TrotRun));
+    assert_eq!(s.pick(&slope, 0.0, 2.0, 0.5), Some(GaitId::TrotRun), "no switch within the dwell");
+    assert_eq!(s.pick(&slope, 0.0, 2.0, 1.0), Some(GaitId::Trot), "the slope's gait after it");
+    assert_eq!(s.class(), TerrainClass::Slope);
+    assert_eq!(s.pick(&gentle, 0.0, 2.0, 3.0), Some(GaitId::Trot), "4° stays a slope (hysteresis: flat below 3°)");
+    assert_eq!(s.pick(&flat, 0.0, 0.5, 5.0), Some(GaitId::Walk));
+    // Heading across the slope: no incline along it.
+    assert_eq!(s.pick(&slope, std::f64::consts::FRAC_PI_2, 1.0, 7.0), Some(GaitId::Trot), "flat row at 1.0 m/s is trot");
+    assert_eq!(s.class(), TerrainClass::Flat);
+    assert_eq!(s.switches, 3);
+    assert!(MapStrategy::new(GaitMap::new(&[1.0]).unwrap(), 0.5, 1.0).is_err(), "a map without the c refused");
+}
