@@ -1,5 +1,5 @@
 //! How messages reach the robot and come back: a receiver and a sender per direction, so that DDS
-//! ([`crate::dds`]) and an in-process link for tests ([`local_link`]) are interchangeable. Transports
+//! (the `dds` module) and an in-process link for tests ([`local_link`]) are interchangeable. Transports
 //! run on their own threads, never in the real-time loop: they may allocate and block.
 
 use std::sync::mpsc;
