@@ -159,3 +159,26 @@ fn corrupted_or_foreign_results_and_configs_are_refused() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_robot_commands_refuse_bad_input_before_joining_a_network() {
+    let d = temp("robot");
+    let missing = d.join("missing.json");
+    let cases: &[(&[&str], &[&str])] = &[
+        (&["daemon", "--speed", "3.5"], &["forward", "3.5 m/s is outside [0, 2.7] m/s"]),
+        (&["daemon", "--speed", "1", "--yaw-rate", "4"], &["yaw_rate", "4 rad/s is outside [-1, 1]"]),
+        (&["daemon", "--rate", "5"], &["--rate", "5 Hz is outside [50, 2000]"]),
+        (&["daemon", "--network", "nosuch0"], &["--network nosuch0", "no IPv4 address"]),
+        (&["daemon", "--listen", "10.1.2.3:7447"], &["--listen 10.1.2.3:7447", "127.0.0.1 only"]),
+        (&["daemon", "--record", "run.txt"], &["--record", ".mcap or .jsonl"]),
+        (&["daemon", "--sequence", "trot:soon"], &["--sequence", "'soon' in 'trot:soon' is not a time"]),
+        (&["daemon", "--strategy", missing.to_str().unwrap()], &["--strategy", "missing.json"]),
+        (&["sim-serve", "--rate", "0"], &["--rate", "0 is not a positive real-time factor"]),
+        (&["drive", "--to", "10.0.0.1:7447", "--stop"], &["--to 10.0.0.1:7447", "127.0.0.1 only"]),
+        (&["drive", "--walk", "--stop"], &["at most one"]),
+    ];
+    for (args, expected) in cases {
+        refused(args, expected);
+    }
+    assert!(!Path::new("run.txt").exists());
+}

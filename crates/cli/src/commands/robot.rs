@@ -130,6 +130,8 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
     let mut pilot = PilotConfig::at_rate(args.rate);
     pilot.start = Motion { forward: args.speed.unwrap_or(0.0), lateral: args.lateral, yaw_rate: args.yaw_rate, gait: args.gait.or(if args.strategy.is_some() { None } else { Some(GaitId::Trot) }) };
     pilot.walk_at_start = args.speed.is_some();
+    // Refused before anything joins a network.
+    pilot.limits.check(&quadgait_robot::DriveCommand { forward: Some(pilot.start.forward), lateral: Some(pilot.start.lateral), yaw_rate: Some(pilot.start.yaw_rate), gait: None }).map_err(|e| CliError::Input(format!("--speed/--lateral/--yaw-rate: {e}")))?;
     pilot.walk_duration = args.duration;
     if !(args.rest.is_finite() && args.rest >= 0.0) {
         return Err(input(format!("--rest: {} s is not a non-negative time", args.rest)));
@@ -305,6 +307,9 @@ pub fn drive(args: &DriveArgs) -> Result<(), CliError> {
         (false, false, true) => Some(Action::Damp),
         _ => return Err(input("--walk, --stop and --damp: give at most one")),
     };
+    if !args.to.ip().is_loopback() {
+        return Err(input(format!("--to {}: the daemon's command socket is on 127.0.0.1 only", args.to)));
+    }
     let message = CommandMessage { forward: args.speed, lateral: args.lateral, yaw_rate: args.yaw_rate, gait: args.gait, action };
     let reply = quadgait_robot::socket::send(args.to, &message).map_err(CliError::Run)?;
     println!("{reply}");
