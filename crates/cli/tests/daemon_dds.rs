@@ -23,6 +23,11 @@ fn private_network(test: &str) -> bool {
     ok
 }
 
+/// The LowState timeout of the runs that test something else than its loss (ms): RustDDS on a loaded
+/// 2-core VM pauses the stream for 50–70 ms now and then (docs/daemon.md), which the default 50 ms
+/// would take for a lost robot.
+const TIMEOUT: u32 = 200;
+
 /// The tests here run one at a time: each is a real-time run (or two) on a 2-core machine.
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
@@ -66,7 +71,7 @@ fn trots_at_1_m_s_against_sim_serve_bit_identically_in_lock_step() {
     let run = |n: u32| {
         let script = format!(
             "$Q sim-serve --lockstep --log state{n}.jsonl > serve{n}.json 2> serve.err &\nSP=$!\n\
-             $Q daemon --lockstep --speed 1.0 --gait trot --duration 20 > daemon{n}.json 2> daemon.err; echo \"daemon $?\" > daemon{n}.code\n\
+             $Q daemon --lockstep --speed 1.0 --gait trot --duration 20 --state-timeout {TIMEOUT} > daemon{n}.json 2> daemon.err; echo \"daemon $?\" > daemon{n}.code\n\
              kill -INT $SP; wait $SP"
         );
         let out = in_namespace(&script, &dir);
@@ -113,7 +118,7 @@ fn drive_commands_walk_and_stop_the_daemon_and_out_of_range_ones_are_refused() {
     }
     let dir = scratch("drive");
     let script = "$Q sim-serve --duration 40 > serve.json 2> serve.err &\nSP=$!\nsleep 0.5\n\
-                  $Q daemon --listen 127.0.0.1:7447 --record run.mcap > daemon.json 2> daemon.err &\nDP=$!\nsleep 5\n\
+                  $Q daemon --listen 127.0.0.1:7447 --record run.mcap --state-timeout 200 > daemon.json 2> daemon.err &\nDP=$!\nsleep 5\n\
                   $Q drive --to 127.0.0.1:7447 --speed 3.5 > refused.out 2> refused.err; echo \"refused $?\" > refused.code\n\
                   $Q drive --to 127.0.0.1:7447 --walk --speed 0.6 --gait trot > walk.out 2>&1\nsleep 6\n\
                   $Q drive --to 127.0.0.1:7447 --stop > stop.out 2>&1\n\
@@ -162,7 +167,7 @@ fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> 
     let dir = scratch(test);
     let script = format!(
         "export PYTHONPATH={tp}/unitree_sdk2_python\n{py} {tp}/unitree_mujoco/headless.py --duration {sim} --log truth.jsonl > headless.out 2> headless.err &\nHP=$!\nsleep 1\n\
-         $Q daemon {args} --rest 60 --summary summary.json > daemon.json 2> daemon.err &\nDP=$!\nsleep {stop_after}\nkill -INT $DP\nwait $HP\nkill -INT $DP\nwait $DP; echo \"daemon $?\" > daemon.code",
+         $Q daemon {args} --rest 60 --state-timeout {TIMEOUT} --summary summary.json > daemon.json 2> daemon.err &\nDP=$!\nsleep {stop_after}\nkill -INT $DP\nwait $HP\nkill -INT $DP\nwait $DP; echo \"daemon $?\" > daemon.code",
         tp = third_party.display(),
         py = python.display()
     );

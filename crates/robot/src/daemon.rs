@@ -135,8 +135,9 @@ pub struct DaemonSummary {
     pub mpc_mean_ms: f64,
     /// Longest MPC solve (ms).
     pub mpc_max_ms: f64,
-    /// Solutions that came after their period.
-    pub mpc_late: u64,
+    /// MPC periods that started no solve because the last one was still running (each solution is
+    /// taken one period after its submission by design; these are the ones later than that).
+    pub mpc_skipped: u64,
     /// LowStates received.
     pub states_received: u64,
     /// Distance walked (estimated, m).
@@ -447,7 +448,7 @@ impl Daemon {
                     mpc_solves: stats.mpc_solves,
                     mpc_mean_ms: if stats.mpc_solves > 0 { stats.mpc_time.as_secs_f64() * 1e3 / stats.mpc_solves as f64 } else { 0.0 },
                     mpc_max_ms: stats.mpc_max_time.as_secs_f64() * 1e3,
-                    mpc_late: stats.mpc_late,
+                    mpc_skipped: stats.mpc_skipped,
                     states_received: received_in_loop.load(Ordering::Acquire),
                     distance: t.distance,
                     energy: t.energy,

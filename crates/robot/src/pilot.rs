@@ -422,7 +422,8 @@ impl Pilot {
             let norm = q.iter().map(|v| f64::from(*v).powi(2)).sum::<f64>().sqrt();
             // … and for the robot to be at rest (a simulator may drop it onto the floor first).
             let resting = imu.gyroscope.norm() < 0.2 && (imu.accelerometer.norm() - 9.81).abs() < 1.0;
-            let usable = (norm - 1.0).abs() < 0.01 && self.limits.check(state, &imu, &joints, age, false).is_none();
+            // (No timeout while waiting: nothing is commanded but damping, and discovery may pause the stream.)
+            let usable = (norm - 1.0).abs() < 0.01 && self.limits.check(state, &imu, &joints, 0.0, false).is_none();
             self.rest_since = if usable && resting { self.rest_since.or(Some(self.time)) } else { None };
             if self.rest_since.is_some_and(|t0| self.time - t0 >= REST_BEFORE_STANDING) {
                 self.from = joints.q;
