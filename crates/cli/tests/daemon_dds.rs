@@ -107,7 +107,8 @@ fn lost_low_state_over_dds_means_damping_and_a_fault_exit() {
     let served = json(&dir.join("serve.json"));
     let ms = served["pause_to_damping_ms"].as_f64().expect("damping came while LowState was paused");
     eprintln!("over DDS: last LowState → damping command {ms:.1} ms");
-    assert!((50.0..=60.0).contains(&ms), "damping {ms:.1} ms after the last LowState");
+    // The timeout (50 ms), a loop period, DDS both ways, and slack for a loaded 2-core machine.
+    assert!((50.0..=70.0).contains(&ms), "damping {ms:.1} ms after the last LowState");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

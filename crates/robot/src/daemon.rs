@@ -189,6 +189,9 @@ pub struct Daemon {
     recorder: Option<thread::JoinHandle<Result<u64, String>>>,
 }
 
+/// Lock-step: the server's silence (ns) after which LowState counts as lost (its answers may be slow).
+const LOCKSTEP_TIMEOUT_NS: u64 = 2_000_000_000;
+
 /// Lock-step: a command is sent again when its answer has not come within this (ns).
 const LOCKSTEP_RESEND_NS: u64 = 5_000_000;
 
@@ -321,13 +324,20 @@ impl Daemon {
                 let (mut walk_time, mut walk_distance) = (0.0, 0.0);
                 loop {
                     // Wait: for the deadline, or in lock-step for the LowState of the last command.
+                    let mut waited_out = false;
                     if lockstep {
                         let waiting = now_ns();
                         let mut resent = waiting;
                         loop {
                             state_out.update();
                             let s = state_out.peek_output_buffer();
-                            if Some(s.state.tick) != last_tick || now_ns() - waiting > timeout_ns {
+                            if Some(s.state.tick) != last_tick {
+                                break;
+                            }
+                            // Lock-step counts the server's silence, not its speed: a busy machine may
+                            // answer late, a server that is gone does not answer at all.
+                            if now_ns() - waiting > timeout_ns.max(LOCKSTEP_TIMEOUT_NS) {
+                                waited_out = true;
                                 break;
                             }
                             // Lock-step is not real time: wait without holding a core from the transport.
@@ -375,7 +385,7 @@ impl Daemon {
                     }
                     let stamped = current;
                     last_tick = Some(stamped.state.tick);
-                    let age = (wake.saturating_sub(stamped.at_ns)) as f64 * 1e-9;
+                    let age = if lockstep && !waited_out { 0.0 } else { (wake.saturating_sub(stamped.at_ns)) as f64 * 1e-9 };
                     while let Ok(message) = commands_out.pop() {
                         let _ = pilot.drive(&message.drive());
                         if let Some(a) = message.action {

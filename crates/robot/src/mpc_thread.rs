@@ -98,7 +98,8 @@ impl MpcExecutor for ThreadedMpc {
             if !self.wait {
                 return None;
             }
-            std::hint::spin_loop();
+            // Lock-step: not real time; let the solver have the core.
+            std::thread::yield_now();
         }
     }
 }

@@ -24,8 +24,12 @@ pub fn scripted(gait: GaitId, speed: f64, walk: f64) -> DaemonConfig {
     config
 }
 
+/// The runs here go one at a time: real-time ones must not share the two cores with each other.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// Runs `daemon` against a server of `serve` until the daemon exits; both summaries.
 pub fn run(daemon: DaemonConfig, serve_config: ServeConfig) -> (DaemonSummary, ServeSummary) {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let model = RobotModel::go2();
     let (robot, server_link) = local_link();
     let server = SimServer::new(&model, serve_config).expect("a server");
