@@ -163,6 +163,20 @@ pub struct RobotModel {
 }
 
 impl RobotModel {
+    /// Every URDF link but the base link itself: its name, the body it is merged into, and its pose in
+    /// that body's frame (what a recording's `/tf` publishes below the base).
+    pub fn links_below_base(&self) -> Vec<(String, usize, Isometry3<f64>)> {
+        let mut links = Vec::new();
+        for (bi, body) in self.bodies.iter().enumerate() {
+            for link in &body.links {
+                if !(bi == 0 && link.name == body.name) {
+                    links.push((link.name.clone(), bi, link.pose));
+                }
+            }
+        }
+        links
+    }
+
     /// Total mass in kg.
     pub fn total_mass(&self) -> f64 {
         self.bodies.iter().map(|b| b.mass).sum()

@@ -102,14 +102,7 @@ impl Recorder {
         let raw = |topic: &str, name: &str| {
             ctx.channel_builder(topic).message_encoding("json").schema(schema_for(name)).build_raw().map_err(|e| RecordError::Options(e.to_string()))
         };
-        let mut links = Vec::new();
-        for (bi, body) in model.bodies.iter().enumerate() {
-            for link in &body.links {
-                if !(bi == 0 && link.name == body.name) {
-                    links.push((link.name.clone(), bi, link.pose));
-                }
-            }
-        }
+        let links = model.links_below_base();
         Ok(Recorder {
             tf: ctx.channel_builder("/tf").build::<FrameTransforms>(),
             terrain: ctx.channel_builder("/terrain").build::<SceneUpdate>(),

@@ -195,6 +195,9 @@ const LOCKSTEP_TIMEOUT_NS: u64 = 2_000_000_000;
 /// Lock-step: a command is sent again when its answer has not come within this (ns).
 const LOCKSTEP_RESEND_NS: u64 = 5_000_000;
 
+/// Periods between two updates of the status line's p99.
+const STATUS_P99_EVERY: u64 = 250;
+
 /// LowStates the loop can take per period (more are taken as the latest only).
 const SAMPLE_RING: usize = 64;
 
@@ -312,6 +315,7 @@ impl Daemon {
                 let mut last_tick: Option<u32> = None;
                 let mut last_cmd = LowCmd::default();
                 let mut dropped = 0u64;
+                let mut period_p99 = 0.0;
                 let mut last_sample_tick: Option<u32> = None;
                 let mut current = Stamped { at_ns: now_ns(), state: LowState::default() };
                 while let Ok(first) = samples_ring.pop() {
@@ -412,7 +416,11 @@ impl Daemon {
                         walk_time += dt;
                         walk_distance = t.distance;
                     }
-                    *status_in.input_buffer_mut() = LoopStatus { phase: Some(pilot.phase()), telemetry: *t, period_p99: periods.quantile(0.99).as_secs_f64() * 1e3, overruns };
+                    // The p99 walks the whole histogram: twice a second, not every period.
+                    if periods.count() % STATUS_P99_EVERY == 0 {
+                        period_p99 = periods.quantile(0.99).as_secs_f64() * 1e3;
+                    }
+                    *status_in.input_buffer_mut() = LoopStatus { phase: Some(pilot.phase()), telemetry: *t, period_p99, overruns };
                     status_in.publish();
                     let done = now_ns();
                     compute.add(done - wake);

@@ -54,7 +54,7 @@ pub struct PilotConfig {
     pub sequence: Vec<(f64, GaitId)>,
     /// Command ranges.
     pub limits: CommandLimits,
-    /// Largest tilt (deg), joint range margin (rad), LowState timeout (s).
+    /// Largest tilt from upright before damping (deg).
     pub max_tilt_deg: f64,
     /// Joint range margin (rad).
     pub joint_margin: f64,
@@ -436,7 +436,7 @@ impl Pilot {
         {
             self.enter_fault(fault);
         }
-        let tau = self.command(&imu, &joints, dt, mpc);
+        let tau = self.command(&imu, &joints, mpc);
         self.telemetry.accelerometer = imu.accelerometer.into();
         self.telemetry.gyroscope = imu.gyroscope.into();
         self.account(state, &joints, &tau, dt);
@@ -456,7 +456,7 @@ impl Pilot {
         std::array::from_fn(|i| self.from[i] + s * (target[i] - self.from[i]))
     }
 
-    fn command(&mut self, imu: &ImuReading, joints: &JointReading, dt: f64, mpc: &mut dyn MpcExecutor) -> [f64; JOINT_COUNT] {
+    fn command(&mut self, imu: &ImuReading, joints: &JointReading, mpc: &mut dyn MpcExecutor) -> [f64; JOINT_COUNT] {
         let in_phase = self.time - self.phase_start;
         match self.phase {
             Phase::StandUp => {
@@ -470,7 +470,7 @@ impl Pilot {
                 }
                 tau
             }
-            Phase::Balance | Phase::Walk | Phase::Stopping => self.locomote(imu, joints, dt, mpc),
+            Phase::Balance | Phase::Walk | Phase::Stopping => self.locomote(imu, joints, mpc),
             Phase::LieDown => {
                 let target = self.interpolated(&lie_pose(), self.config.lie_down_time);
                 let tau = self.pd(&target, joints);
@@ -503,9 +503,8 @@ impl Pilot {
         Ok(())
     }
 
-    fn locomote(&mut self, imu: &ImuReading, joints: &JointReading, dt: f64, mpc: &mut dyn MpcExecutor) -> [f64; JOINT_COUNT] {
+    fn locomote(&mut self, imu: &ImuReading, joints: &JointReading, mpc: &mut dyn MpcExecutor) -> [f64; JOINT_COUNT] {
         let trust = self.contact_trust();
-        let _ = dt;
         let estimator = &mut self.estimator;
         if let Some(interval) = self.sample {
             let input = EstimatorInput { dt: interval, imu: Some(*imu), joints: *joints, contact_trust: trust };

@@ -85,14 +85,7 @@ impl McapSink {
         let ctx = Context::new();
         let writer = ctx.mcap_writer_with_options(McapWriteOptions::default().compression(Some(foxglove::McapCompression::Zstd))).create_new_buffered_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
         let raw = |topic: &str, name: &str| ctx.channel_builder(topic).message_encoding("json").schema(schema(name)).build_raw().map_err(|e| e.to_string());
-        let mut links = Vec::new();
-        for (bi, body) in model.bodies.iter().enumerate() {
-            for link in &body.links {
-                if !(bi == 0 && link.name == body.name) {
-                    links.push((link.name.clone(), bi, link.pose));
-                }
-            }
-        }
+        let links = model.links_below_base();
         Ok(McapSink {
             tf: ctx.channel_builder("/tf").build::<FrameTransforms>(),
             joints: raw("/joint_states", "quadgait.JointStates")?,
@@ -169,7 +162,6 @@ pub fn start(path: PathBuf, model: &RobotModel, mut samples: rtrb::Consumer<Loop
     std::thread::Builder::new()
         .name("quadgait-record".into())
         .spawn(move || {
-            let start = crate::rt::now_ns();
             let mut written = 0u64;
             loop {
                 let mut any = false;
@@ -192,7 +184,6 @@ pub fn start(path: PathBuf, model: &RobotModel, mut samples: rtrb::Consumer<Loop
                     std::thread::sleep(Duration::from_millis(10));
                 }
             }
-            let _ = start;
             match sink {
                 Sink::Json(mut w) => w.flush().map_err(|e| format!("{}: {e}", path.display()))?,
                 Sink::Mcap(m) => m.writer.close().map(|_| ()).map_err(|e| format!("{}: {e}", path.display()))?,

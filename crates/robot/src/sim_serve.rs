@@ -263,15 +263,14 @@ pub fn serve(server: SimServer, link: ServerLink, stop: &AtomicBool) -> Result<S
 }
 
 fn serve_until(server: &mut SimServer, mut link: ServerLink, stop: &AtomicBool) -> Result<(), crate::transport::TransportError> {
-    let io = |e: crate::transport::TransportError| e;
     let sim = crate::transport::TransportError::Endpoint;
     let per_state = server.steps_per_state();
     match server.config.pacing {
         Pacing::LockStep => {
             let mut state = server.low_state();
-            link.sender.send(&state).map_err(io)?;
+            link.sender.send(&state)?;
             while !stop.load(Ordering::Relaxed) && !server.done() {
-                match link.receiver.recv(Duration::from_millis(5)).map_err(io)? {
+                match link.receiver.recv(Duration::from_millis(5))? {
                     // A command answers the LowState whose tick it carries in `reserve` (the daemon's
                     // lock-step stamp); a repeat of an older one is dropped, so each step happens once.
                     Some(cmd) if cmd.reserve != state.tick => server.summary.stale_commands += 1,
@@ -282,7 +281,7 @@ fn serve_until(server: &mut SimServer, mut link: ServerLink, stop: &AtomicBool) 
                             let until = now_ns() + (server.config.pause_for * 1e9) as u64;
                             // Paused: no LowState, but the commands still come in (and are timed).
                             while now_ns() < until {
-                                if let Some(cmd) = link.receiver.recv(Duration::from_millis(1)).map_err(io)? {
+                                if let Some(cmd) = link.receiver.recv(Duration::from_millis(1))? {
                                     server.apply(&cmd);
                                 }
                             }
@@ -292,11 +291,11 @@ fn serve_until(server: &mut SimServer, mut link: ServerLink, stop: &AtomicBool) 
                             server.step().map_err(sim)?;
                         }
                         state = server.low_state();
-                        link.sender.send(&state).map_err(io)?;
+                        link.sender.send(&state)?;
                         server.last_published_ns = now_ns();
                     }
                     // Nothing came: the state again (same tick), in case it was lost on the way.
-                    None => link.sender.send(&state).map_err(io)?,
+                    None => link.sender.send(&state)?,
                 }
             }
         }
@@ -306,7 +305,7 @@ fn serve_until(server: &mut SimServer, mut link: ServerLink, stop: &AtomicBool) 
             let mut k = 0u64;
             let mut pause_until = None;
             while !stop.load(Ordering::Relaxed) && !server.done() {
-                while let Some(cmd) = link.receiver.recv(Duration::ZERO).map_err(io)? {
+                while let Some(cmd) = link.receiver.recv(Duration::ZERO)? {
                     server.apply(&cmd);
                 }
                 server.step().map_err(sim)?;
@@ -318,7 +317,7 @@ fn serve_until(server: &mut SimServer, mut link: ServerLink, stop: &AtomicBool) 
                 let publishing = pause_until.is_none_or(|u| now_ns() >= u);
                 if (k as usize) % per_state == 0 && publishing {
                     let state = server.low_state();
-                    link.sender.send(&state).map_err(io)?;
+                    link.sender.send(&state)?;
                     let now = now_ns();
                     if server.last_published_ns > 0 && server.pause_started_ns.is_none() {
                         server.summary.max_publish_gap_ms = server.summary.max_publish_gap_ms.max((now - server.last_published_ns) as f64 * 1e-6);

@@ -33,13 +33,3 @@ pub fn unitree_python(test: &str) -> Option<PathBuf> {
         None
     }
 }
-
-/// Whether this process may make a private network namespace (`unshare -n`, as root), else a message
-/// that `test` is skipped: DDS runs nowhere else.
-pub fn private_network(test: &str) -> bool {
-    let ok = Command::new("unshare").args(["-n", "true"]).output().map(|o| o.status.success()).unwrap_or(false);
-    if !ok {
-        eprintln!("skipped {test}: `unshare -n` is not permitted here (DDS runs only inside a private network namespace)");
-    }
-    ok
-}
