@@ -6,7 +6,7 @@
 use nalgebra::Vector3;
 use quadgait_control::{Command, ControllerConfig, LocomotionController, Mode, MpcExecutor};
 use quadgait_estimation::{force_trust, EstimatorConfig, EstimatorInput, ImuReading, JointReading, StartPose, StateEstimator};
-use quadgait_gait_core::GaitId;
+use quadgait_gait_core::{Contact, GaitId};
 use quadgait_harness::schedule_contact_trust;
 use quadgait_model::{home_pose, RobotModel, JOINT_COUNT, LEG_COUNT};
 use serde::Serialize;
@@ -18,11 +18,10 @@ use crate::remote::{Key, WirelessRemote};
 use crate::safety::{damping, joint_pd, readings, torques, Fault, SafetyLimits};
 use crate::strategy::MapStrategy;
 
-/// The crouch the robot lies down to, per leg hip, thigh, calf (the hip's sign alternates right/left):
-/// knees bent to a base height of about 0.2 m, so that the body stays off the ground while the joints
-/// hold it. (unitree_mujoco's `stand_go2.py` stands down further, to 1.22 / −2.44 rad, where the
-/// body nearly touches.)
-pub const LIE_DOWN_LEG: [f64; 3] = [0.0, 1.05, -2.1];
+/// The height the body is lowered to when the robot lies down (m, COM over the ground): knees bent
+/// to about thigh 1.05 / calf −2.1 rad, the body clear of the ground. (unitree_mujoco's
+/// `stand_go2.py` stands down further, to 1.22 / −2.44 rad, where the body nearly touches.)
+pub const LIE_DOWN_HEIGHT: f64 = 0.22;
 
 /// How the pilot stands up, walks and stops.
 #[derive(Clone, Debug)]
@@ -116,7 +115,7 @@ pub enum Phase {
     Walk,
     /// Slowing to a stop before lying down.
     Stopping,
-    /// Joint PD to the crouch.
+    /// Joint PD lowering the body straight down over its feet to the crouch.
     LieDown,
     /// Lying, done (damping).
     Done,
@@ -199,6 +198,13 @@ pub struct Pilot {
     phase_start: f64,
     time: f64,
     from: [f64; JOINT_COUNT],
+    /// The height command where the lie-down started (m).
+    lie_from: f64,
+    /// The pose held once lying (joint angles and the controller's last torques as feedforward).
+    hold: Option<Hold>,
+    /// The body height commanded while it rises from where the stand-up left it to the controller's
+    /// (m, COM over the ground); `None` once there.
+    height_command: Option<f64>,
     motion: Motion,
     walk_requested: bool,
     stop_requested: bool,
@@ -217,14 +223,22 @@ pub struct Pilot {
     rest_since: Option<f64>,
 }
 
+/// How fast the body rises from the stand-up's height to the controller's after the take-over (m/s).
+const HEIGHT_RATE: f64 = 0.1;
+/// The longest stop before lying down (s): a gait with a flight phase never has all feet down.
+const STOPPING_LIMIT: f64 = 2.0;
+/// How long the lowered body settles under the controller before the motors hold it (s).
+const LIE_DOWN_SETTLE: f64 = 0.3;
 /// How long the pilot waits for a usable LowState of a robot at rest (s).
 const WAIT_LIMIT: f64 = 10.0;
 /// How long the robot must have been at rest before it stands up (s).
 const REST_BEFORE_STANDING: f64 = 0.3;
 
-/// [`LIE_DOWN_LEG`] for all twelve joints.
-fn lie_pose() -> [f64; JOINT_COUNT] {
-    std::array::from_fn(|i| if (i / 3) % 2 == 0 && i % 3 == 0 { -LIE_DOWN_LEG[0] } else { LIE_DOWN_LEG[i % 3] })
+/// A pose the motors hold.
+#[derive(Clone, Copy, Debug)]
+struct Hold {
+    q: [f64; JOINT_COUNT],
+    tau: [f64; JOINT_COUNT],
 }
 
 fn smoothstep(s: f64) -> f64 {
@@ -260,6 +274,9 @@ impl Pilot {
             phase_start: 0.0,
             time: 0.0,
             from: [0.0; JOINT_COUNT],
+            lie_from: 0.0,
+            hold: None,
+            height_command: None,
             stop_requested: false,
             stop_again: false,
             fault: None,
@@ -446,7 +463,16 @@ impl Pilot {
 
     fn pd(&mut self, target: &[f64; JOINT_COUNT], joints: &JointReading) -> [f64; JOINT_COUNT] {
         let [kp, kd] = self.config.stand_gains;
-        let (tau, limited) = joint_pd(&mut self.cmd, target, joints, kp, kd, &self.limits.effort);
+        let (tau, limited) = joint_pd(&mut self.cmd, target, &[0.0; JOINT_COUNT], joints, kp, kd, &self.limits.effort);
+        self.pd_limited += u64::from(limited);
+        tau
+    }
+
+    /// Joint PD at the held pose with its torques fed forward: the motors take over the weight the
+    /// controller carried without a jolt.
+    fn hold_pd(&mut self, hold: &Hold, joints: &JointReading) -> [f64; JOINT_COUNT] {
+        let [kp, kd] = self.config.stand_gains;
+        let (tau, limited) = joint_pd(&mut self.cmd, &hold.q, &hold.tau, joints, kp, kd, &self.limits.effort);
         self.pd_limited += u64::from(limited);
         tau
     }
@@ -471,16 +497,28 @@ impl Pilot {
                 tau
             }
             Phase::Balance | Phase::Walk | Phase::Stopping => self.locomote(imu, joints, mpc),
-            Phase::LieDown => {
-                let target = self.interpolated(&lie_pose(), self.config.lie_down_time);
-                let tau = self.pd(&target, joints);
-                if in_phase >= self.config.lie_down_time + self.config.rest_time || (self.stop_again && in_phase >= self.config.lie_down_time) {
-                    self.enter(Phase::Done);
+            Phase::LieDown => match self.hold {
+                None => {
+                    let tau = self.locomote(imu, joints, mpc);
+                    if self.phase == Phase::LieDown && in_phase >= self.config.lie_down_time + LIE_DOWN_SETTLE {
+                        self.hold = Some(Hold { q: joints.q, tau });
+                    }
+                    tau
                 }
-                tau
-            }
+                Some(hold) => {
+                    let tau = self.hold_pd(&hold, joints);
+                    let held = in_phase - self.config.lie_down_time - LIE_DOWN_SETTLE;
+                    if held >= self.config.rest_time || self.stop_again {
+                        self.enter(Phase::Done);
+                    }
+                    tau
+                }
+            },
             // Done: the crouch stays held by the motors' PD (the drivers keep the last command).
-            Phase::Done => self.pd(&lie_pose(), joints),
+            Phase::Done => match self.hold {
+                Some(hold) => self.hold_pd(&hold, joints),
+                None => self.command_damping(joints),
+            },
             Phase::Wait | Phase::Damping => self.command_damping(joints),
         }
     }
@@ -498,6 +536,10 @@ impl Pilot {
         let start = StartPose { position: Vector3::new(0.0, 0.0, height), imu: *imu, joints: *joints };
         self.estimator.restart(&start).map_err(|e| Fault::Controller(e.to_string()))?;
         self.estimating = true;
+        // Bumpless: the controller holds the body where it stands and raises it at HEIGHT_RATE. (Asked
+        // for its own 0.34 m at once from the stand-up's 0.26, it pushed 2.4 times the stand-up's calf
+        // torque; unitree_mujoco's Go2 shot up and a calf left its range.)
+        self.height_command = Some(height + (r * self.controller.model().com_in_base).z);
         self.last_xy = [0.0, 0.0];
         self.controller.set_mode(Mode::Stand);
         Ok(())
@@ -519,6 +561,7 @@ impl Pilot {
         }
         let measured = estimator.robot_state(self.time, joints);
         let ground = estimator.estimate().ground;
+        self.raise_height();
         self.transitions(&ground, measured.base_orientation.euler_angles().2);
         match self.controller.tick_with(&measured, &ground, mpc) {
             Ok(tau) => {
@@ -537,15 +580,27 @@ impl Pilot {
         joints.qd.map(|qd| -self.config.damping_kd * qd)
     }
 
+    /// The height command: lowered to [`LIE_DOWN_HEIGHT`] over the lie-down's time while lying down,
+    /// otherwise one period nearer the controller's own (none once there).
+    fn raise_height(&mut self) {
+        if self.phase == Phase::LieDown {
+            let s = smoothstep((self.time - self.phase_start) / self.config.lie_down_time);
+            self.height_command = Some(self.lie_from + s * (LIE_DOWN_HEIGHT - self.lie_from));
+        } else if let Some(h) = self.height_command {
+            let target = self.controller.config().body_height;
+            let step = HEIGHT_RATE * self.config.period;
+            self.height_command = ((target - h).abs() > step).then(|| h + step * (target - h).signum());
+        }
+    }
+
     /// Balance → walk → stopping → lie down, and the motion and gait handed to the controller.
     fn transitions(&mut self, ground: &quadgait_model::GroundPlane, yaw: f64) {
         let in_phase = self.time - self.phase_start;
         match self.phase {
             Phase::Balance if self.stop_requested => {
-                self.from = self.joint_angles();
-                self.enter(Phase::LieDown);
+                self.lie_down();
             }
-            Phase::Balance if in_phase >= self.config.balance_time && self.walk_requested => {
+            Phase::Balance if in_phase >= self.config.balance_time && self.walk_requested && self.height_command.is_none() => {
                 self.controller.set_mode(Mode::Locomote);
                 self.walk_start = self.time;
                 self.enter(Phase::Walk);
@@ -560,17 +615,19 @@ impl Pilot {
                     self.enter(Phase::Stopping);
                 }
             }
-            Phase::Stopping if in_phase >= 0.5 && self.controller.speed_command().abs() < 0.02 => {
-                self.from = self.joint_angles();
-                self.enter(Phase::LieDown);
+            Phase::Stopping if in_phase >= 0.5 && self.controller.speed_command().abs() < 0.02 && (self.feet_down() || in_phase >= STOPPING_LIMIT) => {
+                self.lie_down();
                 return;
             }
             _ => {}
         }
+        if matches!(self.phase, Phase::Balance | Phase::LieDown) {
+            self.controller.set_command(Command { body_height: self.height_command, ..Command::STAND });
+        }
         if matches!(self.phase, Phase::Walk | Phase::Stopping) {
             let forward = if self.phase == Phase::Stopping { 0.0 } else { self.motion.forward };
             let (lateral, yaw_rate) = if self.phase == Phase::Stopping { (0.0, 0.0) } else { (self.motion.lateral, self.motion.yaw_rate) };
-            self.controller.set_command(Command { forward_speed: forward, lateral_speed: lateral, yaw_rate, body_height: None });
+            self.controller.set_command(Command { forward_speed: forward, lateral_speed: lateral, yaw_rate, body_height: self.height_command });
             let picked = match (self.motion.gait, self.strategy.as_mut()) {
                 (Some(g), _) => Some(g),
                 (None, Some(s)) => s.pick(ground, yaw, forward.max(self.controller.speed_command()), self.time),
@@ -587,8 +644,19 @@ impl Pilot {
         }
     }
 
-    fn joint_angles(&self) -> [f64; JOINT_COUNT] {
-        self.last_q
+    /// Whether every foot is on the ground or about to land (the last tenth of its swing): the moment
+    /// the controller may stand on four feet. (Standing mid-swing, Rapier's Go2 landed its swing foot
+    /// under the body and touched the ground with a calf while lowering.)
+    fn feet_down(&self) -> bool {
+        self.controller.scheduler().legs().iter().all(|l| l.contact == Contact::Stance || l.progress >= 0.9)
+    }
+
+    /// The controller stands on all four feet and lowers the body (see [`Self::raise_height`]).
+    fn lie_down(&mut self) {
+        self.lie_from = self.height_command.unwrap_or(self.controller.config().body_height);
+        self.hold = None;
+        self.controller.set_mode(Mode::Stand);
+        self.enter(Phase::LieDown);
     }
 
     fn account(&mut self, state: &LowState, joints: &JointReading, tau: &[f64; JOINT_COUNT], dt: f64) {
@@ -618,7 +686,10 @@ impl Pilot {
             t.velocity = [e.velocity.x, e.velocity.y, e.velocity.z];
             t.forward_speed = e.velocity.x * yaw.cos() + e.velocity.y * yaw.sin();
             t.incline_deg = e.ground.incline_along(yaw).to_degrees();
-            if matches!(self.phase, Phase::Walk | Phase::Stopping) {
+            if matches!(self.phase, Phase::Balance | Phase::LieDown) {
+            self.controller.set_command(Command { body_height: self.height_command, ..Command::STAND });
+        }
+        if matches!(self.phase, Phase::Walk | Phase::Stopping) {
                 t.distance += (p.x - self.last_xy[0]).hypot(p.y - self.last_xy[1]);
             }
             self.last_xy = [p.x, p.y];

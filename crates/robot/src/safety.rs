@@ -120,23 +120,24 @@ impl SafetyLimits {
     }
 }
 
-/// Fills `cmd`'s twelve motors with joint PD to `target` (`kp`, `kd`), each target moved towards the
-/// measured angle where the torque it asks for now would exceed the effort limit. Returns the PD
-/// torques predicted from the measurement and how many targets were limited.
-pub fn joint_pd(cmd: &mut LowCmd, target: &[f64; JOINT_COUNT], joints: &JointReading, kp: f64, kd: f64, effort: &[f64; JOINT_COUNT]) -> ([f64; JOINT_COUNT], u32) {
+/// Fills `cmd`'s twelve motors with joint PD to `target` (`kp`, `kd`) plus the torques `feedforward`,
+/// each target moved towards the measured angle where the torque it asks for now would exceed the
+/// effort limit. Returns the torques predicted from the measurement and how many targets were limited.
+pub fn joint_pd(cmd: &mut LowCmd, target: &[f64; JOINT_COUNT], feedforward: &[f64; JOINT_COUNT], joints: &JointReading, kp: f64, kd: f64, effort: &[f64; JOINT_COUNT]) -> ([f64; JOINT_COUNT], u32) {
     let mut tau = [0.0; JOINT_COUNT];
     let mut limited = 0;
     for i in 0..JOINT_COUNT {
         let (q, qd) = (joints.q[i], joints.qd[i]);
-        let mut t = kp * (target[i] - q) - kd * qd;
+        let ff = feedforward[i].clamp(-effort[i], effort[i]);
+        let mut t = ff + kp * (target[i] - q) - kd * qd;
         let mut q_des = target[i];
         if t.abs() > effort[i] && kp > 0.0 {
             t = t.clamp(-effort[i], effort[i]);
-            q_des = q + (t + kd * qd) / kp;
+            q_des = q + (t - ff + kd * qd) / kp;
             limited += 1;
         }
         tau[i] = t;
-        cmd.motor_cmd[i] = crate::msg::MotorCmd { mode: MOTOR_SERVO, q: q_des as f32, dq: 0.0, tau: 0.0, kp: kp as f32, kd: kd as f32, reserve: [0; 3] };
+        cmd.motor_cmd[i] = crate::msg::MotorCmd { mode: MOTOR_SERVO, q: q_des as f32, dq: 0.0, tau: ff as f32, kp: kp as f32, kd: kd as f32, reserve: [0; 3] };
     }
     (tau, limited)
 }
