@@ -20,6 +20,7 @@ use crate::mpc_thread::ThreadedMpc;
 use crate::msg::{LowCmd, LowState};
 use crate::pilot::{Phase, Pilot, PilotConfig, PilotTelemetry};
 use crate::rt::{now_ns, request_real_time, sleep_until, Histogram, RealTimeGrant};
+use crate::samples::SampleClock;
 use crate::strategy::MapStrategy;
 use crate::transport::RobotLink;
 
@@ -316,14 +317,12 @@ impl Daemon {
                 let mut last_cmd = LowCmd::default();
                 let mut dropped = 0u64;
                 let mut period_p99 = 0.0;
-                let mut last_sample_tick: Option<u32> = None;
+                let mut clock = SampleClock::new(lockstep, state_period);
                 let mut current = Stamped { at_ns: now_ns(), state: LowState::default() };
                 while let Ok(first) = samples_ring.pop() {
                     current = first;
                 }
-                if lockstep {
-                    last_sample_tick = Some(current.state.tick);
-                }
+                clock.start(&current.state, current.at_ns);
                 let mut finished_at: Option<f64> = None;
                 let (mut walk_time, mut walk_distance) = (0.0, 0.0);
                 loop {
@@ -372,18 +371,11 @@ impl Daemon {
                     // alone, the newest to this period; none: the last one again, not re-estimated.
                     let mut sample: Option<f64> = None;
                     while let Ok(next) = samples_ring.pop() {
-                        // Lock-step: the server repeats a LowState (same tick) while it waits; once is enough.
-                        if lockstep && last_sample_tick == Some(next.state.tick) {
-                            continue;
+                        // A repeat of the reading before (lock-step: the same tick) is integrated once.
+                        let Some(interval) = clock.accept(&next.state, next.at_ns) else { continue };
+                        if let Some(earlier) = sample {
+                            pilot.absorb(&current.state, earlier);
                         }
-                        if let Some(interval) = sample {
-                            pilot.absorb(&current.state, interval);
-                        }
-                        let interval = match last_sample_tick {
-                            Some(t) if next.state.tick > t => f64::from(next.state.tick - t) * 1e-3,
-                            _ => state_period,
-                        };
-                        last_sample_tick = Some(next.state.tick);
                         current = next;
                         sample = Some(interval);
                     }

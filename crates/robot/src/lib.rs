@@ -21,6 +21,7 @@ pub mod record;
 mod remote;
 pub mod rt;
 mod safety;
+mod samples;
 pub mod socket;
 pub mod sim_serve;
 mod strategy;

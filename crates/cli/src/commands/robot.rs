@@ -36,7 +36,8 @@ pub struct NetworkArgs {
 pub struct DaemonArgs {
     #[command(flatten)]
     net: NetworkArgs,
-    /// Control loop rate (Hz).
+    /// Control loop rate (Hz); its period divides the MPC's 30 ms step: 500, 333.33333, 200, ...
+    /// (against unitree_mujoco on a 2-core machine: 333.33333, see docs/daemon.md).
     #[arg(long, default_value_t = 500.0)]
     rate: f64,
     /// The gait to walk in (without --strategy; a remote's or a client's command changes it).

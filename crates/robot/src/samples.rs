@@ -1,0 +1,106 @@
+//! Which LowStates the estimator integrates, and over which interval.
+//!
+//! The Go2 stamps every LowState with its millisecond `tick`: the interval is the tick's step. A
+//! publisher that leaves `tick` at zero (unitree_mujoco's bridge) publishes from its own thread, apart
+//! from the physics: measured there, 45 % of the LowStates of a trot repeated the one before bit for bit
+//! (no physics step between two publications) while others skipped steps. Integrated every time at
+//! the nominal period, the repeats weight some accelerations twice; so a repeat is skipped and the next
+//! new reading is integrated over the time since the last new one arrived.
+
+use crate::msg::LowState;
+
+/// The choice of samples.
+#[derive(Clone, Debug)]
+pub(crate) struct SampleClock {
+    lockstep: bool,
+    period: f64,
+    last_tick: Option<u32>,
+    last_at_ns: Option<u64>,
+    last: Option<LowState>,
+}
+
+impl SampleClock {
+    /// `period`: the robot's nominal LowState period (s), the interval where neither the tick nor the
+    /// arrival times tell. `lockstep`: the server repeats a LowState (same tick) while it waits for the
+    /// command, and one reading is one step.
+    pub(crate) fn new(lockstep: bool, period: f64) -> SampleClock {
+        SampleClock { lockstep, period, last_tick: None, last_at_ns: None, last: None }
+    }
+
+    /// Takes `state` (arrived at `at_ns`) as the reading before the first one counted.
+    pub(crate) fn start(&mut self, state: &LowState, at_ns: u64) {
+        self.last_tick = Some(state.tick);
+        self.last_at_ns = Some(at_ns);
+        self.last = Some(*state);
+    }
+
+    /// The interval to integrate `state` over (s), or `None` where it repeats the reading before.
+    pub(crate) fn accept(&mut self, state: &LowState, at_ns: u64) -> Option<f64> {
+        if let Some(last) = &self.last
+            && (if self.lockstep { last.tick == state.tick } else { same_reading(last, state) })
+        {
+            return None;
+        }
+        let interval = match (self.last_tick, self.last_at_ns) {
+            (Some(t), _) if state.tick > t => f64::from(state.tick - t) * 1e-3,
+            (_, Some(at)) if !self.lockstep && state.tick == 0 && at_ns > at => (at_ns - at) as f64 * 1e-9,
+            _ => self.period,
+        };
+        self.start(state, at_ns);
+        Some(interval)
+    }
+}
+
+/// Whether two LowStates carry the same measurements (joints and IMU), bit for bit.
+fn same_reading(a: &LowState, b: &LowState) -> bool {
+    let motors = a.motor_state.iter().zip(&b.motor_state).all(|(x, y)| x.q.to_bits() == y.q.to_bits() && x.dq.to_bits() == y.dq.to_bits());
+    let (i, j) = (&a.imu_state, &b.imu_state);
+    let bits = |x: &[f32], y: &[f32]| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits());
+    motors && bits(&i.quaternion, &j.quaternion) && bits(&i.accelerometer, &j.accelerometer) && bits(&i.gyroscope, &j.gyroscope)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn reading(q: f32, tick: u32) -> LowState {
+        let mut s = LowState::default();
+        s.tick = tick;
+        s.motor_state[2].q = q;
+        s.imu_state.accelerometer = [0.0, 0.0, 9.8];
+        s
+    }
+
+    const MS: u64 = 1_000_000;
+
+    #[test]
+    fn without_a_tick_repeats_are_skipped_and_a_new_reading_covers_the_time_since_the_last_new_one() {
+        let mut clock = SampleClock::new(false, 0.002);
+        clock.start(&reading(0.0, 0), 0);
+        assert_eq!(clock.accept(&reading(0.1, 0), 2 * MS), Some(0.002));
+        assert_eq!(clock.accept(&reading(0.1, 0), 4 * MS), None, "a repeat, bit for bit");
+        assert_eq!(clock.accept(&reading(0.1, 0), 6 * MS), None);
+        let interval = clock.accept(&reading(0.2, 0), 8 * MS).unwrap();
+        assert!((interval - 0.006).abs() < 1e-12, "{interval}");
+        // The IMU alone changing is a new reading too.
+        let mut imu = reading(0.2, 0);
+        imu.imu_state.gyroscope[1] = 0.01;
+        assert!(clock.accept(&imu, 10 * MS).is_some());
+    }
+
+    #[test]
+    fn the_robots_tick_gives_the_interval() {
+        let mut clock = SampleClock::new(false, 0.002);
+        clock.start(&reading(0.0, 100), 0);
+        assert_eq!(clock.accept(&reading(0.1, 102), 7 * MS), Some(0.002), "the tick, not the arrival");
+        assert_eq!(clock.accept(&reading(0.2, 106), 9 * MS), Some(0.004));
+    }
+
+    #[test]
+    fn lock_step_counts_a_tick_once() {
+        let mut clock = SampleClock::new(true, 0.002);
+        clock.start(&reading(0.0, 2), 0);
+        assert_eq!(clock.accept(&reading(0.0, 2), 1 * MS), None, "the server repeats while it waits");
+        assert_eq!(clock.accept(&reading(0.0, 4), 30 * MS), Some(0.002), "a robot at rest still steps");
+    }
+}
