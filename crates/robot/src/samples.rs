@@ -64,8 +64,7 @@ mod tests {
     use super::*;
 
     fn reading(q: f32, tick: u32) -> LowState {
-        let mut s = LowState::default();
-        s.tick = tick;
+        let mut s = LowState { tick, ..LowState::default() };
         s.motor_state[2].q = q;
         s.imu_state.accelerometer = [0.0, 0.0, 9.8];
         s
@@ -100,7 +99,7 @@ mod tests {
     fn lock_step_counts_a_tick_once() {
         let mut clock = SampleClock::new(true, 0.002);
         clock.start(&reading(0.0, 2), 0);
-        assert_eq!(clock.accept(&reading(0.0, 2), 1 * MS), None, "the server repeats while it waits");
+        assert_eq!(clock.accept(&reading(0.0, 2), MS), None, "the server repeats while it waits");
         assert_eq!(clock.accept(&reading(0.0, 4), 30 * MS), Some(0.002), "a robot at rest still steps");
     }
 }
