@@ -3,8 +3,9 @@
 //! `quadgait sim-serve` (lock-step: trot 1 m/s for 20 s, no fall, bit-identical; wall clock: LowState
 //! loss → damping and a non-zero exit; commands from `quadgait drive`, out-of-range ones refused) and
 //! against Unitree's own simulator, unitree_mujoco (`headless.py`): stand up, balance, lie down on
-//! SIGINT, no fall. Skipped, with a message, where `unshare -n` is not permitted or Unitree's SDK and
-//! the Python with mujoco and cyclonedds are absent.
+//! SIGINT, no fall (and, ignored: trot at 0.5 m/s for 20 s at the commanded speed). Skipped, with a
+//! message, where `unshare -n` is not permitted or Unitree's SDK and the Python with mujoco and
+//! cyclonedds are absent.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -190,15 +191,30 @@ fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Known to fail (issue 19): on unitree_mujoco the estimated vertical velocity drifts by about
-/// −0.1 m/s once the robot trots, the controller lifts the body to its estimated height, and a calf
-/// reaches its joint limit within seconds (damping). Run it with `-- --ignored`.
+/// The loop rate against unitree_mujoco's walking tests (Hz). Its bridge decodes every LowCmd in
+/// Python (~0.6 ms each) beside the physics: at 500 Hz the process takes 83–93 % of a core on a 2-core
+/// machine, its physics stalls and catches up with the torques held (a quarter to half of the LowStates
+/// repeat), and no trot lasted; at 333 Hz it takes 68 % (docs/daemon.md).
+const UNITREE_WALK_RATE: &str = "333.33333";
+
+/// Known to fail more often than not (issue 19): 8 of 24 runs at 333 Hz lasted the 20 s (walked
+/// 9.98–10.07 m). In the others the estimated height sinks against unitree_mujoco's (−0.08 m after
+/// 3.5 s of trotting: the leg odometry's vertical velocity is biased there, not in Rapier), the
+/// controller lifts the true body to make up for it and a calf reaches its extension limit
+/// (damping). Run it with `-- --ignored`.
 #[test]
-#[ignore = "fails on unitree_mujoco: the estimate's vertical velocity drifts while trotting (issue 19)"]
+#[ignore = "passes 1 run in 3 on unitree_mujoco: the estimate's height sinks while trotting (issue 19)"]
 fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s() {
-    let Some((headless, daemon, code, _)) = against_unitree_mujoco("trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s", 32, "--speed 0.5 --gait trot", 24.5) else { return };
+    let args = format!("--rate {UNITREE_WALK_RATE} --speed 0.5 --gait trot --duration 20");
+    let Some((headless, daemon, code, dir)) = against_unitree_mujoco("trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s", 32, &args, 27.0) else { return };
     assert!(code.starts_with("daemon 0"), "{code}");
     assert_eq!(headless["fell"], false, "{headless}");
-    let walked = daemon["distance"].as_f64().unwrap();
-    assert!((walked / 20.0 - 0.5).abs() <= 0.075, "mean speed {:.2} m/s", walked / 20.0);
+    assert_eq!(daemon["phase"], "done", "{daemon}");
+    // unitree_mujoco's own account of the base: the stand-up and the stop move it by centimetres.
+    let walked = headless["distance_x"].as_f64().unwrap();
+    assert!((walked / 20.0 - 0.5).abs() <= 0.075, "true mean speed {:.2} m/s for 0.5 m/s", walked / 20.0);
+    let estimated = daemon["distance"].as_f64().unwrap();
+    assert!((estimated - walked).abs() <= 0.1 * walked, "estimated {estimated:.2} m, walked {walked:.2} m");
+    eprintln!("unitree_mujoco trot 0.5 m/s: walked {walked:.2} m (estimated {estimated:.2} m) in 20 s");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -4,7 +4,7 @@
 //! data without running it:
 //!
 //! `cargo run --release -p quadgait-robot --example replay_estimator -- run.jsonl truth.jsonl`
-//! (variables: FOOT_VELOCITY_NOISE, FOOT_VELOCITY_NOISE_VERTICAL, VELOCITY_NOISE, TRUST_POWER).
+//! (variables: FOOT_VELOCITY_NOISE, FOOT_VELOCITY_NOISE_VERTICAL, VELOCITY_NOISE, TRUST_POWER, OFFSET).
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use quadgait_estimation::{EstimatorConfig, EstimatorInput, ImuReading, JointReading, StartPose, StateEstimator};
@@ -36,11 +36,13 @@ fn main() {
     // Align: the first sample whose estimated (recorded) / true forward speed passes 0.2 m/s.
     let t_rec = recs.iter().find(|r| r["telemetry"]["velocity"][0].as_f64().unwrap() > 0.2).unwrap()["telemetry"]["time"].as_f64().unwrap();
     let t_true = truth.iter().find(|d| d["vel"][0].as_f64().unwrap() > 0.2).unwrap()["t"].as_f64().unwrap();
-    let offset = t_true - t_rec;
+    // OFFSET (s): the truth's time minus the record's, where the speed test above misaligns them.
+    let offset = env("OFFSET").unwrap_or(t_true - t_rec);
     let model = RobotModel::go2();
     let mut estimator: Option<StateEstimator> = None;
     let (mut n, mut sz, mut sx, mut bias) = (0.0, 0.0, 0.0, 0.0);
     let mut last_err = 0.0;
+    let mut last_time: Option<f64> = None;
     for r in &recs {
         let phase = r["phase"].as_str().unwrap();
         if !matches!(phase, "balance" | "walk" | "stopping") {
@@ -52,8 +54,12 @@ fn main() {
         let joints = JointReading { q: arr::<12>(&t["q"]), qd: arr::<12>(&t["qd"]) };
         let trust: [f64; LEG_COUNT] = arr::<4>(&t["contact_trust"]).map(|v: f64| v.powf(power));
         let e = estimator.get_or_insert_with(|| StateEstimator::new(&model, config, &StartPose { position: Vector3::from(arr::<3>(&t["position"])), imu, joints }).unwrap());
-        e.update(&EstimatorInput { dt: 0.002, imu: Some(imu), joints, contact_trust: trust }).unwrap();
-        let time = t["time"].as_f64().unwrap() + offset;
+        // Each recorded period once, over the time since the one before (the loop's rate).
+        let now = t["time"].as_f64().unwrap();
+        let dt = last_time.map_or(0.002, |l| now - l);
+        last_time = Some(now);
+        e.update(&EstimatorInput { dt, imu: Some(imu), joints, contact_trust: trust }).unwrap();
+        let time = now + offset;
         if phase != "walk" {
             continue;
         }
