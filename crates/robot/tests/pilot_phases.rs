@@ -1,0 +1,60 @@
+//! The pilot's own motions on quadgait's simulated Go2, without a network or threads: the take-over
+//! raises the body from where the stand-up left it without a jump, and lying down lowers it under the
+//! controller to the crouch and holds it there.
+
+use quadgait_model::RobotModel;
+use quadgait_robot::mpc_thread::ThreadedMpc;
+use quadgait_robot::sim_serve::{ServeConfig, SimServer};
+use quadgait_robot::{Action, Phase, Pilot, PilotConfig, LIE_DOWN_HEIGHT};
+
+const DT: f64 = 0.002;
+
+/// One lock-step period: the pilot's command for the server's LowState, two physics steps.
+fn period(pilot: &mut Pilot, server: &mut SimServer, mpc: &mut ThreadedMpc) {
+    let state = server.low_state();
+    let cmd = *pilot.step(&state, DT, 0.0, Some(DT), mpc);
+    server.apply(&cmd);
+    server.step().unwrap();
+    server.step().unwrap();
+}
+
+#[test]
+fn the_body_rises_smoothly_after_the_take_over_and_lies_down_to_the_crouch_under_the_controller() {
+    let model = RobotModel::go2();
+    let config = PilotConfig::at_rate(1.0 / DT);
+    let mut mpc = ThreadedMpc::start(config.controller.mpc, true, None).unwrap();
+    let mut pilot = Pilot::new(&model, config, None).unwrap();
+    let mut server = SimServer::new(&model, ServeConfig::default()).unwrap();
+    while pilot.phase() != Phase::Balance {
+        period(&mut pilot, &mut server, &mut mpc);
+        assert!(!matches!(pilot.phase(), Phase::Damping), "{:?}", pilot.fault());
+    }
+    // The take-over: over the next 2 s the true base never rises faster than the height ramp
+    // (0.1 m/s) allows, with slack for the controller's tracking (measured over 50 ms windows).
+    let start = server.truth().base_position.z;
+    let mut heights = vec![start];
+    for _ in 0..1000 {
+        period(&mut pilot, &mut server, &mut mpc);
+        heights.push(server.truth().base_position.z);
+    }
+    let fastest = heights.windows(26).map(|w| (w[25] - w[0]) / (25.0 * DT)).fold(f64::MIN, f64::max);
+    assert!(fastest < 0.2, "the body rose at up to {fastest:.2} m/s after the take-over");
+    let standing = *heights.last().unwrap();
+    assert!(standing - start > 0.05, "the body rose from {start:.3} m to {standing:.3} m only");
+    // Lying down: the controller lowers the body to the crouch, then the motors hold it.
+    pilot.act(Action::Stop);
+    let mut lowest = f64::MAX;
+    while pilot.phase() != Phase::Done {
+        period(&mut pilot, &mut server, &mut mpc);
+        assert_ne!(pilot.phase(), Phase::Damping, "{:?}", pilot.fault());
+        lowest = lowest.min(server.truth().base_position.z);
+    }
+    for _ in 0..500 {
+        period(&mut pilot, &mut server, &mut mpc);
+    }
+    let lying = server.truth().base_position.z;
+    assert!(!server.summary().fell, "{:?}", server.summary().fall);
+    // The base sits a little above the COM height the crouch is defined by, and stays there (held).
+    assert!((lying - LIE_DOWN_HEIGHT).abs() < 0.04, "lying at {lying:.3} m for a crouch of {LIE_DOWN_HEIGHT} m (COM)");
+    assert!(lying - lowest < 0.01, "sagged to {lowest:.3} m and came back to {lying:.3} m");
+}
