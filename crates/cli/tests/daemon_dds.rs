@@ -192,9 +192,10 @@ fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
 }
 
 /// The loop rate against unitree_mujoco's walking tests (Hz). Its bridge decodes every LowCmd in
-/// Python (~0.5 ms each, from its CPU share with and without the daemon): at 500 Hz the process takes 83–93 % of a core on a 2-core
-/// machine, its physics stalls and catches up with the torques held (a quarter to half of the LowStates
-/// repeat), and no trot lasted; at 333 Hz it takes 68 % (docs/daemon.md).
+/// Python (~0.5 ms each, from its CPU share with and without the daemon): at 500 Hz the process takes
+/// 83–93 % of a core on a 2-core machine, its physics stalls and catches up with the torques held (a
+/// quarter to half of the LowStates repeat), and no trot lasted; at 333 Hz it takes 68 %
+/// (docs/daemon.md).
 const UNITREE_WALK_RATE: &str = "333.33333";
 
 /// Known to fail more often than not (issue 19): 9 of 28 runs at 333 Hz lasted the 20 s and lay
