@@ -115,9 +115,9 @@ pub enum Phase {
     Walk,
     /// Slowing to a stop before lying down.
     Stopping,
-    /// Joint PD lowering the body straight down over its feet to the crouch.
+    /// The controller lowering the body on four feet to the crouch, then the motors holding it.
     LieDown,
-    /// Lying, done (damping).
+    /// Lying, done: the crouch held by the motors' PD.
     Done,
     /// A fault: damping.
     Damping,
@@ -461,18 +461,11 @@ impl Pilot {
         &self.cmd
     }
 
-    fn pd(&mut self, target: &[f64; JOINT_COUNT], joints: &JointReading) -> [f64; JOINT_COUNT] {
+    /// Joint PD to `target` with the torques `feedforward` (the held pose: the controller's last ones,
+    /// so that the motors take over the weight it carried without a jolt).
+    fn pd(&mut self, target: &[f64; JOINT_COUNT], feedforward: &[f64; JOINT_COUNT], joints: &JointReading) -> [f64; JOINT_COUNT] {
         let [kp, kd] = self.config.stand_gains;
-        let (tau, limited) = joint_pd(&mut self.cmd, target, &[0.0; JOINT_COUNT], joints, kp, kd, &self.limits.effort);
-        self.pd_limited += u64::from(limited);
-        tau
-    }
-
-    /// Joint PD at the held pose with its torques fed forward: the motors take over the weight the
-    /// controller carried without a jolt.
-    fn hold_pd(&mut self, hold: &Hold, joints: &JointReading) -> [f64; JOINT_COUNT] {
-        let [kp, kd] = self.config.stand_gains;
-        let (tau, limited) = joint_pd(&mut self.cmd, &hold.q, &hold.tau, joints, kp, kd, &self.limits.effort);
+        let (tau, limited) = joint_pd(&mut self.cmd, target, feedforward, joints, kp, kd, &self.limits.effort);
         self.pd_limited += u64::from(limited);
         tau
     }
@@ -487,7 +480,7 @@ impl Pilot {
         match self.phase {
             Phase::StandUp => {
                 let target = self.interpolated(&home_pose(), self.config.stand_up_time);
-                let tau = self.pd(&target, joints);
+                let tau = self.pd(&target, &[0.0; JOINT_COUNT], joints);
                 if in_phase >= self.config.stand_up_time + self.config.settle_time {
                     match self.take_over(imu, joints) {
                         Ok(()) => self.enter(Phase::Balance),
@@ -506,7 +499,7 @@ impl Pilot {
                     tau
                 }
                 Some(hold) => {
-                    let tau = self.hold_pd(&hold, joints);
+                    let tau = self.pd(&hold.q, &hold.tau, joints);
                     let held = in_phase - self.config.lie_down_time - LIE_DOWN_SETTLE;
                     if held >= self.config.rest_time || self.stop_again {
                         self.enter(Phase::Done);
@@ -516,7 +509,7 @@ impl Pilot {
             },
             // Done: the crouch stays held by the motors' PD (the drivers keep the last command).
             Phase::Done => match self.hold {
-                Some(hold) => self.hold_pd(&hold, joints),
+                Some(hold) => self.pd(&hold.q, &hold.tau, joints),
                 None => self.command_damping(joints),
             },
             Phase::Wait | Phase::Damping => self.command_damping(joints),
@@ -561,7 +554,7 @@ impl Pilot {
         }
         let measured = estimator.robot_state(self.time, joints);
         let ground = estimator.estimate().ground;
-        self.raise_height();
+        self.update_height_command();
         self.transitions(&ground, measured.base_orientation.euler_angles().2);
         match self.controller.tick_with(&measured, &ground, mpc) {
             Ok(tau) => {
@@ -582,7 +575,7 @@ impl Pilot {
 
     /// The height command: lowered to [`LIE_DOWN_HEIGHT`] over the lie-down's time while lying down,
     /// otherwise one period nearer the controller's own (none once there).
-    fn raise_height(&mut self) {
+    fn update_height_command(&mut self) {
         if self.phase == Phase::LieDown {
             let s = smoothstep((self.time - self.phase_start) / self.config.lie_down_time);
             self.height_command = Some(self.lie_from + s * (LIE_DOWN_HEIGHT - self.lie_from));
@@ -651,7 +644,7 @@ impl Pilot {
         self.controller.scheduler().legs().iter().all(|l| l.contact == Contact::Stance || l.progress >= 0.9)
     }
 
-    /// The controller stands on all four feet and lowers the body (see [`Self::raise_height`]).
+    /// The controller stands on all four feet and lowers the body (see [`Self::update_height_command`]).
     fn lie_down(&mut self) {
         self.lie_from = self.height_command.unwrap_or(self.controller.config().body_height);
         self.hold = None;
