@@ -3,7 +3,8 @@
 //! `quadgait sim-serve` (lock-step: trot 1 m/s for 20 s, no fall, bit-identical; wall clock: LowState
 //! loss → damping and a non-zero exit; commands from `quadgait drive`, out-of-range ones refused) and
 //! against Unitree's own simulator, unitree_mujoco (`headless.py`): stand up, balance, lie down on
-//! SIGINT, no fall (and, ignored: trot at 0.5 m/s for 20 s at the commanded speed). Skipped, with a
+//! SIGINT, no fall; trot at 0.5 m/s for 20 s at the commanded speed, the simulator and the daemon on
+//! a core each. Skipped, with a
 //! message, where `unshare -n` is not permitted or Unitree's SDK and the Python with mujoco and
 //! cyclonedds are absent.
 
@@ -159,6 +160,15 @@ fn unitree(test: &str) -> Option<(PathBuf, PathBuf)> {
     Some((third_party, python))
 }
 
+/// Bash that sets `SIM_PIN` and `DAEMON_PIN` to `taskset` prefixes giving unitree_mujoco the first
+/// core this process may use and the daemon the last (both empty on one core). Sharing a 2-core
+/// machine, the daemon's threads and the bridge's Python threads preempt each other; the bridge's
+/// physics then stalls in bursts, holding the last torques, and in 10 trot runs 7 ended in a
+/// control fault (a joint at its limit) right after such a burst, against none in 10 runs with a
+/// core each (docs/daemon.md). A Go2's motor drivers likewise run on processors of their own.
+const PIN_CORES: &str = "read FIRST LAST < <(python3 -c 'import os; c = sorted(os.sched_getaffinity(0)); print(*(c[0], c[-1]) if len(c) > 1 else (\"\", \"\"))' 2>/dev/null || echo)\n\
+    if [ -n \"${FIRST:-}\" ] && command -v taskset > /dev/null; then SIM_PIN=\"taskset -c $FIRST\"; DAEMON_PIN=\"taskset -c $LAST\"; else SIM_PIN=; DAEMON_PIN=; fi";
+
 /// The daemon against unitree_mujoco: headless.py for `sim` seconds; the daemon with `args`, sent
 /// SIGINT after `stop_after` seconds (it stops and lies down) and again when headless.py is done.
 fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> Option<(serde_json::Value, serde_json::Value, String, PathBuf)> {
@@ -168,8 +178,8 @@ fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> 
     let (third_party, python) = unitree(test)?;
     let dir = scratch(test);
     let script = format!(
-        "export PYTHONPATH={tp}/unitree_sdk2_python\n{py} {tp}/unitree_mujoco/headless.py --duration {sim} --log truth.jsonl > headless.out 2> headless.err &\nHP=$!\nsleep 1\n\
-         $Q daemon {args} --rest 60 --state-timeout {TIMEOUT} --summary summary.json > daemon.json 2> daemon.err &\nDP=$!\nsleep {stop_after}\nkill -INT $DP\nwait $HP\nkill -INT $DP\nwait $DP; echo \"daemon $?\" > daemon.code",
+        "export PYTHONPATH={tp}/unitree_sdk2_python\n{PIN_CORES}\n$SIM_PIN {py} {tp}/unitree_mujoco/headless.py --duration {sim} --log truth.jsonl > headless.out 2> headless.err &\nHP=$!\nsleep 1\n\
+         $DAEMON_PIN $Q daemon {args} --rest 60 --state-timeout {TIMEOUT} --summary summary.json > daemon.json 2> daemon.err &\nDP=$!\nsleep {stop_after}\nkill -INT $DP\nwait $HP\nkill -INT $DP\nwait $DP; echo \"daemon $?\" > daemon.code",
         tp = third_party.display(),
         py = python.display()
     );
@@ -198,13 +208,10 @@ fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
 /// (docs/daemon.md).
 const UNITREE_WALK_RATE: &str = "333.33333";
 
-/// Known to fail more often than not (issue 19): 9 of 28 runs at 333 Hz lasted the 20 s and lay
-/// down (walked 9.98–10.07 m). In the others the estimated height sinks against unitree_mujoco's (−0.08 m after
-/// 3.5 s of trotting: the leg odometry's vertical velocity is biased there, not in Rapier), the
-/// controller lifts the true body to make up for it and a calf reaches its extension limit
-/// (damping). Run it with `-- --ignored`.
+/// The trot against unitree_mujoco, with the simulator and the daemon on a core each
+/// ([`PIN_CORES`]): 9 of 9 runs lasted the 20 s and lay down (10.00–10.03 m by unitree_mujoco's
+/// account); sharing the two cores, 9 of 28 (docs/daemon.md).
 #[test]
-#[ignore = "passes 1 run in 3 on unitree_mujoco: the estimate's height sinks while trotting (issue 19)"]
 fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s() {
     let args = format!("--rate {UNITREE_WALK_RATE} --speed 0.5 --gait trot --duration 20");
     let Some((headless, daemon, code, dir)) = against_unitree_mujoco("trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s", 32, &args, 27.0) else { return };

@@ -42,6 +42,7 @@ fn main() {
     let mut estimator: Option<StateEstimator> = None;
     let (mut n, mut sz, mut sx, mut bias) = (0.0, 0.0, 0.0, 0.0);
     let mut last_err = 0.0;
+    let mut first_err: Option<f64> = None;
     let mut last_time: Option<f64> = None;
     for r in &recs {
         let phase = r["phase"].as_str().unwrap();
@@ -72,6 +73,7 @@ fn main() {
         sx += dx * dx;
         bias += dz;
         last_err = est.position.z - d["pos"][2].as_f64().unwrap();
+        first_err.get_or_insert(last_err);
     }
-    println!("walk samples {n}: vz RMSE {:.3} bias {:+.3} m/s, vx RMSE {:.3} m/s, height error at the end {:+.3} m", (sz / n).sqrt(), bias / n, (sx / n).sqrt(), last_err);
+    println!("walk samples {n}: vz RMSE {:.3} bias {:+.3} m/s, vx RMSE {:.3} m/s, height drift over the walk {:+.3} m", (sz / n).sqrt(), bias / n, (sx / n).sqrt(), last_err - first_err.unwrap_or(0.0));
 }
