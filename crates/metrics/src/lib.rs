@@ -17,12 +17,14 @@
 #![warn(missing_docs)]
 
 mod indices;
+mod intervals;
 mod map_building;
 mod meter;
 mod motors;
 mod stats;
 
 pub use indices::{combined_index, euler_rates, stability_index, FAILED_COT, FAILED_ELECTRICAL_COT, FAILED_STB, STB_SPEED_FLOOR};
+pub use intervals::{bootstrap_mean, compare_paired, sign_test, wilson, Interval, IntervalError, PairedComparison};
 pub use map_building::{build_map, cell_means, CellMean, MapBuildError, TrialRecord, MAP_COEFFICIENTS};
 pub use meter::{MeterSample, TrialMeter, TrialMetrics};
 pub use motors::{JointSpeedStats, MotorMetrics, MotorSample};
