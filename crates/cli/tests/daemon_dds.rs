@@ -162,10 +162,11 @@ fn unitree(test: &str) -> Option<(PathBuf, PathBuf)> {
 
 /// Bash that sets `SIM_PIN` and `DAEMON_PIN` to `taskset` prefixes giving unitree_mujoco the first
 /// core this process may use and the daemon the last (both empty on one core). Sharing a 2-core
-/// machine, the daemon's threads and the bridge's Python threads preempt each other; the bridge's
-/// physics then stalls in bursts, holding the last torques, and in 10 trot runs 7 ended in a
-/// control fault (a joint at its limit) right after such a burst, against none in 10 runs with a
-/// core each (docs/daemon.md). A Go2's motor drivers likewise run on processors of their own.
+/// machine, the daemon's threads and the bridge's Python threads preempt each other and the bridge's
+/// physics stalls in bursts, holding the last torques (most faults came right after one): of 10
+/// interleaved trot runs sharing the cores 7 ended in a control fault (a joint at its limit), of 16
+/// with a core each none (docs/daemon.md). A Go2's motor drivers likewise run on processors of
+/// their own.
 const PIN_CORES: &str = "read FIRST LAST < <(python3 -c 'import os; c = sorted(os.sched_getaffinity(0)); print(*(c[0], c[-1]) if len(c) > 1 else (\"\", \"\"))' 2>/dev/null || echo)\n\
     if [ -n \"${FIRST:-}\" ] && command -v taskset > /dev/null; then SIM_PIN=\"taskset -c $FIRST\"; DAEMON_PIN=\"taskset -c $LAST\"; else SIM_PIN=; DAEMON_PIN=; fi";
 
