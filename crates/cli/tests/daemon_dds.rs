@@ -4,9 +4,8 @@
 //! loss → damping and a non-zero exit; commands from `quadgait drive`, out-of-range ones refused) and
 //! against Unitree's own simulator, unitree_mujoco (`headless.py`): stand up, balance, lie down on
 //! SIGINT, no fall; trot at 0.5 m/s for 20 s at the commanded speed, the simulator and the daemon on
-//! a core each. Skipped, with a
-//! message, where `unshare -n` is not permitted or Unitree's SDK and the Python with mujoco and
-//! cyclonedds are absent.
+//! a core each. Skipped, with a message, where `unshare -n` is not permitted or Unitree's SDK and the
+//! Python with mujoco and cyclonedds are absent.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -167,8 +166,13 @@ fn unitree(test: &str) -> Option<(PathBuf, PathBuf)> {
 /// interleaved trot runs sharing the cores 7 ended in a control fault (a joint at its limit), of 16
 /// with a core each none (docs/daemon.md). A Go2's motor drivers likewise run on processors of
 /// their own.
-const PIN_CORES: &str = "read FIRST LAST < <(python3 -c 'import os; c = sorted(os.sched_getaffinity(0)); print(*(c[0], c[-1]) if len(c) > 1 else (\"\", \"\"))' 2>/dev/null || echo)\n\
-    if [ -n \"${FIRST:-}\" ] && command -v taskset > /dev/null; then SIM_PIN=\"taskset -c $FIRST\"; DAEMON_PIN=\"taskset -c $LAST\"; else SIM_PIN=; DAEMON_PIN=; fi";
+fn pin_cores(python: &Path) -> String {
+    format!(
+        "read FIRST LAST < <({} -c 'import os; c = sorted(os.sched_getaffinity(0)); print(*(c[0], c[-1]) if len(c) > 1 else (\"\", \"\"))' || echo)\n\
+         if [ -n \"${{FIRST:-}}\" ] && command -v taskset > /dev/null; then SIM_PIN=\"taskset -c $FIRST\"; DAEMON_PIN=\"taskset -c $LAST\"; else SIM_PIN=; DAEMON_PIN=; fi",
+        python.display()
+    )
+}
 
 /// The daemon against unitree_mujoco: headless.py for `sim` seconds; the daemon with `args`, sent
 /// SIGINT after `stop_after` seconds (it stops and lies down) and again when headless.py is done.
@@ -179,10 +183,11 @@ fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> 
     let (third_party, python) = unitree(test)?;
     let dir = scratch(test);
     let script = format!(
-        "export PYTHONPATH={tp}/unitree_sdk2_python\n{PIN_CORES}\n$SIM_PIN {py} {tp}/unitree_mujoco/headless.py --duration {sim} --log truth.jsonl > headless.out 2> headless.err &\nHP=$!\nsleep 1\n\
+        "export PYTHONPATH={tp}/unitree_sdk2_python\n{pin}\n$SIM_PIN {py} {tp}/unitree_mujoco/headless.py --duration {sim} --log truth.jsonl > headless.out 2> headless.err &\nHP=$!\nsleep 1\n\
          $DAEMON_PIN $Q daemon {args} --rest 60 --state-timeout {TIMEOUT} --summary summary.json > daemon.json 2> daemon.err &\nDP=$!\nsleep {stop_after}\nkill -INT $DP\nwait $HP\nkill -INT $DP\nwait $DP; echo \"daemon $?\" > daemon.code",
         tp = third_party.display(),
-        py = python.display()
+        py = python.display(),
+        pin = pin_cores(&python)
     );
     let out = in_namespace(&script, &dir);
     let code = std::fs::read_to_string(dir.join("daemon.code")).unwrap_or_default();
@@ -210,7 +215,7 @@ fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
 const UNITREE_WALK_RATE: &str = "333.33333";
 
 /// The trot against unitree_mujoco, with the simulator and the daemon on a core each
-/// ([`PIN_CORES`]): 9 of 9 runs lasted the 20 s and lay down (10.00–10.03 m by unitree_mujoco's
+/// ([`pin_cores`]): 9 of 9 runs lasted the 20 s and lay down (10.00–10.03 m by unitree_mujoco's
 /// account); sharing the two cores, 9 of 28 (docs/daemon.md).
 #[test]
 fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s() {

@@ -8,6 +8,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 use serde::Serialize;
 
+use crate::stats::quantile;
+
 /// The standard normal's 97.5 % point: the half-width of a 95 % interval in standard errors.
 const Z95: f64 = 1.959_963_984_540_054;
 
@@ -94,8 +96,7 @@ pub fn bootstrap_mean(values: &[f64], resamples: usize, seed: u64) -> Result<(f6
         .map(|_| (0..n).map(|_| values[(rng.next_u64() % n as u64) as usize]).sum::<f64>() / n as f64)
         .collect();
     means.sort_by(f64::total_cmp);
-    let at = |q: f64| means[((q * (means.len() - 1) as f64).round() as usize).min(means.len() - 1)];
-    Ok((mean, Interval { low: at(0.025), high: at(0.975) }))
+    Ok((mean, Interval { low: quantile(&means, 0.025), high: quantile(&means, 0.975) }))
 }
 
 /// Method A against method B over the same runs (run i of each on the same speed and seed), for a

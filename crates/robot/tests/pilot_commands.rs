@@ -2,6 +2,9 @@
 //! unitree_mujoco's bridge packs them into LowState, refused out-of-range commands, and the
 //! `--strategy` map picking the gait from the estimated ground.
 
+#[path = "support/lockstep.rs"]
+mod lockstep;
+
 use quadgait_gait_core::{GaitId, GaitMap, TerrainClass};
 use quadgait_model::{GroundPlane, RobotModel};
 use quadgait_robot::mpc_thread::ThreadedMpc;
@@ -10,13 +13,8 @@ use quadgait_robot::{DriveCommand, Key, MapStrategy, Phase, Pilot, PilotConfig, 
 
 /// Steps `pilot` against `server` in lock-step for `seconds`, with `remote` pressed in the LowState.
 fn drive(pilot: &mut Pilot, server: &mut SimServer, mpc: &mut ThreadedMpc, seconds: f64, remote: WirelessRemote) {
-    for _ in 0..(seconds / 0.002).round() as usize {
-        let mut state = server.low_state();
-        state.wireless_remote = remote.encode();
-        let cmd = *pilot.step(&state, 0.002, 0.0, Some(0.002), mpc);
-        server.apply(&cmd);
-        server.step().unwrap();
-        server.step().unwrap();
+    for _ in 0..(seconds / lockstep::PERIOD).round() as usize {
+        lockstep::period(pilot, server, mpc, Some(&remote));
     }
 }
 

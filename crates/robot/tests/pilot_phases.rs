@@ -2,21 +2,15 @@
 //! raises the body from where the stand-up left it without a jump, and lying down lowers it under the
 //! controller to the crouch and holds it there.
 
+#[path = "support/lockstep.rs"]
+mod lockstep;
+
 use quadgait_model::RobotModel;
 use quadgait_robot::mpc_thread::ThreadedMpc;
 use quadgait_robot::sim_serve::{ServeConfig, SimServer};
 use quadgait_robot::{Action, Phase, Pilot, PilotConfig, LIE_DOWN_HEIGHT};
 
-const DT: f64 = 0.002;
-
-/// One lock-step period: the pilot's command for the server's LowState, two physics steps.
-fn period(pilot: &mut Pilot, server: &mut SimServer, mpc: &mut ThreadedMpc) {
-    let state = server.low_state();
-    let cmd = *pilot.step(&state, DT, 0.0, Some(DT), mpc);
-    server.apply(&cmd);
-    server.step().unwrap();
-    server.step().unwrap();
-}
+use lockstep::PERIOD as DT;
 
 #[test]
 fn the_body_rises_smoothly_after_the_take_over_and_lies_down_to_the_crouch_under_the_controller() {
@@ -26,7 +20,7 @@ fn the_body_rises_smoothly_after_the_take_over_and_lies_down_to_the_crouch_under
     let mut pilot = Pilot::new(&model, config, None).unwrap();
     let mut server = SimServer::new(&model, ServeConfig::default()).unwrap();
     while pilot.phase() != Phase::Balance {
-        period(&mut pilot, &mut server, &mut mpc);
+        lockstep::period(&mut pilot, &mut server, &mut mpc, None);
         assert!(!matches!(pilot.phase(), Phase::Damping), "{:?}", pilot.fault());
     }
     // The take-over: over the next 2 s the true base never rises faster than the height ramp
@@ -34,7 +28,7 @@ fn the_body_rises_smoothly_after_the_take_over_and_lies_down_to_the_crouch_under
     let start = server.truth().base_position.z;
     let mut heights = vec![start];
     for _ in 0..1000 {
-        period(&mut pilot, &mut server, &mut mpc);
+        lockstep::period(&mut pilot, &mut server, &mut mpc, None);
         heights.push(server.truth().base_position.z);
     }
     let fastest = heights.windows(26).map(|w| (w[25] - w[0]) / (25.0 * DT)).fold(f64::MIN, f64::max);
@@ -45,12 +39,12 @@ fn the_body_rises_smoothly_after_the_take_over_and_lies_down_to_the_crouch_under
     pilot.act(Action::Stop);
     let mut lowest = f64::MAX;
     while pilot.phase() != Phase::Done {
-        period(&mut pilot, &mut server, &mut mpc);
+        lockstep::period(&mut pilot, &mut server, &mut mpc, None);
         assert_ne!(pilot.phase(), Phase::Damping, "{:?}", pilot.fault());
         lowest = lowest.min(server.truth().base_position.z);
     }
     for _ in 0..500 {
-        period(&mut pilot, &mut server, &mut mpc);
+        lockstep::period(&mut pilot, &mut server, &mut mpc, None);
     }
     let lying = server.truth().base_position.z;
     assert!(!server.summary().fell, "{:?}", server.summary().fall);
