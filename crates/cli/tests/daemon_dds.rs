@@ -29,6 +29,9 @@ fn private_network(test: &str) -> bool {
 /// would take for a lost robot.
 const TIMEOUT: u32 = 200;
 
+/// The LowState timeout of the loss test (ms): above the stream's pauses on a loaded machine.
+const LOSS_TIMEOUT: u32 = 150;
+
 /// The tests here run one at a time: each is a real-time run (or two) on a 2-core machine.
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
@@ -97,19 +100,27 @@ fn lost_low_state_over_dds_means_damping_and_a_fault_exit() {
         return;
     }
     let dir = scratch("loss");
-    let script = "$Q sim-serve --duration 12 --pause-at 7 --pause-for 2 > serve.json 2> serve.err &\nSP=$!\nsleep 0.5\n\
-                  $Q daemon --speed 0.5 --gait trot > daemon.json 2> daemon.err; echo \"daemon $?\" > daemon.code\nwait $SP";
-    let out = in_namespace(script, &dir);
+    // A core each, and a timeout above the 50–70 ms pauses a loaded 2-core VM puts in the stream now
+    // and then: a fault before the pause would be the machine's, not the one this test makes.
+    let script = format!(
+        "{pin}\n$SIM_PIN $Q sim-serve --duration 12 --pause-at 7 --pause-for 2 > serve.json 2> serve.err &\nSP=$!\nsleep 0.5\n\
+         $DAEMON_PIN $Q daemon --speed 0.5 --gait trot --state-timeout {LOSS_TIMEOUT} > daemon.json 2> daemon.err; echo \"daemon $?\" > daemon.code\nwait $SP",
+        pin = pin_cores(Path::new("python3"))
+    );
+    let out = in_namespace(&script, &dir);
     let code = std::fs::read_to_string(dir.join("daemon.code")).unwrap_or_default();
     assert_eq!(code.trim(), "daemon 1", "a fault is a non-zero exit: {}", show(&out, &dir));
     let daemon = json(&dir.join("daemon.json"));
     assert_eq!(daemon["fault"], true);
     assert!(daemon["exit"].as_str().unwrap().starts_with("no LowState for"), "{daemon}");
     let served = json(&dir.join("serve.json"));
-    let ms = served["pause_to_damping_ms"].as_f64().expect("damping came while LowState was paused");
+    let ms = served["pause_to_damping_ms"]
+        .as_f64()
+        .unwrap_or_else(|| panic!("no damping command while LowState was paused (the daemon faulted before the pause?): daemon {daemon}, simulator {served}"));
     eprintln!("over DDS: last LowState → damping command {ms:.1} ms");
-    // The timeout (50 ms), a loop period, DDS both ways, and slack for a loaded 2-core machine.
-    assert!((50.0..=70.0).contains(&ms), "damping {ms:.1} ms after the last LowState");
+    // The timeout, a loop period, DDS both ways, and slack for a loaded 2-core machine.
+    let timeout = f64::from(LOSS_TIMEOUT);
+    assert!((timeout..=timeout + 25.0).contains(&ms), "damping {ms:.1} ms after the last LowState ({LOSS_TIMEOUT} ms timeout)");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -159,8 +170,9 @@ fn unitree(test: &str) -> Option<(PathBuf, PathBuf)> {
     Some((third_party, python))
 }
 
-/// Bash that sets `SIM_PIN` and `DAEMON_PIN` to `taskset` prefixes giving unitree_mujoco the first
-/// core this process may use and the daemon the last (both empty on one core). Sharing a 2-core
+/// Bash that sets `SIM_PIN` and `DAEMON_PIN` to `taskset` prefixes giving the simulator (unitree_mujoco
+/// or `sim-serve`) the first core this process may use and the daemon the last (both empty on one
+/// core); `python` finds the cores. Sharing a 2-core
 /// machine, the daemon's threads and the bridge's Python threads preempt each other and the bridge's
 /// physics stalls in bursts, holding the last torques (most faults came right after one): of 10
 /// interleaved trot runs sharing the cores 7 ended in a control fault (a joint at its limit), of 16
