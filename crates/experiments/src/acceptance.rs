@@ -41,7 +41,7 @@ pub fn required_range(gait: GaitId, terrain: &TerrainSpec) -> Option<(f64, f64)>
 
 /// True if a trial counts as a success for the matrix: no fall and the speed tracked.
 pub fn tracked(outcome: &TrialOutcome, speed: f64) -> bool {
-    outcome.success && (outcome.mean_speed - speed).abs() <= (0.1f64).max(0.1 * speed)
+    outcome.success && quadgait_metrics::tracks_speed(speed, outcome.mean_speed)
 }
 
 /// One cell: a gait at a speed on a terrain, over the seeds.

@@ -19,6 +19,14 @@ pub enum ExperimentError {
         /// Why.
         reason: String,
     },
+    /// An input file (a course file) is unreadable or malformed: the file, and where and why.
+    #[error("{file}: {reason}")]
+    File {
+        /// The file.
+        file: String,
+        /// Where (line, field) and why.
+        reason: String,
+    },
     /// A trial of the study could not run.
     #[error(transparent)]
     Trial(#[from] TrialError),

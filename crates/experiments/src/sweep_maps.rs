@@ -3,9 +3,9 @@
 use std::path::Path;
 
 use quadgait_gait_core::GaitMap;
-use quadgait_metrics::{build_map, cell_means, CellMean, TrialRecord, MAP_COEFFICIENTS};
+use quadgait_metrics::{build_incline_map, build_map, cell_means, CellMean, InclineMapBuild, InclineTrial, TrialRecord, MAP_COEFFICIENTS};
 
-use crate::sweep::{read_results, ResultsError, SweepRow, RESULTS_FILE};
+use crate::sweep::{read_results, terrain_incline, ResultsError, SweepRow, RESULTS_FILE};
 
 /// Why maps could not be built.
 #[derive(Debug, thiserror::Error)]
@@ -59,13 +59,45 @@ impl std::str::FromStr for Energy {
 pub fn records(rows: &[SweepRow], energy: Energy) -> Result<Vec<TrialRecord>, String> {
     rows.iter()
         .map(|r| {
-            let cot = match energy {
-                Energy::Mechanical => r.cot,
-                Energy::Electrical => r.cot_electrical.ok_or_else(|| format!("{} {} m/s seed {}: no electrical CoT (a results file from before quadgait measured it)", r.key.gait, r.key.speed, r.key.seed))?,
-            };
-            Ok(TrialRecord { terrain: r.key.terrain_class(), gait: r.key.gait, speed: r.key.speed, cot, stb: r.stb, failed: !r.success })
+            Ok(TrialRecord { terrain: r.key.terrain_class(), gait: r.key.gait, speed: r.key.speed, cot: row_cot(r, energy)?, stb: r.stb, failed: !r.success })
         })
         .collect()
+}
+
+fn row_cot(r: &SweepRow, energy: Energy) -> Result<f64, String> {
+    match energy {
+        Energy::Mechanical => Ok(r.cot),
+        Energy::Electrical => r.cot_electrical.ok_or_else(|| format!("{} {} m/s seed {}: no electrical CoT (a results file from before quadgait measured it)", r.key.gait, r.key.speed, r.key.seed)),
+    }
+}
+
+/// The incline-map trials of a sweep's rows, with the CoT of `energy`; an error naming the trial if
+/// its terrain is not one uniform incline (`flat` or `slope:DEG`).
+pub fn incline_trials(rows: &[SweepRow], energy: Energy) -> Result<Vec<InclineTrial>, String> {
+    rows.iter()
+        .map(|r| {
+            let incline = terrain_incline(&r.key.terrain).ok_or_else(|| format!("terrain '{}': an incline map is swept on flat and slope:DEG terrains only", r.key.terrain))?;
+            Ok(InclineTrial { incline, gait: r.key.gait, speed: r.key.speed, mean_speed: r.mean_speed, cot: row_cot(r, energy)?, stb: r.stb, failed: !r.success })
+        })
+        .collect()
+}
+
+/// The incline map of the sweep in `dir` for c ∈ {0.1, 0.3, 0.5, 0.7, 0.9}, over eligible gaits, with
+/// its cells and fallbacks.
+pub fn incline_map_of_sweep(dir: &Path, energy: Energy) -> Result<InclineMapBuild, MapsError> {
+    let rows = load_sweep(dir)?;
+    let path = || dir.join(RESULTS_FILE).display().to_string();
+    let trials = incline_trials(&rows, energy).map_err(|reason| MapsError::Sweep { path: path(), reason })?;
+    build_incline_map(&trials, &MAP_COEFFICIENTS).map_err(|e| MapsError::Sweep { path: path(), reason: e.to_string() })
+}
+
+/// An incline map as JSON with its provenance and its fallbacks under `"source"` (readers of the map
+/// ignore it).
+pub fn incline_map_json(build: &InclineMapBuild, dir: &Path, energy: Energy) -> Result<String, MapsError> {
+    let header = read_results(&dir.join(RESULTS_FILE))?.header;
+    let mut value = serde_json::to_value(&build.map).expect("a map serialises");
+    value["source"] = serde_json::json!({"actuators": header.config.actuators, "state": header.config.state, "energy": energy, "sweep": dir.display().to_string(), "fallbacks": build.fallbacks});
+    Ok(serde_json::to_string_pretty(&value).expect("serialisable") + "\n")
 }
 
 /// The finished trials of the sweep in `dir`.

@@ -114,6 +114,45 @@ pub enum MapError {
     },
     /// A queried speed that is negative or not finite.
     InvalidQuerySpeed(f64),
+    /// An incline map's incline grid is empty.
+    NoInclines,
+    /// More than [`MAX_MAP_INCLINES`](crate::MAX_MAP_INCLINES) swept inclines.
+    TooManyInclines(usize),
+    /// A swept incline that is not finite or beyond ±90°.
+    InvalidIncline {
+        /// Position in the grid.
+        index: usize,
+        /// The rejected value (deg).
+        value: f64,
+    },
+    /// Swept inclines must be strictly increasing.
+    InclinesNotIncreasing {
+        /// Position of the first incline not above its predecessor.
+        index: usize,
+    },
+    /// More than [`MAX_INCLINE_MAP_C_VALUES`](crate::MAX_INCLINE_MAP_C_VALUES) values of c in an incline map.
+    TooManyInclineMapCoefficients(usize),
+    /// A value of c given twice.
+    DuplicateCoefficient(f64),
+    /// An incline map has no rows for this c.
+    CoefficientNotInInclineMap(f64),
+    /// An incline that is not one of the map's swept inclines.
+    InclineNotInMap(f64),
+    /// The row (c, incline) of an incline map was never set.
+    RowMissing {
+        /// The c.
+        c: f64,
+        /// The swept incline (deg).
+        incline: f64,
+    },
+    /// A queried incline that is not finite.
+    InvalidQueryIncline(f64),
+    /// A swept-incline index beyond the grid.
+    InclineIndex(usize),
+    /// A swept-speed index beyond the grid.
+    SpeedIndex(usize),
+    /// A gait selector's margin or dwell that is negative or not finite.
+    InvalidSelectorSetting(f64),
 }
 
 impl fmt::Display for MapError {
@@ -139,6 +178,19 @@ impl fmt::Display for MapError {
                 write!(f, "c: the map has no row for c = {c} on '{terrain}'")
             }
             MapError::InvalidQuerySpeed(v) => write!(f, "speed: {v} m/s is negative or not finite"),
+            MapError::NoInclines => write!(f, "inclines: the incline grid is empty"),
+            MapError::TooManyInclines(n) => write!(f, "inclines: {n} inclines, at most {}", crate::MAX_MAP_INCLINES),
+            MapError::InvalidIncline { index, value } => write!(f, "inclines[{index}]: {value}° is not finite or beyond ±90°"),
+            MapError::InclinesNotIncreasing { index } => write!(f, "inclines[{index}]: swept inclines must be strictly increasing"),
+            MapError::TooManyInclineMapCoefficients(n) => write!(f, "coefficients: {n} values of c, at most {}", crate::MAX_INCLINE_MAP_C_VALUES),
+            MapError::DuplicateCoefficient(c) => write!(f, "coefficients: c = {c} is given twice"),
+            MapError::CoefficientNotInInclineMap(c) => write!(f, "c: the map has no rows for c = {c}"),
+            MapError::InclineNotInMap(i) => write!(f, "incline: {i}° is not one of the map's swept inclines"),
+            MapError::RowMissing { c, incline } => write!(f, "rows: the row for c = {c} on {incline}° was never set"),
+            MapError::InvalidQueryIncline(i) => write!(f, "incline: {i}° is not finite"),
+            MapError::InclineIndex(i) => write!(f, "incline index {i} is beyond the grid"),
+            MapError::SpeedIndex(i) => write!(f, "speed index {i} is beyond the grid"),
+            MapError::InvalidSelectorSetting(v) => write!(f, "selector: {v} is not a finite, non-negative margin or dwell"),
         }
     }
 }

@@ -11,6 +11,8 @@
 //! - [`GaitScheduler`]: advances the gait clock, drives the FSM and transitions, answers per-leg contact
 //!   state and phase, and the contact schedule over an MPC horizon.
 //! - [`GaitMap`]: the velocity-gait map (terrain class × c × speed → gait) with nearest-speed lookup.
+//! - [`InclineMap`]: the map indexed by incline (swept inclines, downhill included × c × speed → gait
+//!   and whether it was eligible), and [`GaitSelector`]: selection from it with hysteresis and a dwell.
 //!
 //! Conventions: SI units; a leg is in swing while `(p − φ) mod 1 < 1 − β` for the gait clock `p ∈ [0,1)`.
 //!
@@ -38,13 +40,17 @@ mod fsm;
 mod gait;
 mod leg;
 mod gait_map;
+mod incline_map;
 mod phase;
 mod scheduler;
+mod selector;
 mod transition;
 
 pub use fsm::{Action, ActionPlan, GaitFsm};
 pub use gait::{Gait, GaitError, GaitId, GaitPeriods, UnknownGait, GAIT_NAMES};
 pub use leg::{Contact, Leg, LegContacts, LEG_COUNT};
 pub use gait_map::{GaitMap, MapError, TerrainClass, MAX_MAP_C_VALUES, MAX_MAP_SPEEDS, MAX_MAP_TERRAINS};
+pub use incline_map::{InclineMap, MapCell, Selection, MAX_INCLINE_MAP_C_VALUES, MAX_INCLINE_MAP_SPEEDS, MAX_MAP_INCLINES};
 pub use scheduler::{GaitScheduler, LegPhase, ScheduleError, SchedulerConfig, DEFAULT_TRANSITION_DURATION};
+pub use selector::{GaitSelector, SelectorConfig, SelectorCounts, SelectorStep};
 pub use transition::{Transition, TransitionError};

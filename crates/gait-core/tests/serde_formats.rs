@@ -40,3 +40,21 @@ fn gaits_deserialise_only_when_valid() {
     assert_eq!(serde_json::to_string(&GaitId::TrotRun).unwrap(), r#""trot-run""#);
     assert_eq!(serde_json::from_str::<GaitId>("4").unwrap(), GaitId::TrotRun);
 }
+
+#[test]
+fn an_incline_map_round_trips_and_a_missing_row_is_refused() {
+    use quadgait_gait_core::{InclineMap, MapCell};
+    let mut m = InclineMap::new(&[-10.0, 0.0], &[0.5], &[0.5, 1.5]).unwrap();
+    m.insert(0.5, -10.0, &[MapCell { gait: GaitId::Walk, eligible: true }, MapCell { gait: GaitId::Trot, eligible: false }]).unwrap();
+    m.insert(0.5, 0.0, &[MapCell { gait: GaitId::Trot, eligible: true }; 2]).unwrap();
+    let json = serde_json::to_string(&m).unwrap();
+    assert!(json.contains(r#""rows":[{"c":0.5,"incline":-10.0,"cells":[{"gait":"walk","eligible":true}"#), "{json}");
+    let back: InclineMap = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, m);
+    let missing = r#"{"inclines":[-10.0,0.0],"coefficients":[0.5],"speeds":[1.0],"rows":[{"c":0.5,"incline":0.0,"cells":[{"gait":"trot","eligible":true}]}]}"#;
+    let err = serde_json::from_str::<InclineMap>(missing).unwrap_err().to_string();
+    assert!(err.contains("c = 0.5 on -10°"), "{err}");
+    let short = r#"{"inclines":[0.0],"coefficients":[0.5],"speeds":[1.0, 2.0],"rows":[{"c":0.5,"incline":0.0,"cells":[{"gait":"trot","eligible":true}]}]}"#;
+    let err = serde_json::from_str::<InclineMap>(short).unwrap_err().to_string();
+    assert!(err.contains("rows[0].cells: 1 cells for 2 swept speeds"), "{err}");
+}

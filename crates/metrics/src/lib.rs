@@ -12,10 +12,15 @@
 //!   trial scores.
 //! - [`median`], [`quantile`]: order statistics of samples.
 //! - [`build_map`]: per terrain class and c, the gait of lowest mean J_e at each swept speed, as gait-core's
-//!   [`GaitMap`](quadgait_gait_core::GaitMap).
+//!   [`GaitMap`](quadgait_gait_core::GaitMap) (the paper's two-class map).
+//! - [`build_incline_map`]: per swept incline and c, the eligible gait (every repetition up and at the
+//!   commanded speed, [`tracks_speed`]) of lowest mean J_e, with explicit fallbacks, as gait-core's
+//!   [`InclineMap`](quadgait_gait_core::InclineMap).
+//! - [`wilson`], [`bootstrap_mean`], [`compare_paired`]: intervals and paired comparisons between methods.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+mod incline_maps;
 mod indices;
 mod intervals;
 mod map_building;
@@ -23,6 +28,7 @@ mod meter;
 mod motors;
 mod stats;
 
+pub use incline_maps::{build_incline_map, incline_cells, tracks_speed, Fallback, InclineCell, InclineMapBuild, InclineTrial};
 pub use indices::{combined_index, euler_rates, stability_index, FAILED_COT, FAILED_ELECTRICAL_COT, FAILED_STB, STB_SPEED_FLOOR};
 pub use intervals::{bootstrap_mean, compare_paired, sign_test, wilson, Interval, IntervalError, PairedComparison};
 pub use map_building::{build_map, cell_means, CellMean, MapBuildError, TrialRecord, MAP_COEFFICIENTS};

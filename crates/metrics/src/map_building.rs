@@ -60,6 +60,16 @@ pub enum MapBuildError {
         /// Speed.
         speed: f64,
     },
+    /// An incline sweep lacks a cell (every gait must be swept at every incline and speed).
+    #[error("no trials of {gait} at {speed} m/s on {incline}°: every gait needs every swept incline and speed")]
+    MissingInclineCell {
+        /// Incline (deg).
+        incline: f64,
+        /// Gait.
+        gait: GaitId,
+        /// Speed.
+        speed: f64,
+    },
     /// The map type refused the grid.
     #[error("{0}")]
     Map(#[from] MapError),

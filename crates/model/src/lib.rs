@@ -39,7 +39,7 @@ pub use ground::{Ground, GroundPlane};
 pub use home::{home_pose, HOME_LEG};
 pub use state::RobotState;
 pub use terrain::{Terrain, TerrainSegment};
-pub use terrain_spec::{TerrainError, TerrainSpec};
+pub use terrain_spec::{Section, Sections, TerrainError, TerrainSpec, MAX_SECTIONS};
 
 /// The project's Unitree Go2 model (`models/go2/go2.urdf`), embedded so the tools work from any folder.
 pub const GO2_URDF: &str = include_str!("../../../models/go2/go2.urdf");

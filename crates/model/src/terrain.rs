@@ -12,6 +12,7 @@
 //! | `continuous-slope[:flat=2,length=4]` | level, then 8°, 12° and 18° inclines of `length` each, then level |
 //! | `up-down[:flat=2,up=5,down=5,deg=12]` | level, up `deg` for `up`, down `deg` for `down`, then level |
 //! | `friction-change[:at=3,mu=0.4]` | level; the simulator's μ up to x = at, then μ = mu (slippery ground) |
+//! | `sections:LEN/DEG[/MU],…` | from x = 0, sections of LEN m at DEG° (friction MU, else the simulator's), then level |
 //!
 //! Every terrain runs from x = −10 m to x = 200 m and is 20 m wide (y ∈ [−10, 10]); a robot starts at
 //! x = 0. The *course* of a terrain ends where its last incline ends ([`Terrain::course_end`]).
@@ -107,6 +108,17 @@ impl Terrain {
                 ],
                 None,
             ),
+            TerrainSpec::Sections(sections) => {
+                let mut segments = vec![TerrainSegment { x0: X_MIN, x1: 0.0, z0: 0.0, angle: 0.0, friction: None }];
+                let (mut x, mut z) = (0.0, 0.0);
+                for s in sections.as_slice() {
+                    let segment = TerrainSegment { x0: x, x1: x + s.length, z0: z, angle: s.deg.to_radians(), friction: s.mu };
+                    (x, z) = (segment.x1, segment.z1());
+                    segments.push(segment);
+                }
+                segments.push(TerrainSegment { x0: x, x1: X_MAX, z0: z, angle: 0.0, friction: None });
+                (segments, Some(x))
+            }
         };
         Terrain { spec: *spec, segments, course_end }
     }
@@ -212,13 +224,29 @@ mod tests {
 
     #[test]
     fn heights_are_continuous_at_every_kink() {
-        for spec in ["flat-slope", "continuous-slope", "up-down"] {
+        for spec in ["flat-slope", "continuous-slope", "up-down", "sections:2/5,3/-8,1/20"] {
             let t = Terrain::parse(spec).unwrap();
             for w in t.segments().windows(2) {
                 assert!((w[0].z1() - w[1].z0).abs() < 1e-12, "{spec}");
                 assert_eq!(w[0].x1, w[1].x0);
             }
         }
+    }
+
+    #[test]
+    fn sections_run_from_the_start_with_their_inclines_and_friction() {
+        // 4 m level, 6 m up 10°, 5 m down 10° on μ = 0.4: the course ends at 15 m, back at the height
+        // of 1 m of climb.
+        let t = Terrain::parse("sections:4/0,6/10,5/-10/0.4").unwrap();
+        assert_eq!(t.course_end(), Some(15.0));
+        assert_eq!(t.height(-1.0, 0.0), 0.0);
+        let top = 6.0 * 10f64.to_radians().tan();
+        assert!((t.height(10.0, 0.0) - top).abs() < 1e-12);
+        assert!((t.height(15.0, 0.0) - top / 6.0).abs() < 1e-12);
+        assert!((t.height(40.0, 0.0) - top / 6.0).abs() < 1e-12, "level after the course");
+        assert_eq!((t.segment_at(12.0).friction, t.segment_at(5.0).friction, t.segment_at(20.0).friction), (Some(0.4), None, None));
+        assert!((t.slope_angle(12.0, 0.0) + 10f64.to_radians()).abs() < 1e-12);
+        assert_eq!(t.to_string(), "sections:4/0,6/10,5/-10/0.4");
     }
 
     #[test]

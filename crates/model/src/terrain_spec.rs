@@ -10,7 +10,7 @@ use std::str::FromStr;
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum TerrainError {
     /// The name is not one of the terrains.
-    #[error("unknown terrain '{0}'; valid: flat, slope:DEG, flat-slope, continuous-slope, up-down, friction-change")]
+    #[error("unknown terrain '{0}'; valid: flat, slope:DEG, flat-slope, continuous-slope, up-down, friction-change, sections:LEN/DEG[/MU],…")]
     Unknown(String),
     /// A parameter is malformed, unknown or out of range.
     #[error("terrain '{terrain}': {reason}")]
@@ -67,6 +67,62 @@ pub enum TerrainSpec {
         /// Friction coefficient after it.
         mu: f64,
     },
+    /// `sections:LEN/DEG[/MU],…`: from x = 0, straight sections of `LEN` m along x at `DEG` degrees
+    /// (positive uphill), each with friction `MU` or the simulator's; level ground before and after.
+    /// A user's course (a TOML course file becomes one).
+    Sections(Sections),
+}
+
+/// Most sections a `sections:` terrain holds.
+pub const MAX_SECTIONS: usize = 8;
+
+/// One straight section of a `sections:` terrain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Section {
+    /// Length along x (m), in [0.5, 100].
+    pub length: f64,
+    /// Incline (deg, positive uphill), within (−45°, 45°).
+    pub deg: f64,
+    /// Friction coefficient μ in [0, 2]; `None`: the simulator's.
+    pub mu: Option<f64>,
+}
+
+/// The sections of a `sections:` terrain (1 to [`MAX_SECTIONS`], each checked), in order along x.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sections {
+    len: u8,
+    items: [Section; MAX_SECTIONS],
+}
+
+impl Sections {
+    /// The sections, checked: an error naming the section (`sections[1].incline: …`) and the reason.
+    pub fn new(sections: &[Section]) -> Result<Sections, String> {
+        if sections.is_empty() || sections.len() > MAX_SECTIONS {
+            return Err(format!("sections: {} sections, 1 to {MAX_SECTIONS} allowed", sections.len()));
+        }
+        for (i, s) in sections.iter().enumerate() {
+            if !(s.length.is_finite() && (0.5..=100.0).contains(&s.length)) {
+                return Err(format!("sections[{i}].length: {} m is outside [0.5, 100]", s.length));
+            }
+            if !(s.deg.is_finite() && s.deg.abs() < 45.0) {
+                return Err(format!("sections[{i}].incline: {}° is outside (−45°, 45°)", s.deg));
+            }
+            if let Some(mu) = s.mu
+                && !(mu.is_finite() && (0.0..=2.0).contains(&mu))
+            {
+                return Err(format!("sections[{i}].friction: {mu} is outside [0, 2]"));
+            }
+        }
+        // Unused slots hold one fixed value, so that the derived equality compares the used ones.
+        let mut items = [Section { length: 0.0, deg: 0.0, mu: None }; MAX_SECTIONS];
+        items[..sections.len()].copy_from_slice(sections);
+        Ok(Sections { len: sections.len() as u8, items })
+    }
+
+    /// The sections, in order along x.
+    pub fn as_slice(&self) -> &[Section] {
+        &self.items[..usize::from(self.len)]
+    }
 }
 
 impl TerrainSpec {
@@ -93,13 +149,14 @@ impl TerrainSpec {
             TerrainSpec::ContinuousSlope { .. } => "continuous-slope",
             TerrainSpec::UpDown { .. } => "up-down",
             TerrainSpec::FrictionChange { .. } => "friction-change",
+            TerrainSpec::Sections(_) => "sections",
         }
     }
 
     /// The defaults of the kind's parameters, in the order `Display` writes them.
     fn defaults(&self) -> &'static [(&'static str, f64)] {
         match self {
-            TerrainSpec::Flat | TerrainSpec::Slope { .. } => &[],
+            TerrainSpec::Flat | TerrainSpec::Slope { .. } | TerrainSpec::Sections(_) => &[],
             TerrainSpec::FlatSlope { .. } => &[("flat", 8.0), ("length", 8.0), ("deg", 12.0)],
             TerrainSpec::ContinuousSlope { .. } => &[("flat", 2.0), ("length", 4.0)],
             TerrainSpec::UpDown { .. } => &[("flat", 2.0), ("up", 5.0), ("down", 5.0), ("deg", 12.0)],
@@ -110,7 +167,7 @@ impl TerrainSpec {
     /// The parameter values, in the order of [`TerrainSpec::defaults`].
     fn values(&self) -> Vec<f64> {
         match *self {
-            TerrainSpec::Flat => vec![],
+            TerrainSpec::Flat | TerrainSpec::Sections(_) => vec![],
             TerrainSpec::Slope { deg } => vec![deg],
             TerrainSpec::FlatSlope { flat, length, deg } => vec![flat, length, deg],
             TerrainSpec::ContinuousSlope { flat, length } => vec![flat, length],
@@ -125,6 +182,15 @@ impl fmt::Display for TerrainSpec {
         f.write_str(self.kind())?;
         if let TerrainSpec::Slope { deg } = self {
             return write!(f, ":{deg}");
+        }
+        if let TerrainSpec::Sections(sections) = self {
+            for (i, s) in sections.as_slice().iter().enumerate() {
+                write!(f, "{}{}/{}", if i == 0 { ':' } else { ',' }, s.length, s.deg)?;
+                if let Some(mu) = s.mu {
+                    write!(f, "/{mu}")?;
+                }
+            }
+            return Ok(());
         }
         let mut separator = ':';
         for ((key, default), value) in self.defaults().iter().zip(self.values()) {
@@ -209,6 +275,19 @@ impl FromStr for TerrainSpec {
                 }
                 Ok(TerrainSpec::FrictionChange { at, mu })
             }
+            "sections" => {
+                let text = params.ok_or_else(|| err("give the sections as sections:LEN/DEG[/MU],…, e.g. sections:4/0,6/10,6/-10/0.4".into()))?;
+                let mut list = Vec::new();
+                for (i, item) in text.split(',').enumerate() {
+                    let parts: Vec<&str> = item.split('/').map(str::trim).collect();
+                    if !(2..=3).contains(&parts.len()) {
+                        return Err(err(format!("sections[{i}]: '{item}' is not LEN/DEG or LEN/DEG/MU")));
+                    }
+                    let number = |k: &str, t: &str| t.parse::<f64>().map_err(|_| err(format!("sections[{i}].{k}: '{t}' is not a number")));
+                    list.push(Section { length: number("length", parts[0])?, deg: number("incline", parts[1])?, mu: parts.get(2).map(|t| number("friction", t)).transpose()? });
+                }
+                Ok(TerrainSpec::Sections(Sections::new(&list).map_err(err)?))
+            }
             _ => Err(TerrainError::Unknown(spec.to_string())),
         }
     }
@@ -244,11 +323,24 @@ mod tests {
             ("up-down:down=4,up=3,deg=10", "up-down:up=3,down=4,deg=10"),
             ("friction-change:mu=0.2", "friction-change:mu=0.2"),
             ("friction-change:at=3,mu=0.4", "friction-change"),
+            ("sections: 4/0, 6/-10/0.4", "sections:4/0,6/-10/0.4"),
         ] {
             let spec: TerrainSpec = text.parse().unwrap();
             assert_eq!(spec.to_string(), canonical, "{text}");
             assert_eq!(canonical.parse::<TerrainSpec>().unwrap(), spec, "{canonical} parses back");
         }
+    }
+
+    #[test]
+    fn malformed_sections_name_the_section_and_the_reason() {
+        let err = |t: &str| t.parse::<TerrainSpec>().unwrap_err().to_string();
+        assert!(err("sections:4/0,6/50").contains("sections[1].incline: 50° is outside"), "{}", err("sections:4/0,6/50"));
+        assert!(err("sections:4/0,0.1/5").contains("sections[1].length: 0.1 m"), "{}", err("sections:4/0,0.1/5"));
+        assert!(err("sections:4/0/3").contains("sections[0].friction: 3 is outside [0, 2]"));
+        assert!(err("sections:4").contains("sections[0]: '4' is not LEN/DEG"));
+        assert!(err("sections:4/x").contains("sections[0].incline: 'x' is not a number"));
+        assert!(err("sections").contains("give the sections"));
+        assert!(err(&format!("sections:{}", ["1/0"; 9].join(","))).contains("9 sections, 1 to 8"));
     }
 
     #[test]
@@ -277,6 +369,8 @@ mod round_trip {
             (0.0f64..100.0, len()).prop_map(|(flat, length)| TerrainSpec::ContinuousSlope { flat, length }),
             (0.0f64..100.0, len(), len(), deg()).prop_map(|(flat, up, down, deg)| TerrainSpec::UpDown { flat, up, down, deg }),
             (0.0f64..100.0, 0.0f64..2.0).prop_map(|(at, mu)| TerrainSpec::FrictionChange { at, mu }),
+            proptest::collection::vec((len(), deg(), proptest::option::of(0.0f64..2.0)), 1..=MAX_SECTIONS)
+                .prop_map(|v| TerrainSpec::Sections(Sections::new(&v.iter().map(|&(length, deg, mu)| Section { length, deg, mu }).collect::<Vec<_>>()).unwrap())),
         ]
     }
 

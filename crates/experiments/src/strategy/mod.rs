@@ -12,19 +12,14 @@ use serde::Serialize;
 
 use crate::error::ExperimentError;
 
+mod course;
 mod journal;
+pub use course::{course_end, Course, SpeedPlan, SpeedStep, COURSE_SPEEDS};
 pub use journal::RunJournal;
 
 /// The paper's courses: the terrains a strategy run crosses, from x = 0 to their course end.
 pub const COURSES: [TerrainSpec; 3] = [TerrainSpec::FLAT_SLOPE, TerrainSpec::CONTINUOUS_SLOPE, TerrainSpec::UP_DOWN];
 
-/// Where `course` ends along x (m): an error naming the field if the terrain has no end (is not a course).
-pub fn course_end(course: &TerrainSpec) -> Result<f64, ExperimentError> {
-    Terrain::new(course).course_end().ok_or_else(|| {
-        let valid: Vec<String> = COURSES.iter().map(TerrainSpec::to_string).collect();
-        ExperimentError::config("course", format!("'{course}' is not a course (it has no end); valid: {}", valid.join(", ")))
-    })
-}
 
 /// How a method picks its gait.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -136,9 +131,9 @@ impl TerrainSensing {
     }
 }
 
-/// The terrain-agnostic map of Wang's method: for each speed, the gait of lowest J_e (c = 0.5) averaged
-/// over the terrain classes.
-pub fn wang_map(cells: &[CellMean]) -> Vec<(f64, GaitId)> {
+/// The terrain-agnostic map of Wang's method: for each speed, the gait of lowest J_e (stability weight
+/// `c`; Wang et al. use 0.5) averaged over the terrain classes; ties go to the lower gait id.
+pub fn wang_map(cells: &[CellMean], c: f64) -> Vec<(f64, GaitId)> {
     let mut speeds: Vec<f64> = cells.iter().map(|c| c.speed).collect();
     speeds.sort_by(f64::total_cmp);
     speeds.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
@@ -151,7 +146,7 @@ pub fn wang_map(cells: &[CellMean]) -> Vec<(f64, GaitId)> {
             let best = gaits
                 .iter()
                 .filter_map(|&g| {
-                    let js: Vec<f64> = cells.iter().filter(|c| c.gait == g && (c.speed - v).abs() < 1e-6).map(|c| combined_index(0.5, c.stb, c.cot)).collect();
+                    let js: Vec<f64> = cells.iter().filter(|c| c.gait == g && (c.speed - v).abs() < 1e-6).map(|x| combined_index(c, x.stb, x.cot)).collect();
                     (!js.is_empty()).then(|| (g, js.iter().sum::<f64>() / js.len() as f64))
                 })
                 .min_by(|a, b| a.1.total_cmp(&b.1))
@@ -186,7 +181,7 @@ pub struct StrategyMaps {
 impl StrategyMaps {
     /// The maps from a sweep's cell means.
     pub fn from_cells(map: GaitMap, cells: &[CellMean]) -> StrategyMaps {
-        StrategyMaps { map, wang: wang_map(cells) }
+        StrategyMaps { map, wang: wang_map(cells, 0.5) }
     }
 
     /// The maps from a map alone (Wang's list then uses the map's c = 0.5 rows, averaged by voting the
@@ -581,6 +576,40 @@ mod tests {
         assert!("multi-gait c=1.5".parse::<Method>().is_err());
         assert!("gallop".parse::<Method>().unwrap_err().to_string().contains("'gallop'"));
         assert_eq!(serde_json::to_string(&Method::Wang).unwrap(), "\"Wang's method\"");
+    }
+
+    fn cell(terrain: TerrainClass, gait: GaitId, speed: f64, cot: f64, stb: f64) -> CellMean {
+        CellMean { terrain, gait, speed, cot, stb, trials: 5, failures: 0 }
+    }
+
+    #[test]
+    fn wang_averages_j_e_over_the_terrains_and_ignores_which_it_is_on() {
+        use GaitId::*;
+        use TerrainClass::*;
+        // At 1.0 m/s, c = 0.5: trot-run J_e 0.2 on flat and 0.8 on the slope (mean 0.5); trot 0.4 on
+        // both (mean 0.4): trot, although trot-run is better on flat. At 2.0 m/s trot-run wins both.
+        let cells = [
+            cell(Flat, Trot, 1.0, 0.4, 0.4),
+            cell(Slope, Trot, 1.0, 0.4, 0.4),
+            cell(Flat, TrotRun, 1.0, 0.2, 0.2),
+            cell(Slope, TrotRun, 1.0, 0.8, 0.8),
+            cell(Flat, Trot, 2.0, 0.6, 0.6),
+            cell(Slope, Trot, 2.0, 0.6, 0.6),
+            cell(Flat, TrotRun, 2.0, 0.3, 0.3),
+            cell(Slope, TrotRun, 2.0, 0.5, 0.5),
+        ];
+        assert_eq!(wang_map(&cells, 0.5), vec![(1.0, Trot), (2.0, TrotRun)]);
+        // With c = 0.9 the STB decides: make trot-run's STB low and its CoT high at 1.0 m/s.
+        let mut by_c = cells.to_vec();
+        by_c[2] = cell(Flat, TrotRun, 1.0, 1.0, 0.1);
+        by_c[3] = cell(Slope, TrotRun, 1.0, 1.0, 0.1);
+        assert_eq!(wang_map(&by_c, 0.9)[0], (1.0, TrotRun), "J_e(0.9) = 0.19 against trot's 0.4");
+        assert_eq!(wang_map(&by_c, 0.1)[0], (1.0, Trot), "J_e(0.1) = 0.91 against 0.4");
+        let maps = StrategyMaps { map: GaitMap::new(&[1.0, 2.0]).unwrap(), wang: wang_map(&cells, 0.5) };
+        for class in TerrainClass::ALL {
+            assert_eq!(maps.select(Method::Wang, class, 1.4).unwrap(), Trot, "the nearest swept speed, either terrain");
+            assert_eq!(maps.select(Method::Wang, class, 1.6).unwrap(), TrotRun);
+        }
     }
 
     #[test]

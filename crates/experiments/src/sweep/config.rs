@@ -306,6 +306,16 @@ pub fn terrain_class(spec: &TerrainSpec) -> TerrainClass {
     TerrainClass::of_incline(Terrain::new(spec).steepest_incline())
 }
 
+/// The incline along +x (deg, positive uphill) of a sweep terrain that is one uniform incline (`flat`,
+/// `slope:DEG`); `None` for any other terrain (a course has no single incline).
+pub fn terrain_incline(spec: &TerrainSpec) -> Option<f64> {
+    match *spec {
+        TerrainSpec::Flat => Some(0.0),
+        TerrainSpec::Slope { deg } => Some(deg),
+        _ => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

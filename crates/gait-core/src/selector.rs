@@ -1,0 +1,208 @@
+//! Gait selection from an [`InclineMap`] without chatter (issue 20): hysteresis on the incline and the
+//! speed, and a minimum dwell between two gait changes.
+//!
+//! The map's row changes only when the incline estimate has gone past the midpoint between the current
+//! swept incline and its neighbour by `incline_margin`, and its column only when the speed command has
+//! gone past the midpoint by `speed_margin`; a new cell's gait is requested only once `min_dwell` has
+//! passed since the last change (the first selection is immediate). Noise in the ground estimate or
+//! the speed command smaller than the margins changes nothing.
+
+use crate::gait::GaitId;
+use crate::gait_map::MapError;
+use crate::incline_map::{InclineMap, Selection};
+
+/// How a [`GaitSelector`] keeps gaits from chattering.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SelectorConfig {
+    /// How far past the midpoint between two swept inclines the estimate must go to change row (deg).
+    pub incline_margin: f64,
+    /// How far past the midpoint between two swept speeds the command must go to change column (m/s).
+    pub speed_margin: f64,
+    /// The least time between two gait changes (s).
+    pub min_dwell: f64,
+}
+
+impl Default for SelectorConfig {
+    /// 1.5°, 0.05 m/s and 1.0 s: the margins are the half-width of the two-class classifier's 3°–5°
+    /// band rounded up and a quarter of the sweep's 0.2 m/s speed step; the dwell is two transitions
+    /// of T_s = 0.5 s, two to three trot strides.
+    fn default() -> Self {
+        SelectorConfig { incline_margin: 1.5, speed_margin: 0.05, min_dwell: 1.0 }
+    }
+}
+
+/// What a [`GaitSelector`] has done so far.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SelectorCounts {
+    /// Gait changes after the first selection.
+    pub switches: u32,
+    /// Changes the dwell held back (counted once per held cell).
+    pub held: u32,
+    /// Times the selection entered a fallback cell (no gait eligible there), the first included.
+    pub fallback_entries: u32,
+    /// Times a query went beyond the swept inclines or speeds, the first included.
+    pub outside_entries: u32,
+}
+
+/// One update's answer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SelectorStep {
+    /// The gait to be in.
+    pub gait: GaitId,
+    /// True if `gait` differs from the previous update's (false on the first).
+    pub changed: bool,
+    /// The map cell the hysteresis settled on (its gait may be held back by the dwell).
+    pub selection: Selection,
+}
+
+/// Picks the gait for a stability weight c from an [`InclineMap`], update by update.
+#[derive(Clone, Debug)]
+pub struct GaitSelector {
+    config: SelectorConfig,
+    c: f64,
+    state: Option<Held>,
+    counts: SelectorCounts,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Held {
+    incline_index: usize,
+    speed_index: usize,
+    gait: GaitId,
+    since: f64,
+    selection: Selection,
+    held: bool,
+}
+
+/// The grid index `current` kept unless `value` has gone past the midpoint toward `nearest` by `margin`.
+fn hysteresis(grid: &[f64], current: usize, nearest: usize, value: f64, margin: f64) -> usize {
+    if nearest > current && value > 0.5 * (grid[current] + grid[current + 1]) + margin {
+        nearest
+    } else if nearest < current && value < 0.5 * (grid[current - 1] + grid[current]) - margin {
+        nearest
+    } else {
+        current
+    }
+}
+
+impl GaitSelector {
+    /// A selector for stability weight `c`; an error if a margin or the dwell is negative or not finite.
+    pub fn new(config: SelectorConfig, c: f64) -> Result<GaitSelector, MapError> {
+        for v in [config.incline_margin, config.speed_margin, config.min_dwell] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(MapError::InvalidSelectorSetting(v));
+            }
+        }
+        if !(0.0..=1.0).contains(&c) {
+            return Err(MapError::CoefficientOutOfRange(c));
+        }
+        Ok(GaitSelector { config, c, state: None, counts: SelectorCounts::default() })
+    }
+
+    /// The stability weight c.
+    pub fn c(&self) -> f64 {
+        self.c
+    }
+
+    /// What the selector has done so far.
+    pub fn counts(&self) -> SelectorCounts {
+        self.counts
+    }
+
+    /// The gait for time `t` (s), the incline estimate under the robot (deg, positive uphill) and the
+    /// speed command (m/s).
+    pub fn update(&mut self, map: &InclineMap, t: f64, incline: f64, speed: f64) -> Result<SelectorStep, MapError> {
+        let query = map.lookup(self.c, incline, speed)?;
+        let Some(mut held) = self.state else {
+            self.counts.fallback_entries += u32::from(!query.eligible);
+            self.counts.outside_entries += u32::from(query.outside);
+            let held = Held { incline_index: query.incline_index, speed_index: query.speed_index, gait: query.gait, since: t, selection: query, held: false };
+            self.state = Some(held);
+            return Ok(SelectorStep { gait: query.gait, changed: false, selection: query });
+        };
+        let ii = hysteresis(map.inclines(), held.incline_index, query.incline_index, incline, self.config.incline_margin);
+        let si = hysteresis(map.speeds(), held.speed_index, query.speed_index, speed, self.config.speed_margin);
+        let selection = map.select(self.c, incline, speed, ii, si)?;
+        if (ii, si) != (held.incline_index, held.speed_index) {
+            self.counts.fallback_entries += u32::from(!selection.eligible && held.selection.eligible);
+            held.held = false;
+        }
+        self.counts.outside_entries += u32::from(selection.outside && !held.selection.outside);
+        held.incline_index = ii;
+        held.speed_index = si;
+        held.selection = selection;
+        let mut changed = false;
+        if selection.gait != held.gait {
+            if t - held.since >= self.config.min_dwell {
+                held.gait = selection.gait;
+                held.since = t;
+                self.counts.switches += 1;
+                changed = true;
+            } else if !held.held {
+                self.counts.held += 1;
+                held.held = true;
+            }
+        }
+        self.state = Some(held);
+        Ok(SelectorStep { gait: held.gait, changed, selection })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::incline_map::MapCell;
+    use GaitId::*;
+
+    /// Inclines −10, 0, 10°; speeds 0.5, 1.5 m/s: walk/trot downhill, trot/trot-run level, trot/trot uphill.
+    fn map() -> InclineMap {
+        let e = |gait| MapCell { gait, eligible: true };
+        let mut m = InclineMap::new(&[-10.0, 0.0, 10.0], &[0.5], &[0.5, 1.5]).unwrap();
+        m.insert(0.5, -10.0, &[e(Walk), e(Trot)]).unwrap();
+        m.insert(0.5, 0.0, &[e(Trot), e(TrotRun)]).unwrap();
+        m.insert(0.5, 10.0, &[e(Trot), MapCell { gait: Trot, eligible: false }]).unwrap();
+        m
+    }
+
+    #[test]
+    fn noise_inside_the_margin_never_switches() {
+        let (m, mut s) = (map(), GaitSelector::new(SelectorConfig::default(), 0.5).unwrap());
+        // Level ground read as −4° … −6.4° (the midpoint is −5°, the margin 1.5°) at 1.39–1.49 m/s for 20 s.
+        for i in 0..2000 {
+            let noise = if i % 2 == 0 { 1.0 } else { -1.4 };
+            let step = s.update(&m, i as f64 * 0.01, -5.0 + noise, 1.45 + 0.04 * noise).unwrap();
+            assert_eq!(step.gait, TrotRun, "tick {i}");
+        }
+        assert_eq!(s.counts(), SelectorCounts::default());
+    }
+
+    #[test]
+    fn a_real_change_switches_once_after_the_dwell() {
+        let (m, mut s) = (map(), GaitSelector::new(SelectorConfig::default(), 0.5).unwrap());
+        assert_eq!(s.update(&m, 0.0, 0.0, 1.5).unwrap().gait, TrotRun);
+        // Onto the descent at t = 0.5 s: trot is wanted there, but the dwell holds trot-run to t = 1.0 s.
+        let held = s.update(&m, 0.5, -8.0, 1.5).unwrap();
+        assert_eq!((held.gait, held.selection.gait, held.changed), (TrotRun, Trot, false));
+        assert_eq!(s.update(&m, 0.9, -8.0, 1.5).unwrap().gait, TrotRun);
+        let switched = s.update(&m, 1.0, -8.0, 1.5).unwrap();
+        assert_eq!((switched.gait, switched.changed), (Trot, true));
+        // Back toward level: −4° is past the −5° midpoint but not by the margin: still the descent row.
+        assert_eq!(s.update(&m, 3.0, -4.0, 1.5).unwrap().selection.incline_index, 0);
+        let level = s.update(&m, 3.1, -3.4, 1.5).unwrap();
+        assert_eq!((level.selection.incline_index, level.gait, level.changed), (1, TrotRun, true));
+        assert_eq!(s.counts(), SelectorCounts { switches: 2, held: 1, fallback_entries: 0, outside_entries: 0 });
+    }
+
+    #[test]
+    fn fallbacks_and_outside_queries_are_counted_on_entry() {
+        let (m, mut s) = (map(), GaitSelector::new(SelectorConfig { min_dwell: 0.0, ..SelectorConfig::default() }, 0.5).unwrap());
+        s.update(&m, 0.0, 10.0, 0.5).unwrap();
+        for i in 1..10 {
+            // Uphill at 1.5 m/s: the fallback cell, entered once; 12° is beyond the swept inclines.
+            let step = s.update(&m, f64::from(i), 12.0, 1.5).unwrap();
+            assert!(!step.selection.eligible && step.selection.outside);
+        }
+        assert_eq!(s.counts(), SelectorCounts { switches: 0, held: 0, fallback_entries: 1, outside_entries: 1 });
+        assert!(GaitSelector::new(SelectorConfig { min_dwell: -1.0, ..SelectorConfig::default() }, 0.5).is_err());
+    }
+}

@@ -1,0 +1,243 @@
+//! From a sweep over inclines to an [`InclineMap`] (issue 20), choosing only among eligible gaits.
+//!
+//! **Eligibility.** A gait is eligible in a cell (incline, speed) if every one of its repetitions there
+//! stayed up and tracked the commanded speed: a mean speed within 10 % or 0.1 m/s of the command,
+//! whichever is larger ([`tracks_speed`], the acceptance matrix's rule). The map picks, for each c,
+//! the eligible gait of lowest mean J_e = c·STB + (1 − c)·CoT (ties to the lower gait id).
+//!
+//! **Fallback.** A cell where no gait is eligible gets the gait with the most repetitions that stayed up
+//! and tracked, ties to the lowest mean J_e; the cell is marked not eligible in the map and listed in
+//! [`InclineMapBuild::fallbacks`], so that the strategy can count and log every use of it.
+
+use quadgait_gait_core::{GaitId, InclineMap, MapCell};
+use serde::Serialize;
+
+use crate::indices::combined_index;
+use crate::map_building::MapBuildError;
+
+/// True if a trial's `achieved` mean speed tracked the `commanded` speed (m/s): within 10 % or 0.1 m/s,
+/// whichever is larger.
+pub fn tracks_speed(commanded: f64, achieved: f64) -> bool {
+    (achieved - commanded).abs() <= 0.1f64.max(0.1 * commanded)
+}
+
+/// One trial of an incline sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InclineTrial {
+    /// The incline of the trial's ground along the heading (deg, positive uphill).
+    pub incline: f64,
+    /// Gait.
+    pub gait: GaitId,
+    /// Commanded forward speed (m/s).
+    pub speed: f64,
+    /// Mean forward speed over the window (m/s).
+    pub mean_speed: f64,
+    /// CoT (capped if it fell).
+    pub cot: f64,
+    /// STB (capped if it fell).
+    pub stb: f64,
+    /// True if the trial fell.
+    pub failed: bool,
+}
+
+/// The trials of one (incline, gait, speed) cell, summarised.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct InclineCell {
+    /// Incline (deg).
+    pub incline: f64,
+    /// Gait.
+    pub gait: GaitId,
+    /// Commanded speed (m/s).
+    pub speed: f64,
+    /// Mean CoT (failures at the cap).
+    pub cot: f64,
+    /// Mean STB (failures at the cap).
+    pub stb: f64,
+    /// Trials.
+    pub trials: usize,
+    /// Trials that fell.
+    pub failures: usize,
+    /// Trials that stayed up but missed the speed.
+    pub untracked: usize,
+}
+
+impl InclineCell {
+    /// Every repetition stayed up and tracked the speed.
+    pub fn eligible(&self) -> bool {
+        self.failures == 0 && self.untracked == 0
+    }
+
+    /// Repetitions that stayed up and tracked the speed.
+    pub fn good(&self) -> usize {
+        self.trials - self.failures - self.untracked
+    }
+}
+
+/// A cell of the map where no gait was eligible, and what it fell back to.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Fallback {
+    /// Incline (deg).
+    pub incline: f64,
+    /// Commanded speed (m/s).
+    pub speed: f64,
+    /// The stability weight.
+    pub c: f64,
+    /// The fallback gait.
+    pub gait: GaitId,
+    /// Its repetitions that stayed up and tracked, of its repetitions.
+    pub good: usize,
+    /// Its repetitions.
+    pub trials: usize,
+}
+
+/// An incline map with what it was built from.
+#[derive(Clone, Debug)]
+pub struct InclineMapBuild {
+    /// The map.
+    pub map: InclineMap,
+    /// The cells, ordered by incline, gait and speed.
+    pub cells: Vec<InclineCell>,
+    /// Every (incline, speed, c) where no gait was eligible.
+    pub fallbacks: Vec<Fallback>,
+}
+
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() < 1e-6
+}
+
+/// The cells of `trials`, ordered by incline, gait and speed.
+pub fn incline_cells(trials: &[InclineTrial]) -> Vec<InclineCell> {
+    let mut cells: Vec<InclineCell> = Vec::new();
+    for t in trials {
+        let untracked = usize::from(!t.failed && !tracks_speed(t.speed, t.mean_speed));
+        match cells.iter_mut().find(|c| same(c.incline, t.incline) && c.gait == t.gait && same(c.speed, t.speed)) {
+            Some(c) => {
+                c.cot += t.cot;
+                c.stb += t.stb;
+                c.trials += 1;
+                c.failures += usize::from(t.failed);
+                c.untracked += untracked;
+            }
+            None => cells.push(InclineCell { incline: t.incline, gait: t.gait, speed: t.speed, cot: t.cot, stb: t.stb, trials: 1, failures: usize::from(t.failed), untracked }),
+        }
+    }
+    for c in &mut cells {
+        c.cot /= c.trials as f64;
+        c.stb /= c.trials as f64;
+    }
+    cells.sort_by(|a, b| a.incline.total_cmp(&b.incline).then(a.gait.cmp(&b.gait)).then(a.speed.total_cmp(&b.speed)));
+    cells
+}
+
+fn grid(values: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut v: Vec<f64> = values.collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup_by(|a, b| same(*a, *b));
+    v
+}
+
+/// The incline map of `trials` for each c of `coefficients` (see the module's eligibility and fallback
+/// rules). Every gait must have trials at every swept incline and speed.
+pub fn build_incline_map(trials: &[InclineTrial], coefficients: &[f64]) -> Result<InclineMapBuild, MapBuildError> {
+    if trials.is_empty() {
+        return Err(MapBuildError::Empty);
+    }
+    let cells = incline_cells(trials);
+    let inclines = grid(cells.iter().map(|c| c.incline));
+    let speeds = grid(cells.iter().map(|c| c.speed));
+    let mut gaits: Vec<GaitId> = cells.iter().map(|c| c.gait).collect();
+    gaits.sort();
+    gaits.dedup();
+    let mut map = InclineMap::new(&inclines, coefficients, &speeds)?;
+    let mut fallbacks = Vec::new();
+    for &incline in &inclines {
+        // The cells of each speed, every gait present.
+        let mut columns: Vec<Vec<&InclineCell>> = Vec::with_capacity(speeds.len());
+        for &speed in &speeds {
+            let mut column = Vec::with_capacity(gaits.len());
+            for &gait in &gaits {
+                let cell = cells.iter().find(|x| same(x.incline, incline) && x.gait == gait && same(x.speed, speed)).ok_or(MapBuildError::MissingInclineCell { incline, gait, speed })?;
+                column.push(cell);
+            }
+            columns.push(column);
+        }
+        for &c in coefficients {
+            let j = |x: &InclineCell| combined_index(c, x.stb, x.cot);
+            let mut row = Vec::with_capacity(speeds.len());
+            for (column, &speed) in columns.iter().zip(&speeds) {
+                // Gaits in id order, so that a strict comparison sends ties to the lower id.
+                let best = column.iter().filter(|x| x.eligible()).fold(None::<&InclineCell>, |b, x| if b.is_none_or(|b| j(x) < j(b)) { Some(x) } else { b });
+                let cell = match best {
+                    Some(x) => MapCell { gait: x.gait, eligible: true },
+                    None => {
+                        let x = column.iter().fold(column[0], |b, x| if x.good() > b.good() || (x.good() == b.good() && j(x) < j(b)) { x } else { b });
+                        fallbacks.push(Fallback { incline, speed, c, gait: x.gait, good: x.good(), trials: x.trials });
+                        MapCell { gait: x.gait, eligible: false }
+                    }
+                };
+                row.push(cell);
+            }
+            map.insert(c, incline, &row)?;
+        }
+    }
+    Ok(InclineMapBuild { map, cells, fallbacks })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use GaitId::*;
+
+    fn trial(incline: f64, gait: GaitId, speed: f64, cot: f64, stb: f64) -> InclineTrial {
+        InclineTrial { incline, gait, speed, mean_speed: speed, cot, stb, failed: false }
+    }
+
+    #[test]
+    fn the_speed_rule_is_ten_percent_or_a_tenth() {
+        assert!(tracks_speed(0.5, 0.6) && !tracks_speed(0.5, 0.61), "0.1 m/s below 1 m/s");
+        assert!(tracks_speed(2.0, 1.8) && !tracks_speed(2.0, 1.79), "10 % above 1 m/s");
+    }
+
+    #[test]
+    fn only_gaits_that_tracked_and_stayed_up_in_every_repetition_are_chosen() {
+        // At 12° and 1.5 m/s: run has the lowest J_e but once reached only 1.2 m/s; trot-run fell once
+        // of two; trot is slowest and costliest, yet the only eligible gait: it is chosen.
+        let mut trials = vec![
+            trial(12.0, Run, 1.5, 0.2, 0.2),
+            InclineTrial { mean_speed: 1.2, ..trial(12.0, Run, 1.5, 0.2, 0.2) },
+            trial(12.0, TrotRun, 1.5, 0.3, 0.3),
+            InclineTrial { failed: true, ..trial(12.0, TrotRun, 1.5, 1.25, 1.36) },
+            trial(12.0, Trot, 1.5, 0.6, 0.5),
+            trial(12.0, Trot, 1.5, 0.6, 0.5),
+        ];
+        // Level ground: run wins (0.2 against trot's 0.6 at any c).
+        for g in [Run, TrotRun, Trot] {
+            trials.push(trial(0.0, g, 1.5, if g == Run { 0.2 } else { 0.6 }, 0.3));
+        }
+        let build = build_incline_map(&trials, &[0.5]).unwrap();
+        assert_eq!(build.map.lookup(0.5, 12.0, 1.5).unwrap().gait, Trot);
+        assert_eq!(build.map.lookup(0.5, 0.0, 1.5).unwrap().gait, Run);
+        assert!(build.fallbacks.is_empty());
+        let run = build.cells.iter().find(|c| c.incline == 12.0 && c.gait == Run).unwrap();
+        assert_eq!((run.trials, run.failures, run.untracked, run.eligible()), (2, 0, 1, false));
+    }
+
+    #[test]
+    fn a_cell_with_no_eligible_gait_falls_back_to_the_most_reliable_and_says_so() {
+        // At −15° and 2.5 m/s every gait fails a repetition: bound stays up in 2 of 3, trot in 1 of 3.
+        let bad = |gait, failed: bool| InclineTrial { failed, ..trial(-15.0, gait, 2.5, if failed { 1.25 } else { 0.3 }, if failed { 1.36 } else { 0.4 }) };
+        let trials = vec![bad(Trot, false), bad(Trot, true), bad(Trot, true), bad(Bound, false), bad(Bound, false), bad(Bound, true)];
+        let build = build_incline_map(&trials, &[0.1, 0.9]).unwrap();
+        let s = build.map.lookup(0.9, -15.0, 2.5).unwrap();
+        assert_eq!((s.gait, s.eligible), (Bound, false));
+        assert_eq!(build.fallbacks.len(), 2, "one per c");
+        assert_eq!(build.fallbacks[0], Fallback { incline: -15.0, speed: 2.5, c: 0.1, gait: Bound, good: 2, trials: 3 });
+    }
+
+    #[test]
+    fn a_sweep_missing_a_gait_at_one_incline_is_refused() {
+        let trials = vec![trial(0.0, Trot, 1.0, 0.5, 0.2), trial(0.0, Walk, 1.0, 0.5, 0.2), trial(10.0, Trot, 1.0, 0.5, 0.2)];
+        let err = build_incline_map(&trials, &[0.5]).unwrap_err().to_string();
+        assert!(err.contains("walk") && err.contains("10°"), "{err}");
+    }
+}
