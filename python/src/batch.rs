@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use quadgait_gait_core::GaitId;
 use quadgait_metrics::{build_map as build_gait_map, cell_means, TrialRecord, MAP_COEFFICIENTS};
 use quadgait_model::{RobotModel, TerrainSpec};
-use quadgait_experiments::strategy::{course_end, strategy_result, StrategyMaps, StrategyPlan, TerrainSensing};
+use quadgait_experiments::strategy::{strategy_result, Course, Method, StrategyMaps, StrategyPlan, TerrainSensing};
 use quadgait_experiments::sweep::{read_results, run_sweep_trial as sweep_trial, sweep_rows, SweepConfig, SweepError, SweepOptions, TrialKey, RESULTS_FILE};
 use pyo3::prelude::*;
 use serde::Deserialize;
@@ -138,8 +138,7 @@ pub fn run_strategy(py: Python<'_>, map: &GaitMap, course: &str, runs: usize, se
     if runs == 0 {
         return Err(value_error("runs: must be at least 1"));
     }
-    let course: TerrainSpec = course.parse().map_err(|e| value_error(format!("course: {e}")))?;
-    course_end(&course).map_err(|e| experiment_error(&e))?;
+    let course = if course.ends_with(".toml") { Course::from_toml_file(std::path::Path::new(course)) } else { Course::named(course) }.map_err(|e| experiment_error(&e))?;
     let maps = match sweep_json {
         Some(rows) => StrategyMaps::from_cells(map.inner.clone(), &cell_means(&trial_records(rows)?)),
         None => StrategyMaps::from_map(map.inner.clone()).map_err(|e| experiment_error(&e))?,
@@ -147,7 +146,7 @@ pub fn run_strategy(py: Python<'_>, map: &GaitMap, course: &str, runs: usize, se
     let jobs = default_jobs(jobs)?;
     let sensing = TerrainSensing::for_state(state, estimate_terrain);
     let model = RobotModel::go2();
-    let (result, signal) = interruptible(py, |stop| strategy_result(&model, &maps, &StrategyPlan { course, runs, seed, sensing, actuators, state, jobs }, stop, None))?;
+    let (result, signal) = interruptible(py, |stop| strategy_result(&model, &maps, &Method::TABLE_I, &StrategyPlan { course, runs, seed, sensing, actuators, state, jobs }, stop, None))?;
     if let Some(signal) = signal {
         return Err(signal);
     }

@@ -131,6 +131,7 @@ pub fn experiment_error(e: &ExperimentError) -> PyErr {
         ExperimentError::Trial(t) => trial_error(t),
         ExperimentError::MapLookup { .. } => value_error(format!("map: {e}")),
         ExperimentError::Io { path, source } => io_error(path, source),
+        ExperimentError::File { .. } => file_error(e.to_string(), std::io::ErrorKind::InvalidData),
         ExperimentError::Journal(_) => file_error(e.to_string(), std::io::ErrorKind::InvalidData),
         ExperimentError::Threads(_) => value_error(format!("jobs: {e}")),
         ExperimentError::Interrupted => runtime_error("interrupted"),

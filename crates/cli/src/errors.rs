@@ -35,7 +35,7 @@ pub fn experiment_error(e: ExperimentError) -> CliError {
         ExperimentError::Trial(t) => trial_error(t),
         ExperimentError::Interrupted => CliError::Interrupted("interrupted: finished runs are kept; run the same command again to resume".into()),
         ExperimentError::MapLookup { .. } => CliError::Input(format!("--map: {e}")),
-        ExperimentError::Journal(_) | ExperimentError::Io { .. } => CliError::Input(e.to_string()),
+        ExperimentError::Journal(_) | ExperimentError::Io { .. } | ExperimentError::File { .. } => CliError::Input(e.to_string()),
         ExperimentError::Threads(reason) => CliError::Input(format!("--jobs: {reason}")),
     }
 }

@@ -3,8 +3,8 @@
 use quadgait_harness::{Actuators, StateSource};
 use std::sync::atomic::AtomicBool;
 
-use quadgait_gait_core::{GaitId, GaitMap, TerrainClass};
-use quadgait_experiments::strategy::{run_course, run_strategy, strategy_result, strategy_speeds, table, CourseConfig, Method, StrategyMaps, StrategyPlan, TerrainSensing};
+use quadgait_experiments::strategy::{run_course, run_strategy, strategy_result, strategy_speeds, table, Course, CourseConfig, Method, SpeedPlan, SpeedStep, StrategyMaps, StrategyPlan, TerrainSensing};
+use quadgait_gait_core::{GaitId, GaitMap, InclineMap, MapCell, TerrainClass};
 use quadgait_model::{RobotModel, TerrainSpec};
 
 /// A hand-made map: on flat, trot below 1 m/s and trot-run above; on slopes, trot.
@@ -17,7 +17,11 @@ fn maps() -> StrategyMaps {
     StrategyMaps::from_map(map).unwrap()
 }
 
-const SHORT_COURSE: TerrainSpec = TerrainSpec::FlatSlope { flat: 2.0, length: 1.5, deg: 12.0 };
+const SHORT: TerrainSpec = TerrainSpec::FlatSlope { flat: 2.0, length: 1.5, deg: 12.0 };
+
+fn short_course() -> Course {
+    Course::drawn(SHORT).unwrap()
+}
 
 #[test]
 fn every_method_runs_on_the_same_speeds_and_the_table_has_one_row_each() {
@@ -26,7 +30,7 @@ fn every_method_runs_on_the_same_speeds_and_the_table_has_one_row_each() {
     let speeds = strategy_speeds(2, 7);
     assert_eq!(speeds, strategy_speeds(2, 7), "the speeds are seeded");
     assert!(speeds.iter().all(|v| (0.3..=2.7).contains(v)));
-    let plan = StrategyPlan { course: SHORT_COURSE, runs: 2, seed: 7, sensing: TerrainSensing::StanceFeet, actuators: Actuators::Go2, state: StateSource::Estimated, jobs: 2 };
+    let plan = StrategyPlan { course: short_course(), runs: 2, seed: 7, sensing: TerrainSensing::StanceFeet, actuators: Actuators::Go2, state: StateSource::Estimated, jobs: 2 };
     assert_eq!(plan.speeds(), speeds);
     let runs = run_strategy(&model, &maps(), &methods, &plan, &AtomicBool::new(false), None).unwrap();
     assert_eq!(runs.len(), methods.len() * speeds.len());
@@ -46,29 +50,29 @@ fn every_method_runs_on_the_same_speeds_and_the_table_has_one_row_each() {
 #[test]
 fn ours_switches_gait_where_the_terrain_changes_and_the_others_do_not() {
     let model = RobotModel::go2();
-    let run = |method| run_course(&model, &maps(), &CourseConfig { method, course: SHORT_COURSE, speed: 1.5, seed: 1, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth }).unwrap();
+    let run = |method| run_course(&model, &maps(), &CourseConfig { method, course: short_course(), speed: 1.5, seed: 1, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth }).unwrap();
     let ours = run(Method::MultiGait { c: 0.5 });
     assert!(ours.success, "{:?}", ours.fall_reason);
     assert_eq!(ours.switches, 1, "trot-run on flat, trot on the slope");
     let on_slope: Vec<_> = ours.samples.iter().filter(|s| s.x > 3.0).collect();
     assert!(on_slope.last().is_some_and(|s| s.gait == GaitId::Trot));
     assert!(ours.samples.iter().any(|s| s.gait == GaitId::TrotRun && s.x < 2.0));
-    let fixed = run(Method::FixedTrotRun);
+    let fixed = run(Method::Fixed(GaitId::TrotRun));
     assert_eq!(fixed.switches, 0);
-    let estimated = run_course(&model, &maps(), &CourseConfig { method: Method::MultiGait { c: 0.5 }, course: SHORT_COURSE, speed: 1.5, seed: 1, sensing: TerrainSensing::for_state(StateSource::Estimated, false), actuators: Actuators::Go2, state: StateSource::Estimated }).unwrap();
+    let estimated = run_course(&model, &maps(), &CourseConfig { method: Method::MultiGait { c: 0.5 }, course: short_course(), speed: 1.5, seed: 1, sensing: TerrainSensing::for_state(StateSource::Estimated, false), actuators: Actuators::Go2, state: StateSource::Estimated }).unwrap();
     assert!(estimated.success, "{:?}", estimated.fall_reason);
     assert_eq!(estimated.switches, 1, "on estimated state the ground plane under the feet sees the slope too");
 }
 
 #[test]
 fn an_interrupted_experiment_resumes_from_its_journal_with_the_same_result() {
-    let plan = |seed| StrategyPlan { course: SHORT_COURSE, runs: 2, seed, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, jobs: 2 };
+    let plan = |seed| StrategyPlan { course: short_course(), runs: 2, seed, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, jobs: 2 };
     let model = RobotModel::go2();
     let dir = std::env::temp_dir().join(format!("quadgait-strategy-journal-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let journal = dir.join("course.runs.jsonl");
-    let run = |seed| strategy_result(&model, &maps(), &plan(seed), &AtomicBool::new(false), Some(&journal));
+    let run = |seed| strategy_result(&model, &maps(), &Method::TABLE_I, &plan(seed), &AtomicBool::new(false), Some(journal.as_path()));
     let first = run(7).unwrap();
     let text = std::fs::read_to_string(&journal).unwrap();
     assert_eq!(text.lines().count(), 1 + 16, "a header and one line per run");
@@ -92,4 +96,41 @@ fn an_interrupted_experiment_resumes_from_its_journal_with_the_same_result() {
     let e = run(8).unwrap_err().to_string();
     assert!(e.contains("runs.jsonl") && e.contains("not a quadgait strategy runs file"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A hand-made incline map (c = 0.5): level ground trot at 0.5 m/s and trot-run at 1.5; on 10° either
+/// way, trot at both speeds.
+fn incline_maps() -> StrategyMaps {
+    let e = |gait| MapCell { gait, eligible: true };
+    let mut m = InclineMap::new(&[-10.0, 0.0, 10.0], &[0.5], &[0.5, 1.5]).unwrap();
+    m.insert(0.5, -10.0, &[e(GaitId::Trot), e(GaitId::Trot)]).unwrap();
+    m.insert(0.5, 0.0, &[e(GaitId::Trot), e(GaitId::TrotRun)]).unwrap();
+    m.insert(0.5, 10.0, &[e(GaitId::Trot), e(GaitId::Trot)]).unwrap();
+    maps().with_incline(m)
+}
+
+#[test]
+fn the_adaptive_strategy_follows_the_speed_profile_and_the_incline_with_one_switch_each() {
+    let model = RobotModel::go2();
+    // 4 m level then 3 m up 10°; 0.5 m/s to x = 1 m, then 1.5 m/s: trot → trot-run as the speed rises,
+    // trot-run → trot on the climb.
+    let course = Course {
+        name: "profile".into(),
+        terrain: "sections:4/0,3/10".parse().unwrap(),
+        speeds: SpeedPlan::Profile(vec![SpeedStep { from: 0.0, speed: 0.5 }, SpeedStep { from: 1.0, speed: 1.5 }]),
+    };
+    let config = CourseConfig { method: Method::Adaptive { c: 0.5 }, course, speed: 0.5, seed: 3, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth };
+    let o = run_course(&model, &incline_maps(), &config).unwrap();
+    assert!(o.success, "{:?}", o.fall_reason);
+    assert_eq!(o.switches, 2, "up to trot-run, back to trot on the climb");
+    assert_eq!((o.fallbacks, o.outside), (0, 0));
+    let gaits: Vec<GaitId> = o.samples.iter().map(|s| s.gait).collect();
+    let first_fast = gaits.iter().position(|&g| g == GaitId::TrotRun).expect("trot-run was reached");
+    assert!(o.samples[first_fast].command > 1.0 && o.samples[first_fast].x < 4.0, "trot-run once the command passed 1 m/s, on the level");
+    assert_eq!(*gaits.last().unwrap(), GaitId::Trot, "trot on the climb");
+    assert!((0.5..=2.0).contains(&o.transition_time), "two transitions of T_s = 0.5 s: {:.2} s", o.transition_time);
+    assert!((o.mean_speed - o.reference_speed).abs() < 0.1 * o.reference_speed.max(1.0), "kept pace: {:.2} against {:.2} m/s", o.mean_speed, o.reference_speed);
+    // Without an incline map the method is refused, naming what it needs.
+    let err = run_course(&model, &maps(), &config).unwrap_err().to_string();
+    assert!(err.contains("needs an incline map"), "{err}");
 }

@@ -76,13 +76,9 @@ struct Held {
 
 /// The grid index `current` kept unless `value` has gone past the midpoint toward `nearest` by `margin`.
 fn hysteresis(grid: &[f64], current: usize, nearest: usize, value: f64, margin: f64) -> usize {
-    if nearest > current && value > 0.5 * (grid[current] + grid[current + 1]) + margin {
-        nearest
-    } else if nearest < current && value < 0.5 * (grid[current - 1] + grid[current]) - margin {
-        nearest
-    } else {
-        current
-    }
+    let up = nearest > current && value > 0.5 * (grid[current] + grid[current + 1]) + margin;
+    let down = nearest < current && value < 0.5 * (grid[current - 1] + grid[current]) - margin;
+    if up || down { nearest } else { current }
 }
 
 impl GaitSelector {

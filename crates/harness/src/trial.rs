@@ -297,6 +297,8 @@ pub struct TrialRun {
     meter: TrialMeter,
     last_clock: f64,
     pushed: bool,
+    /// A speed commanded during the run ([`TrialRun::set_forward_speed`]), instead of the trial's.
+    commanded: Option<f64>,
 }
 
 impl TrialRun {
@@ -333,7 +335,7 @@ impl TrialRun {
             }
             StateSource::GroundTruth => None,
         };
-        Ok(TrialRun { sim, controller, config, sensor_rng, history, measured, estimation, started: Instant::now(), distance: 0.0, window_distance: 0.0, fall: None, meter, last_clock: 0.0, pushed: false })
+        Ok(TrialRun { sim, controller, config, sensor_rng, history, measured, estimation, started: Instant::now(), distance: 0.0, window_distance: 0.0, fall: None, meter, last_clock: 0.0, pushed: false, commanded: None })
     }
 
     /// Advances one tick: stand, then locomote at the ramped speed. Returns false once the robot fell.
@@ -344,7 +346,7 @@ impl TrialRun {
         let t = self.sim.state().time;
         if t >= self.config.stand_time && self.controller.mode() == Mode::Stand {
             self.controller.set_mode(Mode::Locomote);
-            self.controller.set_command(Command::forward(self.config.speed));
+            self.controller.set_command(Command::forward(self.commanded.unwrap_or(self.config.speed)));
             self.controller.request_gait(self.config.gait)?;
         }
         if let Some(push) = self.config.push
@@ -437,6 +439,16 @@ impl TrialRun {
     /// The instantaneous STB of the current state (SPEC §5).
     pub fn stability(&self) -> f64 {
         meter_sample(&self.sim, false, 0).stability()
+    }
+
+    /// Commands a new forward speed (m/s) from the next tick on, ramped at the controller's acceleration
+    /// limit (given during the stand, it is commanded when the stand ends). The evaluation window still
+    /// opens after the ramp to the trial's own speed.
+    pub fn set_forward_speed(&mut self, speed: f64) {
+        self.commanded = Some(speed);
+        if self.controller.mode() == Mode::Locomote {
+            self.controller.set_command(Command::forward(speed));
+        }
     }
 
     /// The fall, if the robot fell.

@@ -24,6 +24,9 @@ pub enum TerrainError {
 
 /// A named terrain with its parameters (lengths in metres, angles in degrees); see the
 /// [`Terrain`](crate::Terrain) docs for the profiles. Built into a profile by [`Terrain::new`](crate::Terrain::new).
+// A `sections:` spec holds its sections inline (about 260 bytes) so that every spec stays `Copy`, a
+// value keyed by its text in results files and maps; specs are copied per trial, not per tick.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TerrainSpec {
     /// `flat`: level ground.

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use quadgait_experiments::findings::{findings_markdown, sweep_findings};
-use quadgait_experiments::strategy::{StrategyMaps, StrategyPlan, StrategyResult, TableRow, TerrainSensing, COURSES};
+use quadgait_experiments::strategy::{Course, Method, StrategyMaps, StrategyPlan, StrategyResult, TableRow, TerrainSensing, COURSES};
 use quadgait_experiments::sweep::{run_sweep, SweepConfig, SweepOptions};
 use quadgait_experiments::sweep_maps::{maps_of_sweep, Energy};
 use quadgait_experiments::transition::{run_transition, TransitionConfig, TransitionOutcome};
@@ -156,13 +156,14 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
 
     let runs = if config.quick { 3 } else { 30 };
     let mut strategies: Vec<StrategyResult> = Vec::new();
-    for course in COURSES {
+    for terrain in COURSES {
+        let course = Course::drawn(terrain).map_err(|e| stage("strategy")(e.to_string()))?;
         if stop.load(Ordering::Relaxed) {
             return Err(ReproduceError::Interrupted);
         }
-        say(&format!("strategy on {course} (Table I / Fig. 8)"));
+        say(&format!("strategy on {} (Table I / Fig. 8)", course.name));
         let dir = out.join("strategy");
-        let json = dir.join(format!("{course}.json"));
+        let json = dir.join(format!("{}.json", course.name));
         let same_world = |v: &serde_json::Value| v["actuators"] == serde_json::json!(config.actuators) && v.get("state").cloned().unwrap_or(serde_json::json!(StateSource::GroundTruth)) == serde_json::json!(config.state);
         let kept = std::fs::read_to_string(&json).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok()).filter(|v| v["speeds"].as_array().map_or(0, |a| a.len()) == runs && same_world(v));
         let result = match kept {
@@ -170,7 +171,7 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
                 let table: Vec<TableRow> = serde_json::from_value(v["table"].clone()).map_err(|e| stage("strategy")(format!("{}: {e}", json.display())))?;
                 StrategyResult { course, actuators: config.actuators, state: config.state, speeds: Vec::new(), table, runs: Vec::new() }
             }
-            None => strategy_experiment(model, &maps, &StrategyPlan { course, runs, seed: 0, sensing: TerrainSensing::for_state(config.state, false), actuators: config.actuators, state: config.state, jobs: config.jobs }, &dir, stop).map_err(|e| {
+            None => strategy_experiment(model, &maps, &Method::TABLE_I, &StrategyPlan { course, runs, seed: 0, sensing: TerrainSensing::for_state(config.state, false), actuators: config.actuators, state: config.state, jobs: config.jobs }, &dir, stop).map_err(|e| {
                 if stop.load(Ordering::Relaxed) { ReproduceError::Interrupted } else { stage("strategy")(e.to_string()) }
             })?,
         };
@@ -210,8 +211,9 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
     let _ = writeln!(report, "## Velocity-gait maps (Fig. 7)\n\n![fig7](fig7.png)\n\n### The paper's findings about the sweep and the maps\n\n{}", findings_markdown(&findings));
     let mut all_findings = findings.clone();
     for s in &strategies {
-        let title = if s.course == TerrainSpec::FLAT_SLOPE { "Strategy comparison on flat-slope (Table I)".to_string() } else { format!("Strategy comparison on {} (Fig. 8)", s.course) };
-        let _ = writeln!(report, "## {title}\n\n{}\n![{}](strategy/{}.png)\n", table_markdown(&s.table, paper_table(&s.course)), s.course, s.course);
+        let name = &s.course.name;
+        let title = if s.course.terrain == TerrainSpec::FLAT_SLOPE { "Strategy comparison on flat-slope (Table I)".to_string() } else { format!("Strategy comparison on {name} (Fig. 8)") };
+        let _ = writeln!(report, "## {title}\n\n{}\n![{name}](strategy/{name}.png)\n", table_markdown(&s.table, paper_table(&s.course.terrain)));
         // The orderings compare the CoT the maps were built from.
         let rows: Vec<TableRow> = match config.energy {
             Energy::Mechanical => s.table.clone(),
@@ -219,7 +221,7 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
         };
         let orderings = table_orderings(&rows);
         let _ = writeln!(report, "Orderings of the paper's Table I on this course:\n\n{}", findings_markdown(&orderings));
-        if s.course == TerrainSpec::FLAT_SLOPE {
+        if s.course.terrain == TerrainSpec::FLAT_SLOPE {
             all_findings.extend(orderings);
         }
     }

@@ -7,6 +7,7 @@ use std::sync::atomic::AtomicBool;
 use quadgait_experiments::findings::Finding;
 use quadgait_experiments::strategy::{figure_run, strategy_result, CourseOutcome, Method, StrategyMaps, StrategyPlan, StrategyResult, TableRow};
 use quadgait_experiments::ExperimentError;
+use quadgait_gait_core::GaitId;
 use quadgait_model::{RobotModel, TerrainSpec};
 
 /// One row of the paper's Table I: method, CoT, STB, successes of 30.
@@ -14,9 +15,9 @@ pub type PaperRow = (Method, f64, f64, u32);
 
 /// The paper's Table I (SPEC §8), on its flat-slope course.
 pub const PAPER_TABLE: [PaperRow; 8] = [
-    (Method::FixedTrot, 0.383, 0.145, 29),
-    (Method::FixedTrotRun, 0.532, 0.512, 23),
-    (Method::Wang, 0.331, 0.220, 29),
+    (Method::Fixed(GaitId::Trot), 0.383, 0.145, 29),
+    (Method::Fixed(GaitId::TrotRun), 0.532, 0.512, 23),
+    (Method::Wang { c: 0.5 }, 0.331, 0.220, 29),
     (Method::MultiGait { c: 0.1 }, 0.299, 0.355, 29),
     (Method::MultiGait { c: 0.3 }, 0.316, 0.283, 29),
     (Method::MultiGait { c: 0.5 }, 0.330, 0.118, 30),
@@ -85,7 +86,7 @@ pub fn table_orderings(rows: &[TableRow]) -> Vec<Finding> {
         let names: Vec<String> = tied.iter().map(Method::to_string).collect();
         out.push(Finding {
             claim: "fixed trot-run fails most",
-            holds: any_failed && tied.contains(&Method::FixedTrotRun),
+            holds: any_failed && tied.contains(&Method::Fixed(GaitId::TrotRun)),
             evidence: if any_failed {
                 format!("fewest successes ({}/{}): {}", worst.successes, worst.runs, names.join(", "))
             } else {
@@ -96,16 +97,18 @@ pub fn table_orderings(rows: &[TableRow]) -> Vec<Finding> {
     out
 }
 
-/// Runs the comparison on the plan's course and writes, into `out`, `<course>.runs.jsonl` (each run as
-/// it ends; an interrupted experiment resumes from it), `<course>.md`, `.csv`, `.json` (the table and
-/// every run) and `<course>.png`/`.svg` (one run per method at the speed nearest 1.5 m/s).
-pub fn strategy_experiment(model: &RobotModel, maps: &StrategyMaps, plan: &StrategyPlan, out: &Path, stop: &AtomicBool) -> Result<StrategyResult, ExperimentError> {
-    let course = plan.course.to_string();
+/// Runs the comparison of `methods` on the plan's course and writes, into `out`, `<name>.runs.jsonl`
+/// (each run as it ends; an interrupted experiment resumes from it), `<name>.md`, `.csv`, `.json` (the
+/// table and every run) and `<name>.png`/`.svg` (one run per method at the speed nearest 1.5 m/s),
+/// `<name>` being the course's name.
+pub fn strategy_experiment(model: &RobotModel, maps: &StrategyMaps, methods: &[Method], plan: &StrategyPlan, out: &Path, stop: &AtomicBool) -> Result<StrategyResult, ExperimentError> {
+    let course = plan.course.name.clone();
     let io = |source: std::io::Error| ExperimentError::Io { path: out.to_path_buf(), source };
     std::fs::create_dir_all(out).map_err(io)?;
     let journal = out.join(format!("{course}.runs.jsonl"));
-    let result = strategy_result(model, maps, plan, stop, Some(&journal))?;
-    std::fs::write(out.join(format!("{course}.md")), table_markdown(&result.table, paper_table(&plan.course))).map_err(io)?;
+    let result = strategy_result(model, maps, methods, plan, stop, Some(journal.as_path()))?;
+    let paper = if methods == Method::TABLE_I { paper_table(&plan.course.terrain) } else { None };
+    std::fs::write(out.join(format!("{course}.md")), table_markdown(&result.table, paper)).map_err(io)?;
     let mut csv = String::from("method,cot,stb,successes,runs\n");
     for r in &result.table {
         csv.push_str(&format!("{},{:.6},{:.6},{},{}\n", r.method, r.cot, r.stb, r.successes, r.runs));
@@ -119,7 +122,7 @@ pub fn strategy_experiment(model: &RobotModel, maps: &StrategyMaps, plan: &Strat
     for ext in ["png", "svg"] {
         let title = format!("{course} at {:.2} m/s", result.speeds[pick]);
         let path = out.join(format!("{course}.{ext}"));
-        crate::plot::course_figure(&plan.course, &chosen, &path, &title).map_err(|e| ExperimentError::Io { path: path.clone(), source: std::io::Error::other(e.reason) })?;
+        crate::plot::course_figure(&plan.course.terrain, &chosen, &path, &title).map_err(|e| ExperimentError::Io { path: path.clone(), source: std::io::Error::other(e.reason) })?;
     }
     Ok(result)
 }

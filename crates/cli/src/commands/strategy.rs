@@ -3,11 +3,11 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use quadgait_experiments::strategy::{course_config, course_end, figure_run, run_course_observed, Method, StrategyMaps, StrategyPlan, TerrainSensing};
+use quadgait_experiments::strategy::{course_config, figure_run, run_course_observed, Course, Method, StrategyMaps, StrategyPlan, TerrainSensing};
 use quadgait_experiments::sweep_maps::Energy;
-use quadgait_gait_core::GaitMap;
+use quadgait_gait_core::{GaitMap, InclineMap};
 use quadgait_harness::{Actuators, StateSource};
-use quadgait_model::{RobotModel, TerrainSpec};
+use quadgait_model::RobotModel;
 use quadgait_report::strategy_files::{paper_table, strategy_experiment, table_markdown};
 
 use super::print_json;
@@ -23,9 +23,18 @@ pub struct StrategyArgs {
     /// The sweep the map came from, for Wang's terrain-agnostic map (default: the map's c = 0.5 rows).
     #[arg(long)]
     sweep: Option<PathBuf>,
-    /// The course: flat-slope, continuous-slope, up-down (or any terrain spec with a course end).
+    /// The course: flat-slope, continuous-slope, up-down (the paper's), speed-profile, downhill-first,
+    /// friction-change, any terrain spec with a course end, or a course file (`.toml`: sections and a
+    /// speed profile; docs/strategy.md).
     #[arg(long, default_value = "flat-slope")]
-    course: TerrainSpec,
+    course: String,
+    /// quadgait's incline map (from `quadgait map --inclines`), for the adaptive strategy.
+    #[arg(long)]
+    incline_map: Option<PathBuf>,
+    /// The methods, comma-separated (default: the paper's Table I; with --incline-map, the comparison
+    /// of "adaptive c=0.5" with every fixed gait, Wang's method and the paper's strategy).
+    #[arg(long, value_delimiter = ',')]
+    methods: Vec<Method>,
     /// Runs per method.
     #[arg(long, default_value_t = 30)]
     runs: usize,
@@ -69,7 +78,7 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
     if args.runs == 0 {
         return Err(CliError::Input("--runs: must be at least 1".into()));
     }
-    course_end(&args.course).map_err(experiment_error)?;
+    let course = if args.course.ends_with(".toml") { Course::from_toml_file(std::path::Path::new(&args.course)) } else { Course::named(&args.course) }.map_err(|e| CliError::Input(format!("--course: {e}")))?;
     super::check_output_dir("--out", &args.out)?;
     let text = std::fs::read_to_string(&args.map).map_err(|e| CliError::Input(format!("--map: {}: {e}", args.map.display())))?;
     let map: GaitMap = serde_json::from_str(&text).map_err(|e| CliError::Input(format!("--map: {}: {e}", args.map.display())))?;
@@ -80,6 +89,19 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
         }
         None => StrategyMaps::from_map(map).map_err(|e| CliError::Input(format!("--map: {}: {e}", args.map.display())))?,
     };
+    let maps = match &args.incline_map {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("--incline-map: {}: {e}", path.display())))?;
+            let incline: InclineMap = serde_json::from_str(&text).map_err(|e| CliError::Input(format!("--incline-map: {}: {e}", path.display())))?;
+            maps.with_incline(incline)
+        }
+        None => maps,
+    };
+    let methods = match (args.methods.is_empty(), maps.incline.is_some()) {
+        (false, _) => args.methods.clone(),
+        (true, true) => Method::comparison(0.5),
+        (true, false) => Method::TABLE_I.to_vec(),
+    };
     let record_method = args.record_method;
     let model = RobotModel::go2();
     // Refuse a bad --record before the long experiment, not after it.
@@ -87,8 +109,8 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let sensing = TerrainSensing::for_state(args.state, args.estimate_terrain);
     let stop = stop_flag();
-    let plan = StrategyPlan { course: args.course, runs: args.runs, seed: args.seed, sensing, actuators: args.actuators, state: args.state, jobs };
-    let result = strategy_experiment(&model, &maps, &plan, &args.out, &stop).map_err(|e| {
+    let plan = StrategyPlan { course: course.clone(), runs: args.runs, seed: args.seed, sensing, actuators: args.actuators, state: args.state, jobs };
+    let result = strategy_experiment(&model, &maps, &methods, &plan, &args.out, &stop).map_err(|e| {
         if stop.load(std::sync::atomic::Ordering::Relaxed) { CliError::Interrupted("interrupted: finished runs are kept; run the same command again to resume".into()) } else { experiment_error(e) }
     })?;
     if let Some(mut rec) = recorder {
@@ -101,8 +123,10 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&result);
     }
-    println!("{} runs per method on {} with {} actuators on {} state, speeds from [0.3, 2.7] m/s (seed {}):", args.runs, args.course, args.actuators, args.state, args.seed);
-    print!("{}", table_markdown(&result.table, paper_table(&args.course)));
+    let speeds = if course.draws_speeds() { "speeds from [0.3, 2.7] m/s".to_string() } else { "the course's speed profile".to_string() };
+    println!("{} runs per method on {} with {} actuators on {} state, {speeds} (seed {}):", args.runs, course.name, args.actuators, args.state, args.seed);
+    let paper = if methods == Method::TABLE_I { paper_table(&course.terrain) } else { None };
+    print!("{}", table_markdown(&result.table, paper));
     println!("written to {}", args.out.display());
     Ok(())
 }

@@ -15,7 +15,7 @@ use crate::error::ExperimentError;
 use crate::jsonl::{read_jsonl, JsonlWriter};
 
 const FORMAT: &str = "quadgait-strategy-runs";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 const KIND: &str = "quadgait strategy runs file";
 
 /// What the runs of one experiment depend on.
@@ -23,7 +23,7 @@ const KIND: &str = "quadgait strategy runs file";
 struct Header<'a> {
     format: &'static str,
     version: u32,
-    course: String,
+    course: &'a super::Course,
     speeds: &'a [f64],
     seed: u64,
     sensing: String,
@@ -31,7 +31,9 @@ struct Header<'a> {
     state: quadgait_harness::StateSource,
     methods: Vec<String>,
     map: &'a quadgait_gait_core::GaitMap,
-    wang: &'a [(f64, quadgait_gait_core::GaitId)],
+    wang: &'a [(f64, Vec<(f64, quadgait_gait_core::GaitId)>)],
+    incline: Option<&'a quadgait_gait_core::InclineMap>,
+    selector: String,
 }
 
 /// One finished run: method and run index, its outcome and (for the figure's run) its samples.
@@ -67,7 +69,7 @@ impl RunJournal {
         let header = Header {
             format: FORMAT,
             version: VERSION,
-            course: plan.course.to_string(),
+            course: &plan.course,
             speeds: &speeds,
             seed: plan.seed,
             sensing: format!("{:?}", plan.sensing),
@@ -76,6 +78,8 @@ impl RunJournal {
             methods: methods.iter().map(Method::to_string).collect(),
             map: &maps.map,
             wang: &maps.wang,
+            incline: maps.incline.as_ref(),
+            selector: format!("{:?}", maps.selector),
         };
         let expected = serde_json::to_value(&header).expect("a header serialises");
         let figure_run = super::figure_run(&speeds);

@@ -12,7 +12,7 @@ use quadgait_model::{Terrain, TerrainSpec};
 use super::sweep::GAIT_COLORS;
 use super::{format_of, register_font, Format, PlotError};
 
-const METHOD_COLORS: [RGBColor; 8] = [
+const METHOD_COLORS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(127, 127, 127),
@@ -21,6 +21,8 @@ const METHOD_COLORS: [RGBColor; 8] = [
     RGBColor(44, 160, 44),
     RGBColor(23, 190, 207),
     RGBColor(188, 189, 34),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
 ];
 
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, terrain: &Terrain, runs: &[&CourseOutcome], title: &str) -> Result<(), String> {

@@ -1,0 +1,213 @@
+//! One run of a method on a course: the gait each method picks as the robot goes, the speed the course
+//! commands, and what the run did (success, keeping pace, CoT, STB, switches, time in transitions).
+
+use quadgait_gait_core::{GaitId, GaitSelector, TerrainClass};
+use quadgait_harness::{GroundEstimator, TrialConfig, TrialRun};
+use quadgait_metrics::tracks_speed;
+use quadgait_model::{GroundPlane, RobotModel, Terrain};
+
+use super::{CourseConfig, CourseOutcome, CourseSample, Method, SpeedPlan, StrategyMaps, TerrainSensing};
+use crate::error::ExperimentError;
+
+/// The ground under the feet: its signed incline along the heading and its class with hysteresis (slope
+/// above 5°, flat again below 3°), from the estimator's plane on estimated state, else from a plane
+/// fitted here to the controller's foot positions.
+struct GroundSensor {
+    own: Option<GroundEstimator>,
+    class: TerrainClass,
+    incline: f64,
+}
+
+impl GroundSensor {
+    fn new(run: &TrialRun, class: TerrainClass) -> GroundSensor {
+        let defaults = quadgait_harness::EstimatorConfig::default();
+        let own = run.ground_estimate().is_none().then(|| GroundEstimator::new(GroundPlane::LEVEL, defaults.ground_time_constant, defaults.ground_step.to_radians()));
+        GroundSensor { own, class, incline: 0.0 }
+    }
+
+    /// The class and the incline (rad, positive uphill) after this tick.
+    fn update(&mut self, run: &TrialRun, dt: f64) -> (TerrainClass, f64) {
+        let plane = match (&mut self.own, run.ground_estimate()) {
+            (_, Some(plane)) => *plane,
+            (Some(own), None) => {
+                let tel = run.controller.telemetry();
+                *own.update(&tel.feet, &tel.contacts.map(|c| c.is_stance()), dt)
+            }
+            (None, None) => return (self.class, self.incline),
+        };
+        let yaw = run.measured().roll_pitch_yaw().2;
+        self.incline = plane.incline_along(yaw);
+        let angle = self.incline.abs();
+        self.class = match self.class {
+            TerrainClass::Flat if angle > 5f64.to_radians() => TerrainClass::Slope,
+            TerrainClass::Slope if angle < 3f64.to_radians() => TerrainClass::Flat,
+            c => c,
+        };
+        (self.class, self.incline)
+    }
+}
+
+/// The time (s) a robot exactly at the command takes from x = 0 to `end` under `plan` (`drawn` on a
+/// course that draws its speed), the ramps aside.
+fn nominal_time(plan: &SpeedPlan, end: f64, drawn: f64) -> f64 {
+    match plan {
+        SpeedPlan::Drawn => end / drawn,
+        SpeedPlan::Profile(steps) => steps
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let to = steps.get(i + 1).map_or(end, |n| n.from.min(end));
+                (to - s.from.min(end)).max(0.0) / s.speed
+            })
+            .sum(),
+    }
+}
+
+/// Runs one course run.
+pub fn run_course(model: &RobotModel, maps: &StrategyMaps, config: &CourseConfig) -> Result<CourseOutcome, ExperimentError> {
+    run_course_observed(model, maps, config, &mut |_, _| {})
+}
+
+/// Runs one course run, calling `observe(run, last)` after every tick (for a recording), with `last`
+/// true on the final one.
+///
+/// Success: the course end reached without a fall, in time (twice the nominal time plus 5 s), and at
+/// the commanded pace: the mean speed from the start of walking to the end within 10 % or 0.1 m/s of
+/// the mean of the (ramped) command over the same time ([`tracks_speed`]).
+pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &CourseConfig, observe: &mut dyn FnMut(&TrialRun, bool)) -> Result<CourseOutcome, ExperimentError> {
+    let course = &config.course;
+    let terrain = Terrain::new(&course.terrain);
+    let end = super::course_end(&course.terrain)?;
+    if !(config.speed.is_finite() && config.speed > 0.0) {
+        return Err(ExperimentError::config("speed", format!("{} m/s is not positive", config.speed)));
+    }
+    let method = config.method;
+    let start_speed = course.speed_at(0.0, config.speed);
+    let start_incline = terrain.slope_angle(0.0, 0.0);
+    let start_class = TerrainClass::of_incline(start_incline);
+    let mut selector = match method {
+        Method::Adaptive { c } => Some(GaitSelector::new(maps.selector, c).map_err(|e| ExperimentError::config("selector", e.to_string()))?),
+        _ => None,
+    };
+    let incline_map = match method {
+        Method::Adaptive { .. } => Some(maps.incline_map(method)?),
+        _ => None,
+    };
+    let lookup_error = |e: quadgait_gait_core::MapError, incline: f64, speed: f64| ExperimentError::MapLookup { terrain: TerrainClass::of_incline(incline.to_radians()), c: 0.0, speed, reason: format!("incline {incline:.1}°: {e}") };
+    let first_gait = match (&mut selector, incline_map) {
+        (Some(s), Some(map)) => s.update(map, 0.0, start_incline.to_degrees(), start_speed).map_err(|e| lookup_error(e, start_incline.to_degrees(), start_speed))?.gait,
+        _ => maps.select(method, start_class, start_speed)?,
+    };
+    let mut trial = TrialConfig::new(first_gait, start_speed, course.terrain).with_actuators(config.actuators).with_state(config.state);
+    trial.seed = config.seed;
+    trial.settle_time = 0.0;
+    let timeout = trial.window_start() + 2.0 * nominal_time(&course.speeds, end, config.speed) + 5.0;
+    trial.duration = timeout;
+    let mut run = TrialRun::new(model, trial.clone())?;
+    let mut requested: GaitId = first_gait;
+    let mut switches = 0usize;
+    let mut sensor = GroundSensor::new(&run, start_class);
+    let mut samples = Vec::new();
+    let (mut ticks, mut command, mut transition_time, mut reference, mut walked_from) = (0u64, start_speed, 0.0, 0.0, None::<(f64, f64)>);
+    let dt = trial.sim.dt;
+    let mut reached = false;
+    loop {
+        let alive = run.step()?;
+        ticks += 1;
+        let s = *run.sim.state();
+        observe(&run, !alive || s.base_position.x >= end || s.time > timeout);
+        if s.time > trial.stand_time {
+            walked_from.get_or_insert((s.time, s.base_position.x));
+            reference += run.controller.speed_command() * dt;
+            if run.controller.scheduler().transition_progress().is_some() {
+                transition_time += dt;
+            }
+        }
+        if !alive {
+            break;
+        }
+        if s.base_position.x >= end {
+            reached = true;
+            break;
+        }
+        if s.time > timeout {
+            break;
+        }
+        let (class, incline) = match config.sensing {
+            TerrainSensing::GroundTruth => {
+                let incline = run.sim.terrain().slope_angle(s.base_position.x, s.base_position.y);
+                (TerrainClass::of_incline(incline), incline)
+            }
+            TerrainSensing::StanceFeet => sensor.update(&run, dt),
+        };
+        let want_command = course.speed_at(s.base_position.x, config.speed);
+        if want_command != command {
+            run.set_forward_speed(want_command);
+            command = want_command;
+        }
+        if method.switches() && s.time > trial.stand_time {
+            // The gait for the speed commanded (the controller ramps to it).
+            let speed = command;
+            let want = match (&mut selector, incline_map) {
+                (Some(sel), Some(map)) => sel.update(map, s.time, incline.to_degrees(), speed).map_err(|e| lookup_error(e, incline.to_degrees(), speed))?.gait,
+                _ => maps.select(method, class, speed)?,
+            };
+            if want != requested {
+                run.controller.request_gait(want).map_err(quadgait_harness::TrialError::from)?;
+                requested = want;
+                if selector.is_none() {
+                    switches += 1;
+                }
+            }
+        }
+        if ticks.is_multiple_of(20) {
+            let m = run.metrics();
+            samples.push(CourseSample { t: s.time, x: s.base_position.x, gait: run.controller.scheduler().gait(), terrain: class, cot: if m.distance > 0.0 { m.cot } else { 0.0 }, stb: m.stb, command: run.controller.speed_command() });
+        }
+    }
+    let state = *run.sim.state();
+    let (mean_speed, reference_speed) = match walked_from {
+        Some((t0, x0)) if state.time > t0 => ((state.base_position.x - x0) / (state.time - t0), reference / (state.time - t0)),
+        _ => (0.0, 0.0),
+    };
+    let kept_pace = tracks_speed(reference_speed, mean_speed);
+    let fall_reason = run.fall().map(str::to_string).or_else(|| (!reached).then(|| format!("timeout: x = {:.2} m of {end:.2} m after {:.1} s", state.base_position.x, state.time))).or_else(|| {
+        (!kept_pace).then(|| format!("too slow: {mean_speed:.2} m/s against the command's mean {reference_speed:.2} m/s"))
+    });
+    let success = fall_reason.is_none();
+    let m = run.meter_metrics(!success);
+    let counts = selector.as_ref().map(GaitSelector::counts).unwrap_or_default();
+    Ok(CourseOutcome {
+        method,
+        course: course.terrain,
+        speed: config.speed,
+        seed: config.seed,
+        success,
+        fall_reason,
+        cot: m.cot,
+        cot_electrical: m.cot_electrical,
+        stb: m.stb,
+        sim_time: state.time,
+        switches: if selector.is_some() { counts.switches as usize } else { switches },
+        mean_speed,
+        reference_speed,
+        transition_time,
+        fallbacks: counts.fallback_entries,
+        outside: counts.outside_entries,
+        samples,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::strategy::SpeedStep;
+
+    #[test]
+    fn the_nominal_time_sums_each_step_over_its_stretch() {
+        let plan = SpeedPlan::Profile(vec![SpeedStep { from: 0.0, speed: 0.5 }, SpeedStep { from: 3.0, speed: 2.5 }, SpeedStep { from: 15.0, speed: 1.0 }]);
+        assert!((nominal_time(&plan, 24.0, 9.0) - (6.0 + 4.8 + 9.0)).abs() < 1e-12);
+        assert!((nominal_time(&plan, 10.0, 9.0) - (6.0 + 2.8)).abs() < 1e-12, "steps beyond the end count nothing");
+        assert_eq!(nominal_time(&SpeedPlan::Drawn, 16.0, 2.0), 8.0);
+    }
+}
