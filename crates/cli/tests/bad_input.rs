@@ -157,6 +157,21 @@ fn corrupted_or_foreign_results_and_configs_are_refused() {
         refused(&["sweep", "--config", bad.to_str().unwrap(), "--out", dir.join("never").to_str().unwrap()], &["bad.toml", expected]);
         assert!(!dir.join("never").exists(), "no output folder for a refused config");
     }
+    // A course file: a bad value by its line and field; an unknown field; an unknown course name.
+    for (text, expected) in [
+        ("[[section]]\nlength = 4.0\nincline = 60.0\n", &["line 3", "section[0].incline: 60° is outside"][..]),
+        ("[[section]]\nlength = 4.0\n\n[[speed]]\nfrom = 0.0\nspeed = 9.0\n", &["line 6", "speed[0].speed: 9 m/s is outside [0.3, 2.7]"][..]),
+        ("[[section]]\nlenght = 4.0\n", &["line 2", "lenght"][..]),
+    ] {
+        let bad = dir.join("bad_course.toml");
+        write(&bad, text);
+        let out = dir.join("never");
+        let mut want = vec!["--course", "bad_course.toml"];
+        want.extend_from_slice(expected);
+        refused(&["strategy", "--map", "/no/map.json", "--course", bad.to_str().unwrap(), "--out", out.to_str().unwrap()], &want);
+        assert!(!out.exists());
+    }
+    refused(&["strategy", "--map", "/no/map.json", "--course", "moon"], &["--course", "'moon' is not a course", "speed-profile"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
