@@ -17,7 +17,7 @@ use quadgait_gait_core::GaitId;
 use quadgait_harness::{Actuators, StateSource};
 use quadgait_model::{RobotModel, TerrainSpec};
 
-use crate::strategy_files::{paper_table, strategy_experiment, table_markdown, table_orderings};
+use crate::strategy_files::{paper_table, statistics_markdown, strategy_experiment, table_markdown, table_orderings};
 
 /// What to reproduce and where.
 #[derive(Clone, Debug)]
@@ -165,11 +165,13 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
         let dir = out.join("strategy");
         let json = dir.join(format!("{}.json", course.name));
         let same_world = |v: &serde_json::Value| v["actuators"] == serde_json::json!(config.actuators) && v.get("state").cloned().unwrap_or(serde_json::json!(StateSource::GroundTruth)) == serde_json::json!(config.state);
-        let kept = std::fs::read_to_string(&json).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok()).filter(|v| v["speeds"].as_array().map_or(0, |a| a.len()) == runs && same_world(v));
+        let kept = std::fs::read_to_string(&json).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok()).filter(|v| v["speeds"].as_array().map_or(0, |a| a.len()) == runs && same_world(v) && v.get("statistics").is_some());
         let result = match kept {
             Some(v) => {
-                let table: Vec<TableRow> = serde_json::from_value(v["table"].clone()).map_err(|e| stage("strategy")(format!("{}: {e}", json.display())))?;
-                StrategyResult { course, actuators: config.actuators, state: config.state, speeds: Vec::new(), table, runs: Vec::new() }
+                let bad = |e: serde_json::Error| stage("strategy")(format!("{}: {e}", json.display()));
+                let table: Vec<TableRow> = serde_json::from_value(v["table"].clone()).map_err(bad)?;
+                let statistics = serde_json::from_value(v["statistics"].clone()).map_err(bad)?;
+                StrategyResult { course, actuators: config.actuators, state: config.state, speeds: Vec::new(), table, statistics, runs: Vec::new() }
             }
             None => strategy_experiment(model, &maps, &Method::TABLE_I, &StrategyPlan { course, runs, seed: 0, sensing: TerrainSensing::for_state(config.state, false), actuators: config.actuators, state: config.state, jobs: config.jobs }, &dir, stop).map_err(|e| {
                 if stop.load(Ordering::Relaxed) { ReproduceError::Interrupted } else { stage("strategy")(e.to_string()) }
@@ -214,6 +216,7 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
         let name = &s.course.name;
         let title = if s.course.terrain == TerrainSpec::FLAT_SLOPE { "Strategy comparison on flat-slope (Table I)".to_string() } else { format!("Strategy comparison on {name} (Fig. 8)") };
         let _ = writeln!(report, "## {title}\n\n{}\n![{name}](strategy/{name}.png)\n", table_markdown(&s.table, paper_table(&s.course.terrain)));
+        let _ = writeln!(report, "The same runs with their 95 % intervals, and the paper's strategy with c = 0.5 against each other method:\n\n{}", statistics_markdown(&s.statistics));
         // The orderings compare the CoT the maps were built from.
         let rows: Vec<TableRow> = match config.energy {
             Energy::Mechanical => s.table.clone(),

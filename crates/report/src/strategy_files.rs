@@ -5,7 +5,7 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 use quadgait_experiments::findings::Finding;
-use quadgait_experiments::strategy::{figure_run, strategy_result, CourseOutcome, Method, StrategyMaps, StrategyPlan, StrategyResult, TableRow};
+use quadgait_experiments::strategy::{figure_run, strategy_result, ComparisonStatistics, CourseOutcome, Estimate, Method, StrategyMaps, StrategyPlan, StrategyResult, TableRow};
 use quadgait_experiments::ExperimentError;
 use quadgait_gait_core::GaitId;
 use quadgait_model::{RobotModel, TerrainSpec};
@@ -50,6 +50,45 @@ pub fn table_markdown(rows: &[TableRow], paper: Option<&[PaperRow]>) -> String {
             }
         }
         out.push('\n');
+    }
+    out
+}
+
+fn ci(e: &Estimate, digits: usize) -> String {
+    format!("{:.d$} [{:.d$}, {:.d$}]", e.mean, e.low, e.high, d = digits)
+}
+
+/// The statistics as Markdown: each method's means with their 95 % intervals (bootstrap over runs;
+/// Wilson for the success rate), then the strategy against each baseline on J_e over the same runs.
+pub fn statistics_markdown(s: &ComparisonStatistics) -> String {
+    let mut out = format!("| method | success [95 % CI] | CoT [95 % CI] | STB [95 % CI] | J_e (c = {}) [95 % CI] |\n|---|---|---|---|---|\n", s.c);
+    for m in &s.methods {
+        out.push_str(&format!("| {} | {}/{} [{:.2}, {:.2}] | {} | {} | {} |\n", m.method, m.successes, m.runs, m.success.low, m.success.high, ci(&m.cot, 3), ci(&m.stb, 3), ci(&m.j_e, 3)));
+    }
+    if let Some(strategy) = s.strategy {
+        out.push_str(&format!(
+            "\n{strategy} against each baseline, run by run on the same speeds and seeds (J_e, c = {}; lower is better; significant: the 95 % bootstrap interval of the mean difference excludes 0):\n\n| baseline | {strategy} wins | ties | baseline wins | mean ΔJ_e [95 % CI] | sign test p | significant |\n|---|---|---|---|---|---|---|\n",
+            s.c
+        ));
+        for b in &s.baselines {
+            out.push_str(&format!(
+                "| {} | {}/{} | {} | {} | {:+.3} [{:+.3}, {:+.3}] | {} | {} |\n",
+                b.baseline,
+                b.strategy_wins,
+                b.runs,
+                b.ties,
+                b.baseline_wins,
+                b.difference.mean,
+                b.difference.low,
+                b.difference.high,
+                if b.sign_test_p < 1e-3 { format!("{:.1e}", b.sign_test_p) } else { format!("{:.3}", b.sign_test_p) },
+                match (b.significant, b.difference.mean < 0.0) {
+                    (true, true) => "yes, lower",
+                    (true, false) => "yes, higher",
+                    (false, _) => "no",
+                }
+            ));
+        }
     }
     out
 }
@@ -108,7 +147,7 @@ pub fn strategy_experiment(model: &RobotModel, maps: &StrategyMaps, methods: &[M
     let journal = out.join(format!("{course}.runs.jsonl"));
     let result = strategy_result(model, maps, methods, plan, stop, Some(journal.as_path()))?;
     let paper = if methods == Method::TABLE_I { paper_table(&plan.course.terrain) } else { None };
-    std::fs::write(out.join(format!("{course}.md")), table_markdown(&result.table, paper)).map_err(io)?;
+    std::fs::write(out.join(format!("{course}.md")), table_markdown(&result.table, paper) + "\n" + &statistics_markdown(&result.statistics)).map_err(io)?;
     let mut csv = String::from("method,cot,stb,successes,runs\n");
     for r in &result.table {
         csv.push_str(&format!("{},{:.6},{:.6},{},{}\n", r.method, r.cot, r.stb, r.successes, r.runs));

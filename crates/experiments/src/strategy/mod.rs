@@ -15,11 +15,13 @@ mod journal;
 mod maps;
 mod method;
 mod run;
+mod statistics;
 pub use course::{course_end, Course, SpeedPlan, SpeedStep, COURSE_SPEEDS};
 pub use journal::RunJournal;
 pub use maps::{wang_map, StrategyMaps};
 pub use method::{Method, UnknownMethod};
 pub use run::{run_course, run_course_observed};
+pub use statistics::{comparison_statistics, BaselineComparison, ComparisonStatistics, Estimate, MethodStatistics, RESAMPLES};
 
 /// The paper's courses: the terrains a strategy run crosses, from x = 0 to their course end.
 pub const COURSES: [TerrainSpec; 3] = [TerrainSpec::FLAT_SLOPE, TerrainSpec::CONTINUOUS_SLOPE, TerrainSpec::UP_DOWN];
@@ -288,8 +290,16 @@ pub struct StrategyResult {
     pub speeds: Vec<f64>,
     /// The table, one row per method.
     pub table: Vec<TableRow>,
+    /// The table's intervals and the strategy's paired comparisons ([`strategy_of`]).
+    pub statistics: ComparisonStatistics,
     /// Every run.
     pub runs: Vec<CourseOutcome>,
+}
+
+/// The strategy a comparison of `methods` is about, compared with every other method: quadgait's
+/// adaptive strategy if present, else the paper's with c = 0.5 (Table I's "ours c=0.5"), else none.
+pub fn strategy_of(methods: &[Method]) -> Option<Method> {
+    methods.iter().copied().find(|m| matches!(m, Method::Adaptive { .. })).or_else(|| methods.iter().copied().find(|m| *m == Method::MultiGait { c: 0.5 }))
 }
 
 /// Runs the comparison of `methods` (the paper's Table I: [`Method::TABLE_I`]) as `plan` says; with a
@@ -304,5 +314,11 @@ pub fn strategy_result(
 ) -> Result<StrategyResult, ExperimentError> {
     let journal = journal.map(|path| RunJournal::open(path, maps, methods, plan)).transpose()?;
     let outcomes = run_strategy(model, maps, methods, plan, stop, journal.as_ref())?;
-    Ok(StrategyResult { course: plan.course.clone(), actuators: plan.actuators, state: plan.state, speeds: plan.speeds(), table: table(methods, &outcomes), runs: outcomes })
+    let strategy = strategy_of(methods);
+    let c = match strategy {
+        Some(Method::Adaptive { c } | Method::MultiGait { c }) => c,
+        _ => 0.5,
+    };
+    let statistics = comparison_statistics(methods, strategy, &outcomes, c, plan.seed).map_err(|e| ExperimentError::config("runs", e.to_string()))?;
+    Ok(StrategyResult { course: plan.course.clone(), actuators: plan.actuators, state: plan.state, speeds: plan.speeds(), table: table(methods, &outcomes), statistics, runs: outcomes })
 }
