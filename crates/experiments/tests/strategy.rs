@@ -134,3 +134,24 @@ fn the_adaptive_strategy_follows_the_speed_profile_and_the_incline_with_one_swit
     let err = run_course(&model, &maps(), &config).unwrap_err().to_string();
     assert!(err.contains("needs an incline map"), "{err}");
 }
+
+#[test]
+fn methods_that_choose_alike_share_one_run_and_it_is_the_run_each_would_make() {
+    let model = RobotModel::go2();
+    // Below 1 m/s the hand-made map trots on both terrains: the paper's strategy is fixed trot there.
+    let course = short_course();
+    let plan = StrategyPlan { course: course.clone(), runs: 1, seed: 5, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, jobs: 2 };
+    let maps = maps();
+    let speed = plan.speeds()[0];
+    let (ours, trot) = (Method::MultiGait { c: 0.5 }, Method::Fixed(GaitId::Trot));
+    assert!(speed < 1.0, "the seed's speed is below 1 m/s: {speed}");
+    assert_eq!(maps.policy(ours, &course, speed), maps.policy(trot, &course, speed), "one policy: trot on both terrains");
+    let runs = run_strategy(&model, &maps, &[trot, ours], &plan, &AtomicBool::new(false), None).unwrap();
+    let alone = run_course(&model, &maps, &quadgait_experiments::strategy::course_config(ours, &plan, &plan.speeds(), 0)).unwrap();
+    let json = |o: &quadgait_experiments::strategy::CourseOutcome| serde_json::to_string(o).unwrap();
+    assert_eq!(json(&runs[1]), json(&alone), "the shared run is the one the method makes by itself");
+    assert_eq!(runs[1].method, ours);
+    // On a run above 1 m/s the policies differ and each method has its own run.
+    let fast = StrategyPlan { course: Course { speeds: SpeedPlan::Profile(vec![SpeedStep { from: 0.0, speed: 1.5 }]), ..course }, ..plan };
+    assert_ne!(maps.policy(ours, &fast.course, 1.5), maps.policy(trot, &fast.course, 1.5));
+}

@@ -4,7 +4,7 @@
 use quadgait_gait_core::{GaitId, GaitMap, InclineMap, SelectorConfig, TerrainClass};
 use quadgait_metrics::{combined_index, CellMean};
 
-use super::Method;
+use super::{Course, Method, SpeedPlan};
 use crate::error::ExperimentError;
 
 /// The terrain-agnostic map of Wang's method: for each speed, the gait of lowest J_e (stability weight
@@ -105,6 +105,24 @@ impl StrategyMaps {
     /// The incline map: an error naming the method if there is none.
     pub fn incline_map(&self, method: Method) -> Result<&InclineMap, ExperimentError> {
         self.incline.as_ref().ok_or_else(|| ExperimentError::config("maps", format!("{method} needs an incline map (a sweep over inclines; `quadgait reproduce` builds one)")))
+    }
+
+    /// Every gait `method` would pick on `course` for the run's drawn `speed`: one per terrain class and
+    /// commanded speed, or the one it keeps for the whole run; `None` for [`Method::Adaptive`] (its
+    /// choice has a state) and when a lookup fails. Two methods with the same policy make the same run.
+    pub fn policy(&self, method: Method, course: &Course, speed: f64) -> Option<Vec<GaitId>> {
+        let speeds: Vec<f64> = match &course.speeds {
+            SpeedPlan::Drawn => vec![speed],
+            SpeedPlan::Profile(steps) => steps.iter().map(|s| s.speed).collect(),
+        };
+        match method {
+            Method::Adaptive { .. } => None,
+            Method::Fixed(_) | Method::Wang { .. } => {
+                let g = self.select(method, TerrainClass::Flat, speeds[0]).ok()?;
+                Some(vec![g; TerrainClass::ALL.len() * speeds.len()])
+            }
+            Method::MultiGait { .. } => TerrainClass::ALL.iter().flat_map(|&class| speeds.iter().map(move |&v| (class, v))).map(|(class, v)| self.select(method, class, v).ok()).collect(),
+        }
     }
 
     /// The gait `method` picks at `speed` on ground of class `class` (every method but

@@ -228,6 +228,10 @@ pub fn cells_of(records: &[quadgait_metrics::TrialRecord]) -> Vec<CellMean> {
 /// Runs every method of `methods` on the plan's course at the same seeded speeds, on its threads.
 /// Outcomes come back ordered by method, then speed. With a `journal`, runs it holds are not run again
 /// and every run that finishes is appended to it at once.
+///
+/// A run is deterministic from its seed and the gait requests, so methods with the same
+/// [`StrategyMaps::policy`] on a run (Wang's and the paper's strategy often choose alike; a map row of
+/// one gait is that fixed gait) make the same run bit for bit: it is simulated once and shared.
 pub fn run_strategy(
     model: &RobotModel,
     maps: &StrategyMaps,
@@ -239,10 +243,16 @@ pub fn run_strategy(
     use rayon::prelude::*;
     let (speeds, jobs) = (&plan.speeds(), plan.jobs);
     let work: Vec<(usize, usize)> = (0..methods.len()).flat_map(|m| (0..speeds.len()).map(move |s| (m, s))).collect();
+    let policies: Vec<Option<Vec<GaitId>>> = work.iter().map(|&(m, s)| maps.policy(methods[m], &plan.course, speeds[s])).collect();
+    // The first work item of the same run and policy: the one that is simulated.
+    let leader: Vec<usize> = (0..work.len()).map(|i| (0..i).find(|&j| work[j].1 == work[i].1 && policies[i].is_some() && policies[j] == policies[i]).unwrap_or(i)).collect();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().map_err(|e| ExperimentError::Threads(e.to_string()))?;
-    let results: Vec<Option<Result<CourseOutcome, ExperimentError>>> = pool.install(|| {
-        work.par_iter()
-            .map(|&(m, s)| {
+    let leaders: Vec<usize> = (0..work.len()).filter(|&i| leader[i] == i).collect();
+    let simulated: Vec<Option<Result<CourseOutcome, ExperimentError>>> = pool.install(|| {
+        leaders
+            .par_iter()
+            .map(|&i| {
+                let (m, s) = work[i];
                 if stop.load(std::sync::atomic::Ordering::Relaxed) {
                     return None;
                 }
@@ -261,10 +271,29 @@ pub fn run_strategy(
             })
             .collect()
     });
-    if results.iter().any(Option::is_none) {
+    if simulated.iter().any(Option::is_none) {
         return Err(ExperimentError::Interrupted);
     }
-    results.into_iter().map(|r| r.expect("checked")).collect()
+    let mut by_leader: std::collections::HashMap<usize, CourseOutcome> = std::collections::HashMap::new();
+    for (&i, r) in leaders.iter().zip(simulated) {
+        by_leader.insert(i, r.expect("checked")?);
+    }
+    (0..work.len())
+        .map(|i| {
+            let (m, s) = work[i];
+            if let Some(done) = by_leader.get(&i) {
+                return Ok(done.clone());
+            }
+            if let Some(done) = journal.and_then(|j| j.finished(m, s)) {
+                return Ok(done.clone());
+            }
+            let shared = CourseOutcome { method: methods[m], ..by_leader[&leader[i]].clone() };
+            if let Some(journal) = journal {
+                journal.record(m, s, &shared)?;
+            }
+            Ok(shared)
+        })
+        .collect()
 }
 
 /// The run (index into the speeds) the figure shows: the speed nearest 1.5 m/s.
