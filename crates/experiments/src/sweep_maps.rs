@@ -82,21 +82,27 @@ pub fn incline_trials(rows: &[SweepRow], energy: Energy) -> Result<Vec<InclineTr
         .collect()
 }
 
-/// The incline map of the sweep in `dir` for c ∈ {0.1, 0.3, 0.5, 0.7, 0.9}, over eligible gaits, with
-/// its cells and fallbacks.
-pub fn incline_map_of_sweep(dir: &Path, energy: Energy) -> Result<InclineMapBuild, MapsError> {
-    let rows = load_sweep(dir)?;
-    let path = || dir.join(RESULTS_FILE).display().to_string();
-    let trials = incline_trials(&rows, energy).map_err(|reason| MapsError::Sweep { path: path(), reason })?;
-    build_incline_map(&trials, &MAP_COEFFICIENTS).map_err(|e| MapsError::Sweep { path: path(), reason: e.to_string() })
+/// The incline map of the sweeps in `dirs` (their trials together: the paper's flat and 12° sweep and
+/// an incline sweep, say) for c ∈ {0.1, 0.3, 0.5, 0.7, 0.9}, over eligible gaits, with its cells and
+/// fallbacks; with `speeds`, only the trials at those speeds (the grid every incline was swept at).
+pub fn incline_map_of_sweeps(dirs: &[&Path], speeds: Option<&[f64]>, energy: Energy) -> Result<InclineMapBuild, MapsError> {
+    let mut trials = Vec::new();
+    for dir in dirs {
+        let rows = load_sweep(dir)?;
+        let kept: Vec<SweepRow> = rows.into_iter().filter(|r| speeds.is_none_or(|grid| grid.iter().any(|v| (v - r.key.speed).abs() < 1e-6))).collect();
+        trials.extend(incline_trials(&kept, energy).map_err(|reason| MapsError::Sweep { path: dir.join(RESULTS_FILE).display().to_string(), reason })?);
+    }
+    let names: Vec<String> = dirs.iter().map(|d| d.join(RESULTS_FILE).display().to_string()).collect();
+    build_incline_map(&trials, &MAP_COEFFICIENTS).map_err(|e| MapsError::Sweep { path: names.join(" + "), reason: e.to_string() })
 }
 
-/// An incline map as JSON with its provenance and its fallbacks under `"source"` (readers of the map
-/// ignore it).
-pub fn incline_map_json(build: &InclineMapBuild, dir: &Path, energy: Energy) -> Result<String, MapsError> {
-    let header = read_results(&dir.join(RESULTS_FILE))?.header;
+/// An incline map as JSON with its provenance (the world and energy of the sweep in `dirs[0]`, the
+/// sweeps) and its fallbacks under `"source"` (readers of the map ignore it).
+pub fn incline_map_json(build: &InclineMapBuild, dirs: &[&Path], energy: Energy) -> Result<String, MapsError> {
+    let header = read_results(&dirs[0].join(RESULTS_FILE))?.header;
     let mut value = serde_json::to_value(&build.map).expect("a map serialises");
-    value["source"] = serde_json::json!({"actuators": header.config.actuators, "state": header.config.state, "energy": energy, "sweep": dir.display().to_string(), "fallbacks": build.fallbacks});
+    let sweeps: Vec<String> = dirs.iter().map(|d| d.display().to_string()).collect();
+    value["source"] = serde_json::json!({"actuators": header.config.actuators, "state": header.config.state, "energy": energy, "sweeps": sweeps, "fallbacks": build.fallbacks});
     Ok(serde_json::to_string_pretty(&value).expect("serialisable") + "\n")
 }
 

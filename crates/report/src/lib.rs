@@ -9,4 +9,5 @@
 
 pub mod plot;
 pub mod reproduce;
+mod reproduce_strategy;
 pub mod strategy_files;

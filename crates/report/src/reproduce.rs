@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use quadgait_experiments::findings::{findings_markdown, sweep_findings};
-use quadgait_experiments::strategy::{Course, Method, StrategyMaps, StrategyPlan, StrategyResult, TableRow, TerrainSensing, COURSES};
+use quadgait_experiments::strategy::{Course, Method, StrategyMaps, StrategyResult, TableRow, COURSES};
 use quadgait_experiments::sweep::{run_sweep, SweepConfig, SweepOptions};
 use quadgait_experiments::sweep_maps::{maps_of_sweep, Energy};
 use quadgait_experiments::transition::{run_transition, TransitionConfig, TransitionOutcome};
@@ -17,7 +17,7 @@ use quadgait_gait_core::GaitId;
 use quadgait_harness::{Actuators, StateSource};
 use quadgait_model::{RobotModel, TerrainSpec};
 
-use crate::strategy_files::{paper_table, statistics_markdown, strategy_experiment, table_markdown, table_orderings};
+use crate::strategy_files::{paper_table, statistics_markdown, table_markdown, table_orderings};
 
 /// What to reproduce and where.
 #[derive(Clone, Debug)]
@@ -154,30 +154,30 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
     let findings = sweep_findings(&cells, &map);
     let maps = StrategyMaps::from_cells(map, &cells);
 
+    say("sweep over inclines and the incline map (quadgait's strategy)");
+    let inclines = crate::reproduce_strategy::incline_stage(model, config, &sweep_dir, &options)?;
+    let maps = maps.with_incline(inclines.build.map.clone());
+    let ours = Method::Adaptive { c: 0.5 };
+
     let runs = if config.quick { 3 } else { 30 };
     let mut strategies: Vec<StrategyResult> = Vec::new();
+    // The paper's courses: its Table I and quadgait's strategy, on the same runs.
+    let paper_methods: Vec<Method> = Method::TABLE_I.iter().copied().chain([ours]).collect();
     for terrain in COURSES {
         let course = Course::drawn(terrain).map_err(|e| stage("strategy")(e.to_string()))?;
         if stop.load(Ordering::Relaxed) {
             return Err(ReproduceError::Interrupted);
         }
         say(&format!("strategy on {} (Table I / Fig. 8)", course.name));
-        let dir = out.join("strategy");
-        let json = dir.join(format!("{}.json", course.name));
-        let same_world = |v: &serde_json::Value| v["actuators"] == serde_json::json!(config.actuators) && v.get("state").cloned().unwrap_or(serde_json::json!(StateSource::GroundTruth)) == serde_json::json!(config.state);
-        let kept = std::fs::read_to_string(&json).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok()).filter(|v| v["speeds"].as_array().map_or(0, |a| a.len()) == runs && same_world(v) && v.get("statistics").is_some());
-        let result = match kept {
-            Some(v) => {
-                let bad = |e: serde_json::Error| stage("strategy")(format!("{}: {e}", json.display()));
-                let table: Vec<TableRow> = serde_json::from_value(v["table"].clone()).map_err(bad)?;
-                let statistics = serde_json::from_value(v["statistics"].clone()).map_err(bad)?;
-                StrategyResult { course, actuators: config.actuators, state: config.state, speeds: Vec::new(), table, statistics, runs: Vec::new() }
-            }
-            None => strategy_experiment(model, &maps, &Method::TABLE_I, &StrategyPlan { course, runs, seed: 0, sensing: TerrainSensing::for_state(config.state, false), actuators: config.actuators, state: config.state, jobs: config.jobs }, &dir, stop).map_err(|e| {
-                if stop.load(Ordering::Relaxed) { ReproduceError::Interrupted } else { stage("strategy")(e.to_string()) }
-            })?,
-        };
-        strategies.push(result);
+        strategies.push(crate::reproduce_strategy::course_stage(model, &maps, course, &paper_methods, runs, config, stop)?);
+    }
+    let mut new_courses: Vec<StrategyResult> = Vec::new();
+    for course in [Course::speed_profile(), Course::downhill_first(), Course::friction_change()] {
+        if stop.load(Ordering::Relaxed) {
+            return Err(ReproduceError::Interrupted);
+        }
+        say(&format!("strategy on {} (quadgait's strategy)", course.name));
+        new_courses.push(crate::reproduce_strategy::course_stage(model, &maps, course, &Method::comparison(0.5), runs, config, stop)?);
     }
 
     say("report");
@@ -215,12 +215,14 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
     for s in &strategies {
         let name = &s.course.name;
         let title = if s.course.terrain == TerrainSpec::FLAT_SLOPE { "Strategy comparison on flat-slope (Table I)".to_string() } else { format!("Strategy comparison on {name} (Fig. 8)") };
-        let _ = writeln!(report, "## {title}\n\n{}\n![{name}](strategy/{name}.png)\n", table_markdown(&s.table, paper_table(&s.course.terrain)));
-        let _ = writeln!(report, "The same runs with their 95 % intervals, and the paper's strategy with c = 0.5 against each other method:\n\n{}", statistics_markdown(&s.statistics));
+        // The paper's table and orderings hold its methods only.
+        let table_i: Vec<TableRow> = s.table.iter().filter(|r| Method::TABLE_I.contains(&r.method)).cloned().collect();
+        let _ = writeln!(report, "## {title}\n\n{}\n![{name}](strategy/{name}.png)\n", table_markdown(&table_i, paper_table(&s.course.terrain)));
+        let _ = writeln!(report, "The same runs with their 95 % intervals, with quadgait's strategy ({ours}, on the same speeds and seeds), and it against each other method:\n\n{}", statistics_markdown(&s.statistics));
         // The orderings compare the CoT the maps were built from.
         let rows: Vec<TableRow> = match config.energy {
-            Energy::Mechanical => s.table.clone(),
-            Energy::Electrical => s.table.iter().map(|r| TableRow { cot: r.cot_electrical, ..r.clone() }).collect(),
+            Energy::Mechanical => table_i,
+            Energy::Electrical => table_i.iter().map(|r| TableRow { cot: r.cot_electrical, ..r.clone() }).collect(),
         };
         let orderings = table_orderings(&rows);
         let _ = writeln!(report, "Orderings of the paper's Table I on this course:\n\n{}", findings_markdown(&orderings));
@@ -228,6 +230,7 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
             all_findings.extend(orderings);
         }
     }
+    let _ = writeln!(report, "{}", crate::reproduce_strategy::adaptive_section(&inclines, &strategies, &new_courses, ours));
     let world = format!("{} / {} / {}", config.actuators, config.energy, config.state);
     let file = FindingsFile { world: world.clone(), quick: config.quick, findings: all_findings.iter().map(|f| (f.claim.to_string(), f.holds)).collect() };
     std::fs::write(out.join("findings.json"), serde_json::to_string_pretty(&file).expect("serialisable") + "\n").map_err(|e| stage("report")(e.to_string()))?;

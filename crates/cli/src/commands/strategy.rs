@@ -32,7 +32,7 @@ pub struct StrategyArgs {
     #[arg(long)]
     incline_map: Option<PathBuf>,
     /// The methods, comma-separated (default: the paper's Table I; with --incline-map, the comparison
-    /// of "adaptive c=0.5" with every fixed gait, Wang's method and the paper's strategy).
+    /// of "adaptive c=0.5" with fixed trot and trot-run, Wang's method and the paper's strategy).
     #[arg(long, value_delimiter = ',')]
     methods: Vec<Method>,
     /// Runs per method.

@@ -46,11 +46,17 @@ impl Method {
         Method::MultiGait { c: 0.9 },
     ];
 
-    /// The comparison of quadgait's strategy with weight `c`: every fixed gait, Wang's method as
-    /// published (c = 0.5) and with the same c (when c ≠ 0.5), the paper's strategy with the same c,
-    /// and the strategy itself, last.
+    /// The fixed gaits a course is compared against: those that cover the courses' whole speed range
+    /// (0.3–2.7 m/s), trot and the paper's trot-run. Walk (at most 0.9 m/s on flat ground), bound
+    /// (0.5–2.1) and run (from 1.1) cannot hold a course's drawn speeds (the acceptance matrix,
+    /// docs/locomotion_matrix.md); `--methods walk,…` runs them anyway.
+    pub const FIXED_BASELINES: [Method; 2] = [Method::Fixed(GaitId::Trot), Method::Fixed(GaitId::TrotRun)];
+
+    /// The comparison of quadgait's strategy with weight `c`: the fixed baselines
+    /// ([`Method::FIXED_BASELINES`]), Wang's method as published (c = 0.5) and with the same c (when
+    /// c ≠ 0.5), the paper's strategy with the same c, and the strategy itself, last.
     pub fn comparison(c: f64) -> Vec<Method> {
-        let mut methods: Vec<Method> = GaitId::ALL.iter().map(|&g| Method::Fixed(g)).collect();
+        let mut methods: Vec<Method> = Method::FIXED_BASELINES.to_vec();
         methods.push(Method::Wang { c: 0.5 });
         if (c - 0.5).abs() > 1e-9 {
             methods.push(Method::Wang { c });
@@ -160,9 +166,9 @@ mod tests {
     }
 
     #[test]
-    fn the_comparison_holds_every_fixed_gait_and_both_wangs() {
+    fn the_comparison_holds_the_fixed_baselines_and_both_wangs() {
         let names: Vec<String> = Method::comparison(0.3).iter().map(Method::to_string).collect();
-        assert_eq!(names, ["walk", "trot", "bound", "run", "trot-run", "Wang's method", "Wang's method c=0.3", "multi-gait c=0.3", "adaptive c=0.3"]);
-        assert_eq!(Method::comparison(0.5).len(), 8, "Wang's own c is the strategy's: one Wang");
+        assert_eq!(names, ["trot", "trot-run", "Wang's method", "Wang's method c=0.3", "multi-gait c=0.3", "adaptive c=0.3"]);
+        assert_eq!(Method::comparison(0.5).len(), 5, "Wang's own c is the strategy's: one Wang");
     }
 }

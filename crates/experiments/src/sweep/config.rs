@@ -159,6 +159,29 @@ impl SweepConfig {
         }
     }
 
+    /// The sweep that completes the paper's (flat and 12°) into quadgait's incline map (issue 20): every
+    /// gait at 0.3, 0.7, …, 2.7 m/s on −12°, −6° and +6°, 3 repetitions, 5 s windows (315 trials).
+    ///
+    /// With the paper's 0° and 12° the map's inclines are −12, −6, 0, 6 and 12°: the courses climb 8°
+    /// to 18° and descend 10° to 12°, so ±12° spans every incline of the courses but the 18° of
+    /// continuous-slope (a lookup beyond the grid, counted); 6° steps put every course incline within
+    /// 3° of a swept one. The speed step is twice the paper's (0.4 m/s) and there are 3 repetitions
+    /// instead of 5 to keep `reproduce` within 10 minutes on 2 cores (about 70 s for these trials).
+    pub fn inclines() -> SweepConfig {
+        SweepConfig {
+            speeds: (0..7).map(|i| ((3 + 4 * i) as f64) / 10.0).collect(),
+            gaits: default_gaits(),
+            terrains: vec![TerrainSpec::slope(-12.0), TerrainSpec::slope(-6.0), TerrainSpec::slope(6.0)],
+            repetitions: 3,
+            ..SweepConfig::default()
+        }
+    }
+
+    /// The quick variant of [`SweepConfig::inclines`]: the quick sweep's speeds and gaits on −12°, once.
+    pub fn inclines_quick() -> SweepConfig {
+        SweepConfig { terrains: vec![TerrainSpec::slope(-12.0)], ..SweepConfig::reproduce_quick() }
+    }
+
     /// Reads and checks a TOML file.
     pub fn from_toml_file(path: &std::path::Path) -> Result<SweepConfig, SweepConfigError> {
         let file = path.display().to_string();
@@ -323,6 +346,15 @@ mod tests {
     #[test]
     fn the_default_sweep_is_650_trials() {
         assert_eq!(SweepConfig::default().trials().len(), 650);
+    }
+
+    #[test]
+    fn the_incline_sweep_completes_the_papers_on_a_subset_of_its_speeds() {
+        let (inclines, paper) = (SweepConfig::inclines(), SweepConfig::default());
+        assert_eq!(inclines.trials().len(), 315);
+        assert!(inclines.speeds.iter().all(|v| paper.speeds.iter().any(|p| (p - v).abs() < 1e-9)), "{:?}", inclines.speeds);
+        let quick = SweepConfig::inclines_quick();
+        assert_eq!(quick.speeds, SweepConfig::reproduce_quick().speeds);
     }
 
     #[test]

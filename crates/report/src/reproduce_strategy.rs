@@ -1,0 +1,155 @@
+//! The strategy stages of `reproduce`: a comparison on one course (kept when finished), the incline
+//! sweep and map of quadgait's strategy, and the report's section on it with the acceptance checks of
+//! issue 20.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use quadgait_experiments::strategy::{Course, Method, StrategyMaps, StrategyPlan, StrategyResult, TableRow, TerrainSensing};
+use quadgait_experiments::sweep::{read_results, run_sweep, SweepConfig, SweepOptions, RESULTS_FILE};
+use quadgait_experiments::sweep_maps::{incline_map_json, incline_map_of_sweeps};
+use quadgait_harness::StateSource;
+use quadgait_metrics::InclineMapBuild;
+use quadgait_model::RobotModel;
+
+use crate::reproduce::{ReproduceConfig, ReproduceError};
+use crate::strategy_files::{statistics_markdown, strategy_experiment};
+
+fn stage(stage: &'static str) -> impl Fn(String) -> ReproduceError {
+    move |reason| ReproduceError::Stage { stage, reason }
+}
+
+/// Runs (or keeps, if finished in this world with these methods and runs) the comparison of `methods`
+/// on `course` into `out/strategy`.
+pub(crate) fn course_stage(model: &RobotModel, maps: &StrategyMaps, course: Course, methods: &[Method], runs: usize, config: &ReproduceConfig, stop: &AtomicBool) -> Result<StrategyResult, ReproduceError> {
+    let dir = config.out.join("strategy");
+    let json = dir.join(format!("{}.json", course.name));
+    let names: Vec<String> = methods.iter().map(Method::to_string).collect();
+    let same_world = |v: &serde_json::Value| v["actuators"] == serde_json::json!(config.actuators) && v.get("state").cloned().unwrap_or(serde_json::json!(StateSource::GroundTruth)) == serde_json::json!(config.state);
+    let same_methods = |v: &serde_json::Value| v["table"].as_array().is_some_and(|rows| rows.iter().map(|r| r["method"].as_str().unwrap_or("")).eq(names.iter().map(String::as_str)));
+    let kept = std::fs::read_to_string(&json)
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .filter(|v| v["speeds"].as_array().map_or(0, |a| a.len()) == runs && same_world(v) && same_methods(v) && v.get("statistics").is_some());
+    match kept {
+        Some(v) => {
+            let bad = |e: serde_json::Error| stage("strategy")(format!("{}: {e}", json.display()));
+            let table: Vec<TableRow> = serde_json::from_value(v["table"].clone()).map_err(bad)?;
+            let statistics = serde_json::from_value(v["statistics"].clone()).map_err(bad)?;
+            Ok(StrategyResult { course, actuators: config.actuators, state: config.state, speeds: Vec::new(), table, statistics, runs: Vec::new() })
+        }
+        None => {
+            let plan = StrategyPlan { course, runs, seed: 0, sensing: TerrainSensing::for_state(config.state, false), actuators: config.actuators, state: config.state, jobs: config.jobs };
+            strategy_experiment(model, maps, methods, &plan, &dir, stop).map_err(|e| if stop.load(Ordering::Relaxed) { ReproduceError::Interrupted } else { stage("strategy")(e.to_string()) })
+        }
+    }
+}
+
+/// What the incline stage produced.
+pub(crate) struct InclineStage {
+    /// The map, its cells and fallbacks.
+    pub build: InclineMapBuild,
+    /// Trials in the incline sweep.
+    pub trials: usize,
+    /// Its terrains.
+    pub terrains: Vec<String>,
+    /// The incline sweep's cost: the sum of its trials' wall times (core-seconds).
+    pub core_seconds: f64,
+}
+
+/// Runs (or resumes) the incline sweep into `out/sweep-inclines` and builds quadgait's incline map
+/// from it and the paper's sweep in `paper_sweep` (at the incline sweep's speeds) into
+/// `out/map-inclines.json`.
+pub(crate) fn incline_stage(model: &RobotModel, config: &ReproduceConfig, paper_sweep: &Path, options: &SweepOptions) -> Result<InclineStage, ReproduceError> {
+    let sweep_config = SweepConfig { actuators: config.actuators, state: config.state, ..if config.quick { SweepConfig::inclines_quick() } else { SweepConfig::inclines() } };
+    let dir = config.out.join("sweep-inclines");
+    let report = run_sweep(model, &sweep_config, &dir, options).map_err(|e| stage("incline sweep")(e.to_string()))?;
+    if report.interrupted || options.stop.load(Ordering::Relaxed) {
+        return Err(ReproduceError::Interrupted);
+    }
+    let rows = read_results(&dir.join(RESULTS_FILE)).map_err(|e| stage("incline sweep")(e.to_string()))?.rows;
+    let core_seconds = rows.iter().map(|r| r.wall_time).sum();
+    let dirs = [paper_sweep, dir.as_path()];
+    let build = incline_map_of_sweeps(&dirs, Some(&sweep_config.speeds), config.energy).map_err(|e| stage("incline map")(e.to_string()))?;
+    let text = incline_map_json(&build, &dirs, config.energy).map_err(|e| stage("incline map")(e.to_string()))?;
+    std::fs::write(config.out.join("map-inclines.json"), text).map_err(|e| stage("incline map")(e.to_string()))?;
+    Ok(InclineStage { build, trials: report.total, terrains: sweep_config.terrains.iter().map(|t| t.to_string()).collect(), core_seconds })
+}
+
+/// The incline map for c = 0.5 as a Markdown table: a row per swept incline, a column per speed, the
+/// fallback cells (no gait eligible) starred.
+fn incline_map_markdown(build: &InclineMapBuild, c: f64) -> String {
+    let map = &build.map;
+    let mut out = String::from("| incline \\ speed (m/s) |");
+    for v in map.speeds() {
+        let _ = write!(out, " {v} |");
+    }
+    out.push_str("\n|---|");
+    out.push_str(&"---|".repeat(map.speeds().len()));
+    out.push('\n');
+    for &incline in map.inclines().iter().rev() {
+        let _ = write!(out, "| {incline:+}° |");
+        for cell in map.row(c, incline).unwrap_or(&[]) {
+            let _ = write!(out, " {}{} |", cell.gait, if cell.eligible { "" } else { "*" });
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// One course's acceptance check of issue 20 for the strategy `ours`: its successes against the most
+/// reliable fixed baseline's, its mean J_e against every fixed baseline's and Wang's, and whether
+/// each of those differences is significant.
+fn acceptance_row(s: &StrategyResult, ours: Method) -> String {
+    let get = |m: Method| s.statistics.methods.iter().find(|x| x.method == m);
+    let Some(mine) = get(ours) else { return format!("| {} | (no runs of {ours}) | | | | |\n", s.course.name) };
+    let fixed = Method::FIXED_BASELINES.iter().filter_map(|&m| get(m)).max_by_key(|x| x.successes);
+    let rivals: Vec<Method> = Method::FIXED_BASELINES.iter().copied().chain([Method::Wang { c: 0.5 }]).filter(|m| get(*m).is_some()).collect();
+    let worst_gap = rivals.iter().filter_map(|&m| get(m)).map(|x| x.j_e.mean - mine.j_e.mean).fold(f64::INFINITY, f64::min);
+    let significant = rivals.iter().all(|&m| s.statistics.baselines.iter().any(|b| b.baseline == m && b.significant && b.difference.mean < 0.0));
+    let reliable = fixed.is_none_or(|f| mine.successes >= f.successes);
+    format!(
+        "| {} | {}/{} | {} | {} | {:.3} | {} | {} |\n",
+        s.course.name,
+        mine.successes,
+        mine.runs,
+        fixed.map_or("—".into(), |f| format!("{} {}/{}", f.method, f.successes, f.runs)),
+        if reliable { "yes" } else { "**no**" },
+        mine.j_e.mean,
+        if worst_gap > 0.0 { format!("yes (by {worst_gap:.3} at least)") } else { format!("**no** ({:+.3} against the best of them)", -worst_gap) },
+        if significant { "yes, against each" } else { "**not against each**" },
+    )
+}
+
+/// The report's section on quadgait's strategy: the map, the sweep's cost, each new course's
+/// comparison, and the acceptance checks on every course.
+pub(crate) fn adaptive_section(stage: &InclineStage, paper_courses: &[StrategyResult], new_courses: &[StrategyResult], ours: Method) -> String {
+    let mut out = String::from("## quadgait's strategy: inclines both ways, eligible gaits, no chatter (issue 20)\n\n");
+    let b = &stage.build;
+    let _ = writeln!(
+        out,
+        "\"{ours}\" looks its gait up in a map indexed by the incline under the feet (signed along the heading: + uphill) and the commanded speed, built from the paper's sweep (0° and 12°) and an incline sweep of {} trials on {} (they cost {:.0} core-seconds, about {:.0} s on 2 cores). Between swept inclines the nearest answers (midway: the steeper); a gait is eligible in a cell only if every repetition there stayed up and held the commanded speed (within 10 % or 0.1 m/s), and J_e is minimised over the eligible gaits; a cell with none falls back to the gait with most such repetitions (starred below; {} of {} cells × c). A gait selector holds the row until the incline is 1.5° past the midpoint, the column until the speed is 0.05 m/s past it, and a gait for at least 1 s. Methods: fixed trot and trot-run (the gaits whose envelopes cover 0.3–2.7 m/s), Wang's method (c = 0.5, terrain-agnostic, chosen at the start), the paper's strategy (two-class map) and {ours}; every method runs on the same speeds and seeds.\n",
+        stage.trials,
+        stage.terrains.join(", "),
+        stage.core_seconds,
+        stage.core_seconds / 2.0,
+        b.fallbacks.len(),
+        b.map.inclines().len() * b.map.speeds().len() * b.map.coefficients().len(),
+    );
+    let _ = writeln!(out, "The map for c = 0.5 (`map-inclines.json` holds every c):\n\n{}", incline_map_markdown(b, 0.5));
+    for s in new_courses {
+        let _ = writeln!(out, "### {} (`{}`)\n\n![{}](strategy/{}.png)\n\n{}", s.course.name, s.course.terrain, s.course.name, s.course.name, statistics_markdown(&s.statistics));
+        let mean = |f: &dyn Fn(&TableRow) -> f64| s.table.iter().find(|r| r.method == ours).map_or(0.0, f);
+        let _ = writeln!(out, "{ours}: {:.1} gait switches and {:.2} s in transitions per run on average; {} fallback-cell entries and {} lookups beyond the map over all runs.\n", mean(&|r| r.switches), mean(&|r| r.transition_time), mean(&|r| f64::from(r.fallbacks)), mean(&|r| f64::from(r.outside)));
+    }
+    let _ = writeln!(
+        out,
+        "### Acceptance on every course ({ours})\n\nSuccess: the end reached without a fall, in time and at the commanded pace. J_e with c = 0.5 (failures at the caps), mean over runs; significance from the paired comparisons above (95 % bootstrap interval of the mean difference below 0).\n\n| course | {ours} success | most reliable fixed gait | as reliable? | {ours} J_e | J_e below every fixed gait's and Wang's? | significantly? |\n|---|---|---|---|---|---|---|"
+    );
+    for s in paper_courses.iter().chain(new_courses) {
+        out.push_str(&acceptance_row(s, ours));
+    }
+    out.push('\n');
+    out
+}
