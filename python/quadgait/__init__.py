@@ -40,6 +40,7 @@ __all__ = [
     "GaitMap",
     "Sim",
     "TrialResult",
+    "build_incline_map",
     "build_map",
     "fsm_path",
     "gaits",
@@ -253,6 +254,20 @@ def build_map(df: "pandas.DataFrame", coefficients: Optional[Sequence[float]] = 
     return _native.build_map(_records_json(df, "df", energy), None if coefficients is None else [float(c) for c in coefficients])
 
 
+def build_incline_map(df: "pandas.DataFrame", coefficients: Optional[Sequence[float]] = None, energy: str = "mechanical") -> dict:  # noqa: F821
+    """quadgait's incline map of a sweep's DataFrame (terrains ``flat`` and ``slope:DEG``; docs/strategy.md):
+    per swept incline (degrees, + uphill) and c, the *eligible* gait of lowest mean J_e at each speed (a
+    gait is eligible where every repetition stayed up and held the commanded speed, within 10 % or
+    0.1 m/s), cells with none falling back to the most reliable gait and listed under
+    ``["source"]["fallbacks"]``. The map file's content as a dict (what :func:`strategy` takes)."""
+    records = json.loads(_records_json(df, "df", energy))
+    if "mean_speed" not in getattr(df, "columns", []):
+        raise ConfigError("df: a sweep DataFrame needs the column mean_speed for an incline map")
+    for r, v in zip(records, df["mean_speed"]):
+        r["mean_speed"] = float(v)
+    return json.loads(_native.build_incline_map(json.dumps(records), None if coefficients is None else [float(c) for c in coefficients]))
+
+
 def strategy(
     map: GaitMap,
     course: str = "flat-slope",
@@ -264,25 +279,64 @@ def strategy(
     actuators: str = "go2",
     energy: str = "mechanical",
     state: str = "estimated",
+    incline_map: Any = None,
+    methods: Optional[Sequence[str]] = None,
 ) -> "pandas.DataFrame":  # noqa: F821
-    """The multi-gait strategy with c = 0.1 ... 0.9 against fixed trot, fixed trot-run and Wang's method
-    on ``course`` (``flat-slope``, ``continuous-slope``, ``up-down``), ``runs`` runs per method at the
-    same seeded speeds: the paper's Table I as a DataFrame (method, cot, stb, successes, runs).
+    """A strategy comparison on ``course``, ``runs`` runs per method on the same seeded speeds and seeds.
+
+    ``course``: ``flat-slope``, ``continuous-slope``, ``up-down`` (the paper's), ``speed-profile``,
+    ``downhill-first``, ``friction-change``, a terrain with an end (``sections:4/0,6/-10``) or a course
+    file (``.toml``; docs/strategy.md). ``methods``: names such as ``"trot"``, ``"wang"``,
+    ``"multi-gait c=0.5"``, ``"adaptive c=0.5"``; by default the paper's Table I, or with
+    ``incline_map`` (a dict from :func:`build_incline_map`, or the path of a ``map-inclines.json``)
+    quadgait's strategy ``adaptive c=0.5`` against fixed trot and trot-run, Wang's method and the
+    paper's strategy.
+
+    One row per method: ``successes``, ``runs`` and the Wilson interval of the success rate
+    (``success_low``, ``success_high``); the means of ``cot``, ``stb`` and ``j_e`` with 95 % bootstrap
+    intervals (``*_low``, ``*_high``); ``cot_electrical``, ``switches`` and ``transition_time`` (means per
+    run). ``.attrs["comparisons"]``: the strategy against each other method, run by run on J_e (wins,
+    mean difference and its interval, sign test, significance); ``.attrs["speeds"]``, ``.attrs["runs"]``.
 
     ``sweep`` (a :func:`sweep` DataFrame) gives Wang's terrain-agnostic map; without it, the map's
-    c = 0.5 rows stand in. ``state``: ``"estimated"`` (default; the terrain class then comes from the
-    estimator's ground plane under the feet) or ``"ground-truth"``, where ``estimate_terrain`` takes the
-    terrain class from the stance feet instead of the simulator. ``actuators``: ``"go2"`` (default) or ``"ideal"``; ``energy``: which CoT Wang's map
-    is built from with ``sweep``. ``.attrs["speeds"]`` holds the speeds, ``.attrs["runs"]`` every run (a list of dicts).
+    c = 0.5 rows stand in. ``state``: ``"estimated"`` (default; the terrain then comes from the
+    estimator's ground plane under the feet) or ``"ground-truth"``, where ``estimate_terrain`` takes it
+    from the stance feet instead of the simulator. ``actuators``: ``"go2"`` (default) or ``"ideal"``;
+    ``energy``: which CoT Wang's map is built from with ``sweep``.
     """
     import pandas as pd
 
     if not isinstance(map, GaitMap):
         raise TypeError(f"map: a quadgait.GaitMap is needed, not {type(map).__name__}")
     sweep_json = None if sweep is None else _records_json(sweep, "sweep", energy)
-    table, result = _native.run_strategy(map, course, _count("runs", runs, 1), _count("seed", seed), sweep_json, bool(estimate_terrain), None if jobs is None else _count("jobs", jobs, 1), str(actuators), str(state))
-    df = pd.DataFrame(json.loads(table))
+    if incline_map is None or isinstance(incline_map, dict):
+        incline_json = None if incline_map is None else json.dumps(incline_map)
+    else:
+        try:
+            with open(os.fspath(incline_map), encoding="utf-8") as f:
+                incline_json = f.read()
+        except (OSError, TypeError) as e:
+            raise ConfigError(f"incline_map: {incline_map!r}: {e}") from None
+    names = None if methods is None else [str(m) for m in methods]
+    table, result = _native.run_strategy(map, course, _count("runs", runs, 1), _count("seed", seed), sweep_json, bool(estimate_terrain), None if jobs is None else _count("jobs", jobs, 1), str(actuators), str(state), incline_json, names)
+    rows = json.loads(table)
     full = json.loads(result)
+    stats = {s["method"]: s for s in full["statistics"]["methods"]}
+    records = []
+    for r in rows:
+        s = stats[r["method"]]
+        records.append({
+            "method": r["method"], "successes": r["successes"], "runs": r["runs"],
+            "success_low": s["success"]["low"], "success_high": s["success"]["high"],
+            "cot": s["cot"]["mean"], "cot_low": s["cot"]["low"], "cot_high": s["cot"]["high"],
+            "stb": s["stb"]["mean"], "stb_low": s["stb"]["low"], "stb_high": s["stb"]["high"],
+            "j_e": s["j_e"]["mean"], "j_e_low": s["j_e"]["low"], "j_e_high": s["j_e"]["high"],
+            "cot_electrical": r["cot_electrical"], "switches": r["switches"], "transition_time": r["transition_time"],
+        })
+    df = pd.DataFrame(records)
+    df.attrs["c"] = full["statistics"]["c"]
+    df.attrs["strategy"] = full["statistics"]["strategy"]
+    df.attrs["comparisons"] = full["statistics"]["baselines"]
     df.attrs["speeds"] = full["speeds"]
     df.attrs["runs"] = full["runs"]
     return df

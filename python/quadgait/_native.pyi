@@ -136,5 +136,10 @@ def run_strategy(
     jobs: Optional[int] = None,
     actuators: str = "go2",
     state: str = "estimated",
+    incline_map_json: Optional[str] = None,
+    methods: Optional[List[str]] = None,
 ) -> Tuple[str, str]:
     """(table JSON, full result JSON)."""
+
+def build_incline_map(records_json: str, coefficients: Optional[List[float]] = None) -> str:
+    """quadgait's incline map of sweep rows (with mean_speed), as the map file's JSON."""

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use quadgait_gait_core::GaitId;
-use quadgait_metrics::{build_map as build_gait_map, cell_means, TrialRecord, MAP_COEFFICIENTS};
+use quadgait_metrics::{build_incline_map as build_incline_map_of, build_map as build_gait_map, cell_means, InclineTrial, TrialRecord, MAP_COEFFICIENTS};
 use quadgait_model::{RobotModel, TerrainSpec};
 use quadgait_experiments::strategy::{strategy_result, Course, Method, StrategyMaps, StrategyPlan, TerrainSensing};
 use quadgait_experiments::sweep::{read_results, run_sweep_trial as sweep_trial, sweep_rows, SweepConfig, SweepError, SweepOptions, TrialKey, RESULTS_FILE};
@@ -102,6 +102,8 @@ struct MapInput {
     cot: f64,
     stb: f64,
     success: bool,
+    #[serde(default)]
+    mean_speed: Option<f64>,
 }
 
 fn trial_records(records_json: &str) -> PyResult<Vec<TrialRecord>> {
@@ -117,6 +119,31 @@ fn trial_records(records_json: &str) -> PyResult<Vec<TrialRecord>> {
     Ok(out)
 }
 
+/// quadgait's incline map of sweep rows (terrain, gait, speed, mean_speed, cot, stb, success; terrains
+/// `flat` and `slope:DEG` only) for `coefficients` (default 0.1, …, 0.9): the map file's JSON, with its
+/// fallbacks under `source`.
+#[pyfunction]
+#[pyo3(signature = (records_json, coefficients=None))]
+pub fn build_incline_map(records_json: &str, coefficients: Option<Vec<f64>>) -> PyResult<String> {
+    let inputs: Vec<MapInput> = serde_json::from_str(records_json).map_err(|e| value_error(format!("sweep rows: {e}")))?;
+    let mut trials = Vec::with_capacity(inputs.len());
+    for (i, r) in inputs.iter().enumerate() {
+        let terrain: TerrainSpec = r.terrain.parse().map_err(|e| value_error(format!("sweep rows: row {i}: terrain: {e}")))?;
+        let (incline, crossing) = match (quadgait_experiments::sweep::terrain_incline(&terrain), quadgait_experiments::sweep::terrain_crossing(&terrain)) {
+            (Some(i), _) => (i, false),
+            (None, Some(i)) => (i, true),
+            (None, None) => return Err(value_error(format!("sweep rows: row {i}: terrain '{terrain}': an incline map is swept on flat, slope:DEG and level-onto-incline (sections:D/0,L/DEG) terrains only"))),
+        };
+        let mean_speed = r.mean_speed.filter(|v| v.is_finite()).ok_or_else(|| value_error(format!("sweep rows: row {i}: mean_speed is needed (eligibility checks the speed held)")))?;
+        trials.push(InclineTrial { incline, gait: r.gait, speed: r.speed, mean_speed, cot: r.cot, stb: r.stb, failed: !r.success, crossing });
+    }
+    let cs = coefficients.unwrap_or_else(|| MAP_COEFFICIENTS.to_vec());
+    let build = build_incline_map_of(&trials, &cs).map_err(|e| value_error(format!("build_incline_map: {e}")))?;
+    let mut value = serde_json::to_value(&build.map).expect("a map serialises");
+    value["source"] = serde_json::json!({"fallbacks": build.fallbacks});
+    Ok(value.to_string())
+}
+
 /// The velocity-gait map of sweep rows (a JSON list of objects with terrain, gait, speed, cot, stb,
 /// success) for stability weights `coefficients` (default 0.1, 0.3, 0.5, 0.7, 0.9).
 #[pyfunction]
@@ -130,9 +157,22 @@ pub fn build_map(records_json: &str, coefficients: Option<Vec<f64>>) -> PyResult
 /// The strategy comparison on `course`; returns `(table_json, result_json)`. `sweep_json` (sweep rows)
 /// gives Wang's terrain-agnostic map; without it, the map's c = 0.5 rows stand in.
 #[pyfunction]
-#[pyo3(signature = (map, course="flat-slope", runs=30, seed=0, sweep_json=None, estimate_terrain=false, jobs=None, actuators="go2", state="estimated"))]
+#[pyo3(signature = (map, course="flat-slope", runs=30, seed=0, sweep_json=None, estimate_terrain=false, jobs=None, actuators="go2", state="estimated", incline_map_json=None, methods=None))]
 #[allow(clippy::too_many_arguments)]
-pub fn run_strategy(py: Python<'_>, map: &GaitMap, course: &str, runs: usize, seed: u64, sweep_json: Option<&str>, estimate_terrain: bool, jobs: Option<usize>, actuators: &str, state: &str) -> PyResult<(String, String)> {
+pub fn run_strategy(
+    py: Python<'_>,
+    map: &GaitMap,
+    course: &str,
+    runs: usize,
+    seed: u64,
+    sweep_json: Option<&str>,
+    estimate_terrain: bool,
+    jobs: Option<usize>,
+    actuators: &str,
+    state: &str,
+    incline_map_json: Option<&str>,
+    methods: Option<Vec<String>>,
+) -> PyResult<(String, String)> {
     let state: quadgait_harness::StateSource = state.parse().map_err(|e| value_error(format!("state: {e}")))?;
     let actuators: quadgait_harness::Actuators = actuators.parse().map_err(|e| value_error(format!("actuators: {e}")))?;
     if runs == 0 {
@@ -143,10 +183,22 @@ pub fn run_strategy(py: Python<'_>, map: &GaitMap, course: &str, runs: usize, se
         Some(rows) => StrategyMaps::from_cells(map.inner.clone(), &cell_means(&trial_records(rows)?)),
         None => StrategyMaps::from_map(map.inner.clone()).map_err(|e| experiment_error(&e))?,
     };
+    let maps = match incline_map_json {
+        Some(text) => maps.with_incline(serde_json::from_str::<quadgait_gait_core::InclineMap>(text).map_err(|e| value_error(format!("incline_map: {e}")))?),
+        None => maps,
+    };
+    let methods: Vec<Method> = match methods {
+        Some(names) => names.iter().map(|n| n.parse::<Method>().map_err(|e| value_error(format!("methods: {e}")))).collect::<PyResult<_>>()?,
+        None if maps.incline.is_some() => Method::comparison(0.5),
+        None => Method::TABLE_I.to_vec(),
+    };
+    if methods.is_empty() {
+        return Err(value_error("methods: give at least one"));
+    }
     let jobs = default_jobs(jobs)?;
     let sensing = TerrainSensing::for_state(state, estimate_terrain);
     let model = RobotModel::go2();
-    let (result, signal) = interruptible(py, |stop| strategy_result(&model, &maps, &Method::TABLE_I, &StrategyPlan { course, runs, seed, sensing, actuators, state, jobs }, stop, None))?;
+    let (result, signal) = interruptible(py, |stop| strategy_result(&model, &maps, &methods, &StrategyPlan { course, runs, seed, sensing, actuators, state, jobs }, stop, None))?;
     if let Some(signal) = signal {
         return Err(signal);
     }

@@ -31,6 +31,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(batch::run_sweep_trial, m)?)?;
     m.add_function(wrap_pyfunction!(batch::run_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(batch::build_map, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::build_incline_map, m)?)?;
     m.add_function(wrap_pyfunction!(batch::run_strategy, m)?)?;
     Ok(())
 }

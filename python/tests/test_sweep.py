@@ -55,14 +55,37 @@ def test_a_map_from_the_sweep_and_the_strategy_table(local):
     assert all(g in ("trot", "trot-run") for _, _, gaits in m.rows for g in gaits)
     table = quadgait.strategy(m, course="flat-slope", runs=1, sweep=local)
     assert list(table["method"]) == ["trot", "trot-run", "Wang's method", "multi-gait c=0.1", "multi-gait c=0.3", "multi-gait c=0.5", "multi-gait c=0.7", "multi-gait c=0.9"]
-    assert list(table.columns) == ["method", "cot", "cot_electrical", "stb", "successes", "runs"]
+    for q in ("cot", "stb", "j_e"):
+        assert (table[f"{q}_low"] <= table[q]).all() and (table[q] <= table[f"{q}_high"]).all(), q
+    assert ((table["success_low"] <= table["successes"] / table["runs"]) & (table["successes"] / table["runs"] <= table["success_high"])).all()
     assert (table["runs"] == 1).all()
     assert len(table.attrs["runs"]) == 8 and len(table.attrs["speeds"]) == 1
+    assert table.attrs["strategy"] == "multi-gait c=0.5" and len(table.attrs["comparisons"]) == 7
     # The sweep ran the Go2's motors (the default); every row has its electrical CoT, never below the
     # mechanical one, and a map can be built from it.
     assert (local["cot_electrical"] >= local["cot"]).all()
     electrical = quadgait.build_map(local, energy="electrical")
     assert electrical.speeds == m.speeds
+
+
+def test_the_incline_map_and_the_adaptive_strategy_on_a_speed_profile(local):
+    # The small sweep is flat and 12° only: an incline map of two inclines, every cell eligible or listed.
+    incline = quadgait.build_incline_map(local)
+    assert incline["inclines"] == [0.0, 12.0] and incline["speeds"] == [0.5, 1.2]
+    cells = [c for row in incline["rows"] for c in row["cells"]]
+    assert len(cells) == 2 * 2 * 5
+    assert sum(not c["eligible"] for c in cells) == len(incline["source"]["fallbacks"])
+    table = quadgait.strategy(quadgait.build_map(local), course="sections:3/0,2/12", runs=2, sweep=local, incline_map=incline, methods=["trot", "wang", "adaptive c=0.5"])
+    assert list(table["method"]) == ["trot", "Wang's method", "adaptive c=0.5"]
+    assert table.attrs["strategy"] == "adaptive c=0.5"
+    assert [c["baseline"] for c in table.attrs["comparisons"]] == ["trot", "Wang's method"]
+    assert all(c["strategy_wins"] + c["ties"] + c["baseline_wins"] == 2 for c in table.attrs["comparisons"])
+    with pytest.raises(ValueError, match="needs an incline map"):
+        quadgait.strategy(quadgait.build_map(local), course="speed-profile", runs=1, methods=["adaptive c=0.5"])
+    with pytest.raises(ValueError, match="methods"):
+        quadgait.strategy(quadgait.build_map(local), runs=1, methods=["gallop"])
+    with pytest.raises(quadgait.ConfigError, match="mean_speed"):
+        quadgait.build_incline_map(local.drop(columns=["mean_speed"]))
 
 
 def test_bad_sweep_arguments_raise_value_error(local):

@@ -16,10 +16,10 @@ fn reproduce_quick_writes_every_figure_and_table_and_a_second_run_resumes() {
     let first = quadgait(&["reproduce", "--quick", "--out", out.to_str().unwrap(), "--json"]);
     assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    for needle in ["Fig. 5", "Fig. 6", "Fig. 7", "Table I", "paper CoT", "continuous-slope", "up-down", "holds"] {
+    for needle in ["Fig. 5", "Fig. 6", "Fig. 7", "Table I", "paper CoT", "continuous-slope", "up-down", "holds", "95 % CI", "speed-profile", "Acceptance on every course"] {
         assert!(report.contains(needle), "report.md lacks '{needle}'");
     }
-    for f in ["fig5a.png", "fig5b.png", "fig6.png", "fig7.png", "map.json", "strategy/flat-slope.png", "strategy/flat-slope.csv", "strategy/up-down.json", "sweep/results.jsonl"] {
+    for f in ["fig5a.png", "fig5b.png", "fig6.png", "fig7.png", "map.json", "map-inclines.json", "strategy/flat-slope.png", "strategy/flat-slope.csv", "strategy/up-down.json", "strategy/speed-profile.json", "strategy/friction-change.png", "sweep/results.jsonl", "sweep-inclines/results.jsonl"] {
         assert!(out.join(f).exists(), "{f} missing");
     }
     // The default world, named in every file: the Go2's motors on estimated state.
@@ -31,7 +31,7 @@ fn reproduce_quick_writes_every_figure_and_table_and_a_second_run_resumes() {
     assert_eq!(map["source"]["state"], "estimated");
     assert!(report.contains("on estimated state"), "report.md does not say its state");
     let csv = std::fs::read_to_string(out.join("strategy/flat-slope.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 8, "a header and eight methods");
+    assert_eq!(csv.lines().count(), 1 + 9, "a header, Table I's eight methods and quadgait's strategy");
     // Everything is kept: the second run only rewrites the report.
     let t0 = std::time::Instant::now();
     let second = quadgait(&["reproduce", "--quick", "--out", out.to_str().unwrap(), "--json"]);
@@ -130,7 +130,7 @@ fn reproduce_stops_on_sigint_and_sigterm_keeps_every_finished_trial_and_survives
     let after_term = complete_lines(&flat_slope);
     assert!(after_term.len() >= 6);
 
-    // kill -9 in the last course: only the runs in flight are lost.
+    // kill -9 in a later course: only the runs in flight are lost.
     let child = start_and_wait(&out, &up_down, 1 + 4);
     signal(&child, "-KILL");
     let _ = exit_code(child);
@@ -141,7 +141,8 @@ fn reproduce_stops_on_sigint_and_sigterm_keeps_every_finished_trial_and_survives
     assert!(out.join("report.md").exists());
     for (file, kept) in [(&flat_slope, &after_term), (&up_down, &after_kill)] {
         let done = complete_lines(file);
-        assert_eq!(done.len(), 1 + 8 * 3, "{}: every run once", file.display());
+        // Table I's eight methods and quadgait's strategy, three runs each.
+        assert_eq!(done.len(), 1 + 9 * 3, "{}: every run once", file.display());
         assert_eq!(&done[..kept.len()], &kept[..], "{}: finished runs kept, not redone", file.display());
     }
     let _ = std::fs::remove_dir_all(&out);

@@ -141,4 +141,38 @@ mod tests {
         assert!(!holds);
         assert!(evidence.contains("0 of 2"), "{evidence}");
     }
+
+    #[test]
+    fn every_sweep_finding_on_a_sweep_built_to_answer_each() {
+        use GaitId::*;
+        use TerrainClass::*;
+        let mut cells = Vec::new();
+        for (speed, run_cot, trot_run_cot) in [(0.5, 0.6, 0.7), (1.5, 0.2, 0.3), (2.5, 0.4, 0.3)] {
+            // Flat: trot the most stable everywhere; the lowest CoT above 0.7 m/s is run's at 1.5 but
+            // trot-run's at 2.5, one of two speeds: that finding does not hold.
+            cells.push(cell(Flat, Trot, speed, 0.5, 0.1));
+            cells.push(cell(Flat, Run, speed, run_cot, 0.4));
+            cells.push(cell(Flat, TrotRun, speed, trot_run_cot, 0.3));
+            // Slope: trot the most stable below 2.3 m/s; trot-run cheaper than trot at 2.5.
+            cells.push(cell(Slope, Trot, speed, 0.6, 0.2));
+            cells.push(cell(Slope, Run, speed, 0.9, 0.9));
+            cells.push(cell(Slope, TrotRun, speed, if speed > 2.0 { 0.5 } else { 0.7 }, if speed > 2.0 { 0.1 } else { 0.5 }));
+        }
+        let mut map = GaitMap::new(&[0.5, 1.5, 2.5]).unwrap();
+        for c in MAP_COEFFICIENTS {
+            map.insert(Flat, c, if c <= 0.3 { &[Trot, Run, Run] } else { &[Trot, Trot, TrotRun] }).unwrap();
+            map.insert(Slope, c, &[Trot, Trot, TrotRun]).unwrap();
+        }
+        let findings = sweep_findings(&cells, &map);
+        let holds: Vec<bool> = findings.iter().map(|f| f.holds).collect();
+        assert_eq!(holds, [true, false, true, true, true, true, true], "{findings:#?}");
+        assert!(findings[1].evidence.contains("run has the lowest CoT at 1 of 2 speeds"), "{}", findings[1].evidence);
+        assert!(findings[3].evidence.contains("1 of 1 speeds"), "{}", findings[3].evidence);
+        assert!(findings[5].evidence.contains("run picked in 4 of 4 cells"), "{}", findings[5].evidence);
+        // A map that trots at 2.5 m/s on the slope for c = 0.9 still picks trot-run in 4 of 5 cells (≥ ¾).
+        map.insert(Slope, 0.9, &[Trot, Trot, Trot]).unwrap();
+        assert!(sweep_findings(&cells, &map)[6].holds);
+        map.insert(Slope, 0.7, &[Trot, Trot, Trot]).unwrap();
+        assert!(!sweep_findings(&cells, &map)[6].holds, "3 of 5 is below three quarters");
+    }
 }

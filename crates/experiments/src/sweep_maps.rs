@@ -5,7 +5,7 @@ use std::path::Path;
 use quadgait_gait_core::GaitMap;
 use quadgait_metrics::{build_incline_map, build_map, cell_means, CellMean, InclineMapBuild, InclineTrial, TrialRecord, MAP_COEFFICIENTS};
 
-use crate::sweep::{read_results, terrain_incline, ResultsError, SweepRow, RESULTS_FILE};
+use crate::sweep::{read_results, terrain_crossing, terrain_incline, ResultsError, SweepRow, RESULTS_FILE};
 
 /// Why maps could not be built.
 #[derive(Debug, thiserror::Error)]
@@ -71,25 +71,37 @@ fn row_cot(r: &SweepRow, energy: Energy) -> Result<f64, String> {
     }
 }
 
-/// The incline-map trials of a sweep's rows, with the CoT of `energy`; an error naming the trial if
-/// its terrain is not one uniform incline (`flat` or `slope:DEG`).
+/// The incline-map trials of a sweep's rows, with the CoT of `energy`: uniform ones on `flat` and
+/// `slope:DEG`, crossing ones on level ground onto an incline ([`crate::sweep::crossing_terrain`]); an
+/// error naming the trial's terrain for any other.
 pub fn incline_trials(rows: &[SweepRow], energy: Energy) -> Result<Vec<InclineTrial>, String> {
     rows.iter()
         .map(|r| {
-            let incline = terrain_incline(&r.key.terrain).ok_or_else(|| format!("terrain '{}': an incline map is swept on flat and slope:DEG terrains only", r.key.terrain))?;
-            Ok(InclineTrial { incline, gait: r.key.gait, speed: r.key.speed, mean_speed: r.mean_speed, cot: row_cot(r, energy)?, stb: r.stb, failed: !r.success })
+            let (incline, crossing) = match (terrain_incline(&r.key.terrain), terrain_crossing(&r.key.terrain)) {
+                (Some(i), _) => (i, false),
+                (None, Some(i)) => (i, true),
+                (None, None) => return Err(format!("terrain '{}': an incline map is swept on flat, slope:DEG and level-onto-incline (sections:D/0,L/DEG) terrains only", r.key.terrain)),
+            };
+            Ok(InclineTrial { incline, gait: r.key.gait, speed: r.key.speed, mean_speed: r.mean_speed, cot: row_cot(r, energy)?, stb: r.stb, failed: !r.success, crossing })
         })
         .collect()
 }
 
+/// Whether a sweep row enters an incline map over the swept `speeds`: a uniform trial at one of them,
+/// or any crossing trial (those are meant to lie off the grid; they count for the nearest speed).
+fn on_grid(row: &SweepRow, speeds: Option<&[f64]>) -> bool {
+    terrain_crossing(&row.key.terrain).is_some() || speeds.is_none_or(|grid| grid.iter().any(|v| (v - row.key.speed).abs() < 1e-6))
+}
+
 /// The incline map of the sweeps in `dirs` (their trials together: the paper's flat and 12° sweep and
 /// an incline sweep, say) for c ∈ {0.1, 0.3, 0.5, 0.7, 0.9}, over eligible gaits, with its cells and
-/// fallbacks; with `speeds`, only the trials at those speeds (the grid every incline was swept at).
+/// fallbacks; with `speeds`, only the uniform trials at those speeds (the grid every incline was swept
+/// at) and every crossing trial.
 pub fn incline_map_of_sweeps(dirs: &[&Path], speeds: Option<&[f64]>, energy: Energy) -> Result<InclineMapBuild, MapsError> {
     let mut trials = Vec::new();
     for dir in dirs {
         let rows = load_sweep(dir)?;
-        let kept: Vec<SweepRow> = rows.into_iter().filter(|r| speeds.is_none_or(|grid| grid.iter().any(|v| (v - r.key.speed).abs() < 1e-6))).collect();
+        let kept: Vec<SweepRow> = rows.into_iter().filter(|r| on_grid(r, speeds)).collect();
         trials.extend(incline_trials(&kept, energy).map_err(|reason| MapsError::Sweep { path: dir.join(RESULTS_FILE).display().to_string(), reason })?);
     }
     let names: Vec<String> = dirs.iter().map(|d| d.join(RESULTS_FILE).display().to_string()).collect();
@@ -132,3 +144,22 @@ pub fn maps_of_sweep(dir: &Path, energy: Energy) -> Result<(GaitMap, Vec<CellMea
     let map = build_map(&recs, &MAP_COEFFICIENTS).map_err(|e| MapsError::Sweep { path: dir.join(RESULTS_FILE).display().to_string(), reason: e.to_string() })?;
     Ok((map, cell_means(&recs)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crossing_trials_off_the_speed_grid_enter_the_map_and_uniform_ones_do_not() {
+        let row = |terrain: &str, speed: f64| -> SweepRow {
+            let text = format!(r#"{{"gait":"trot","terrain":"{terrain}","speed":{speed},"speed_index":0,"rep":0,"seed":1,"success":true,"fall_reason":null,"mean_speed":{speed},"distance":1.0,"cot":0.5,"stb":0.2,"energy":1.0,"stride_cot_median":null,"strides":3,"sim_time":7.0,"wall_time":0.4,"mpc_failures":0,"saturated_ticks":0}}"#);
+            serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"))
+        };
+        let grid = [2.3, 2.7];
+        assert!(on_grid(&row("slope:6", 2.7), Some(&grid)));
+        assert!(!on_grid(&row("slope:6", 2.5), Some(&grid)), "a uniform trial off the grid stays out");
+        assert!(on_grid(&row("sections:9/0,40/12", 2.6), Some(&grid)), "a crossing at 2.6 m/s counts for 2.7");
+        assert!(on_grid(&row("slope:6", 2.5), None));
+    }
+}
+

@@ -4,8 +4,8 @@
 //!
 //! Inclines are in degrees along the robot's heading, positive uphill, negative downhill. A query takes
 //! the nearest swept incline (a query exactly between two takes the steeper of them, by magnitude: the
-//! harder ground of the two) and the nearest swept speed (a tie takes the lower speed, as in
-//! [`GaitMap`](crate::GaitMap)). A query beyond the swept inclines or speeds answers the nearest edge
+//! harder ground of the two) and the nearest swept speed (a tie takes the higher speed, the harder of
+//! the two again; [`GaitMap`](crate::GaitMap), the paper's, takes the lower). A query beyond the swept inclines or speeds answers the nearest edge
 //! and says so ([`Selection::outside`]), so that the caller can count and log it; nothing is clamped
 //! silently.
 
@@ -185,11 +185,11 @@ impl InclineMap {
         best
     }
 
-    /// The index of the swept speed nearest `speed`; exactly between two, the lower.
+    /// The index of the swept speed nearest `speed`; exactly between two, the higher.
     pub fn nearest_speed_index(&self, speed: f64) -> usize {
         let mut best = 0;
         for (i, &s) in self.speeds.iter().enumerate().skip(1) {
-            if (s - speed).abs() < (self.speeds[best] - speed).abs() - TOLERANCE {
+            if (s - speed).abs() <= (self.speeds[best] - speed).abs() + TOLERANCE {
                 best = i;
             }
         }
@@ -349,7 +349,8 @@ mod tests {
         assert_eq!((s.gait, s.outside), (Walk, true), "beyond the swept inclines: the edge, flagged");
         assert!(!m.lookup(0.5, -10.0, 0.5).unwrap().outside);
         assert!(m.lookup(0.5, 0.0, 2.0).unwrap().outside, "beyond the swept speeds");
-        assert_eq!(m.lookup(0.5, 0.0, 1.0).unwrap().gait, Trot, "a speed tie takes the lower speed");
+        assert_eq!(m.lookup(0.5, 0.0, 1.0).unwrap().gait, TrotRun, "a speed tie takes the higher speed");
+        assert_eq!(m.lookup(0.5, 0.0, 0.99).unwrap().gait, Trot);
         let fallback = m.lookup(0.5, 9.0, 1.4).unwrap();
         assert_eq!((fallback.gait, fallback.eligible), (Trot, false));
     }

@@ -23,9 +23,9 @@ pub struct SelectorConfig {
 }
 
 impl Default for SelectorConfig {
-    /// 1.5°, 0.05 m/s and 1.0 s: the margins are the half-width of the two-class classifier's 3°–5°
-    /// band rounded up and a quarter of the sweep's 0.2 m/s speed step; the dwell is two transitions
-    /// of T_s = 0.5 s, two to three trot strides.
+    /// 1.5°, 0.05 m/s and 1.0 s: the incline margin is the half-width of the two-class classifier's
+    /// 3°–5° band rounded up, the speed margin an eighth of the incline sweep's 0.4 m/s speed step; the
+    /// dwell is two transitions of T_s = 0.5 s, two to three trot strides.
     fn default() -> Self {
         SelectorConfig { incline_margin: 1.5, speed_margin: 0.05, min_dwell: 1.0 }
     }

@@ -2,11 +2,15 @@
 //!
 //! **Eligibility.** A gait is eligible in a cell (incline, speed) if every one of its repetitions there
 //! stayed up and tracked the commanded speed: a mean speed within 10 % or 0.1 m/s of the command,
-//! whichever is larger ([`tracks_speed`], the acceptance matrix's rule). The map picks, for each c,
-//! the eligible gait of lowest mean J_e = c·STB + (1 − c)·CoT (ties to the lower gait id).
+//! whichever is larger ([`tracks_speed`], the acceptance matrix's rule), and if it also crossed, in
+//! every repetition, from level ground onto the incline at that speed (a *crossing* trial; one onto
+//! any incline counts for the level cell too, since a robot on level ground meets whatever incline
+//! comes next). Uniform inclines alone hide the corners where the courses' falls happen (trot-run at
+//! 2.6 m/s into the 12° slope). The map picks, for each c, the eligible gait of lowest mean
+//! J_e = c·STB + (1 − c)·CoT over the uniform trials (ties to the lower gait id).
 //!
-//! **Fallback.** A cell where no gait is eligible gets the gait with the most repetitions that stayed up
-//! and tracked, ties to the lowest mean J_e; the cell is marked not eligible in the map and listed in
+//! **Fallback.** A cell where no gait is eligible gets the gait with the fewest trials, uniform and
+//! crossing, that fell or missed the speed, ties to the lowest mean J_e; the cell is marked not eligible in the map and listed in
 //! [`InclineMapBuild::fallbacks`], so that the strategy can count and log every use of it.
 
 use quadgait_gait_core::{GaitId, InclineMap, MapCell};
@@ -38,6 +42,10 @@ pub struct InclineTrial {
     pub stb: f64,
     /// True if the trial fell.
     pub failed: bool,
+    /// A crossing trial: from level ground onto `incline` inside its window. It counts toward the
+    /// eligibility of the cells at `incline` and at 0° of the nearest swept speed (so that trials a
+    /// little off the grid speeds cover the speeds between them), not toward their means.
+    pub crossing: bool,
 }
 
 /// The trials of one (incline, gait, speed) cell, summarised.
@@ -59,17 +67,26 @@ pub struct InclineCell {
     pub failures: usize,
     /// Trials that stayed up but missed the speed.
     pub untracked: usize,
+    /// Crossing trials counted here (from level ground onto this incline, or onto any for 0°).
+    pub crossings: usize,
+    /// Of those, the ones that fell or missed the speed.
+    pub crossing_failures: usize,
 }
 
 impl InclineCell {
-    /// Every repetition stayed up and tracked the speed.
+    /// Every repetition, uniform and crossing, stayed up and tracked the speed.
     pub fn eligible(&self) -> bool {
-        self.failures == 0 && self.untracked == 0
+        self.failures == 0 && self.untracked == 0 && self.crossing_failures == 0
     }
 
-    /// Repetitions that stayed up and tracked the speed.
+    /// Uniform repetitions that stayed up and tracked the speed.
     pub fn good(&self) -> usize {
         self.trials - self.failures - self.untracked
+    }
+
+    /// Trials, uniform and crossing, that fell or missed the speed.
+    pub fn bad(&self) -> usize {
+        self.failures + self.untracked + self.crossing_failures
     }
 }
 
@@ -105,10 +122,11 @@ fn same(a: f64, b: f64) -> bool {
     (a - b).abs() < 1e-6
 }
 
-/// The cells of `trials`, ordered by incline, gait and speed.
+/// The cells of `trials`, ordered by incline, gait and speed (crossing trials counted on the cells of
+/// their incline and of 0° that uniform trials made; [`build_incline_map`] refuses one without them).
 pub fn incline_cells(trials: &[InclineTrial]) -> Vec<InclineCell> {
     let mut cells: Vec<InclineCell> = Vec::new();
-    for t in trials {
+    for t in trials.iter().filter(|t| !t.crossing) {
         let untracked = usize::from(!t.failed && !tracks_speed(t.speed, t.mean_speed));
         match cells.iter_mut().find(|c| same(c.incline, t.incline) && c.gait == t.gait && same(c.speed, t.speed)) {
             Some(c) => {
@@ -118,7 +136,16 @@ pub fn incline_cells(trials: &[InclineTrial]) -> Vec<InclineCell> {
                 c.failures += usize::from(t.failed);
                 c.untracked += untracked;
             }
-            None => cells.push(InclineCell { incline: t.incline, gait: t.gait, speed: t.speed, cot: t.cot, stb: t.stb, trials: 1, failures: usize::from(t.failed), untracked }),
+            None => cells.push(InclineCell { incline: t.incline, gait: t.gait, speed: t.speed, cot: t.cot, stb: t.stb, trials: 1, failures: usize::from(t.failed), untracked, crossings: 0, crossing_failures: 0 }),
+        }
+    }
+    let speeds = grid(cells.iter().map(|c| c.speed));
+    for t in trials.iter().filter(|t| t.crossing) {
+        let bad = usize::from(t.failed || !tracks_speed(t.speed, t.mean_speed));
+        let Some(&speed) = speeds.iter().min_by(|a, b| (*a - t.speed).abs().total_cmp(&(*b - t.speed).abs())) else { continue };
+        for c in cells.iter_mut().filter(|c| (same(c.incline, t.incline) || same(c.incline, 0.0)) && c.gait == t.gait && same(c.speed, speed)) {
+            c.crossings += 1;
+            c.crossing_failures += bad;
         }
     }
     for c in &mut cells {
@@ -141,6 +168,13 @@ fn grid(values: impl Iterator<Item = f64>) -> Vec<f64> {
 pub fn build_incline_map(trials: &[InclineTrial], coefficients: &[f64]) -> Result<InclineMapBuild, MapBuildError> {
     if trials.is_empty() {
         return Err(MapBuildError::Empty);
+    }
+    for t in trials.iter().filter(|t| t.crossing) {
+        for incline in [t.incline, 0.0] {
+            if !trials.iter().any(|u| !u.crossing && same(u.incline, incline) && u.gait == t.gait) {
+                return Err(MapBuildError::MissingInclineCell { incline, gait: t.gait, speed: t.speed });
+            }
+        }
     }
     let cells = incline_cells(trials);
     let inclines = grid(cells.iter().map(|c| c.incline));
@@ -170,7 +204,7 @@ pub fn build_incline_map(trials: &[InclineTrial], coefficients: &[f64]) -> Resul
                 let cell = match best {
                     Some(x) => MapCell { gait: x.gait, eligible: true },
                     None => {
-                        let x = column.iter().fold(column[0], |b, x| if x.good() > b.good() || (x.good() == b.good() && j(x) < j(b)) { x } else { b });
+                        let x = column.iter().fold(column[0], |b, x| if x.bad() < b.bad() || (x.bad() == b.bad() && j(x) < j(b)) { x } else { b });
                         fallbacks.push(Fallback { incline, speed, c, gait: x.gait, good: x.good(), trials: x.trials });
                         MapCell { gait: x.gait, eligible: false }
                     }
@@ -189,7 +223,7 @@ mod tests {
     use GaitId::*;
 
     fn trial(incline: f64, gait: GaitId, speed: f64, cot: f64, stb: f64) -> InclineTrial {
-        InclineTrial { incline, gait, speed, mean_speed: speed, cot, stb, failed: false }
+        InclineTrial { incline, gait, speed, mean_speed: speed, cot, stb, failed: false, crossing: false }
     }
 
     #[test]
@@ -232,6 +266,29 @@ mod tests {
         assert_eq!((s.gait, s.eligible), (Bound, false));
         assert_eq!(build.fallbacks.len(), 2, "one per c");
         assert_eq!(build.fallbacks[0], Fallback { incline: -15.0, speed: 2.5, c: 0.1, gait: Bound, good: 2, trials: 3 });
+    }
+
+    #[test]
+    fn a_gait_that_falls_crossing_onto_the_incline_is_ineligible_there_and_on_the_level() {
+        // At 2.7 m/s trot-run is cheaper than trot on level ground and on 12° and never fell on either,
+        // but fell once of two crossing from level onto 12°: trot is chosen on both; at −12° (no
+        // crossing trials) trot-run stays.
+        let mut trials = Vec::new();
+        for incline in [-12.0, 0.0, 12.0] {
+            trials.push(trial(incline, Trot, 2.7, 0.6, 0.3));
+            trials.push(trial(incline, TrotRun, 2.7, 0.4, 0.3));
+        }
+        let crossing = |failed| InclineTrial { failed, crossing: true, ..trial(12.0, TrotRun, 2.7, 1.25, 1.36) };
+        trials.extend([crossing(false), crossing(true), InclineTrial { crossing: true, ..trial(12.0, Trot, 2.7, 0.6, 0.3) }]);
+        let build = build_incline_map(&trials, &[0.5]).unwrap();
+        let gait = |incline| build.map.lookup(0.5, incline, 2.7).unwrap().gait;
+        assert_eq!((gait(-12.0), gait(0.0), gait(12.0)), (TrotRun, Trot, Trot));
+        let level = build.cells.iter().find(|c| c.incline == 0.0 && c.gait == TrotRun).unwrap();
+        assert_eq!((level.trials, level.crossings, level.crossing_failures, level.eligible()), (1, 2, 1, false));
+        assert!((level.cot - 0.4).abs() < 1e-12, "crossings do not enter the means");
+        // A crossing onto an incline that was never swept uniformly is refused.
+        trials.push(InclineTrial { crossing: true, ..trial(6.0, Trot, 2.7, 0.6, 0.3) });
+        assert!(build_incline_map(&trials, &[0.5]).unwrap_err().to_string().contains("on 6°"));
     }
 
     #[test]

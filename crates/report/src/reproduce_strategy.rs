@@ -3,13 +3,12 @@
 //! issue 20.
 
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use quadgait_experiments::strategy::{Course, Method, StrategyMaps, StrategyPlan, StrategyResult, TableRow, TerrainSensing};
 use quadgait_experiments::sweep::{read_results, run_sweep, SweepConfig, SweepOptions, RESULTS_FILE};
 use quadgait_experiments::sweep_maps::{incline_map_json, incline_map_of_sweeps};
-use quadgait_harness::StateSource;
 use quadgait_metrics::InclineMapBuild;
 use quadgait_model::RobotModel;
 
@@ -20,30 +19,12 @@ fn stage(stage: &'static str) -> impl Fn(String) -> ReproduceError {
     move |reason| ReproduceError::Stage { stage, reason }
 }
 
-/// Runs (or keeps, if finished in this world with these methods and runs) the comparison of `methods`
-/// on `course` into `out/strategy`.
+/// Runs the comparison of `methods` on `course` into `out/strategy`, resuming from its journal (which
+/// holds every finished run with the maps, speeds, seeds and world they came from, and is replaced if
+/// any differs: runs of another map are never reused).
 pub(crate) fn course_stage(model: &RobotModel, maps: &StrategyMaps, course: Course, methods: &[Method], runs: usize, config: &ReproduceConfig, stop: &AtomicBool) -> Result<StrategyResult, ReproduceError> {
-    let dir = config.out.join("strategy");
-    let json = dir.join(format!("{}.json", course.name));
-    let names: Vec<String> = methods.iter().map(Method::to_string).collect();
-    let same_world = |v: &serde_json::Value| v["actuators"] == serde_json::json!(config.actuators) && v.get("state").cloned().unwrap_or(serde_json::json!(StateSource::GroundTruth)) == serde_json::json!(config.state);
-    let same_methods = |v: &serde_json::Value| v["table"].as_array().is_some_and(|rows| rows.iter().map(|r| r["method"].as_str().unwrap_or("")).eq(names.iter().map(String::as_str)));
-    let kept = std::fs::read_to_string(&json)
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .filter(|v| v["speeds"].as_array().map_or(0, |a| a.len()) == runs && same_world(v) && same_methods(v) && v.get("statistics").is_some());
-    match kept {
-        Some(v) => {
-            let bad = |e: serde_json::Error| stage("strategy")(format!("{}: {e}", json.display()));
-            let table: Vec<TableRow> = serde_json::from_value(v["table"].clone()).map_err(bad)?;
-            let statistics = serde_json::from_value(v["statistics"].clone()).map_err(bad)?;
-            Ok(StrategyResult { course, actuators: config.actuators, state: config.state, speeds: Vec::new(), table, statistics, runs: Vec::new() })
-        }
-        None => {
-            let plan = StrategyPlan { course, runs, seed: 0, sensing: TerrainSensing::for_state(config.state, false), actuators: config.actuators, state: config.state, jobs: config.jobs };
-            strategy_experiment(model, maps, methods, &plan, &dir, stop).map_err(|e| if stop.load(Ordering::Relaxed) { ReproduceError::Interrupted } else { stage("strategy")(e.to_string()) })
-        }
-    }
+    let plan = StrategyPlan { course, runs, seed: 0, sensing: TerrainSensing::for_state(config.state, false), actuators: config.actuators, state: config.state, jobs: config.jobs };
+    strategy_experiment(model, maps, methods, &plan, &config.out.join("strategy"), stop).map_err(|e| if stop.load(Ordering::Relaxed) { ReproduceError::Interrupted } else { stage("strategy")(e.to_string()) })
 }
 
 /// What the incline stage produced.
@@ -58,23 +39,40 @@ pub(crate) struct InclineStage {
     pub core_seconds: f64,
 }
 
-/// Runs (or resumes) the incline sweep into `out/sweep-inclines` and builds quadgait's incline map
-/// from it and the paper's sweep in `paper_sweep` (at the incline sweep's speeds) into
-/// `out/map-inclines.json`.
-pub(crate) fn incline_stage(model: &RobotModel, config: &ReproduceConfig, paper_sweep: &Path, options: &SweepOptions) -> Result<InclineStage, ReproduceError> {
-    let sweep_config = SweepConfig { actuators: config.actuators, state: config.state, ..if config.quick { SweepConfig::inclines_quick() } else { SweepConfig::inclines() } };
-    let dir = config.out.join("sweep-inclines");
-    let report = run_sweep(model, &sweep_config, &dir, options).map_err(|e| stage("incline sweep")(e.to_string()))?;
+/// Runs (or resumes) a sweep into `dir`: its trial count and cost (core-seconds, the sum of its
+/// trials' wall times).
+fn sweep_stage(model: &RobotModel, sweep_config: &SweepConfig, dir: &Path, options: &SweepOptions) -> Result<(usize, f64), ReproduceError> {
+    let report = run_sweep(model, sweep_config, dir, options).map_err(|e| stage("incline sweep")(e.to_string()))?;
     if report.interrupted || options.stop.load(Ordering::Relaxed) {
         return Err(ReproduceError::Interrupted);
     }
     let rows = read_results(&dir.join(RESULTS_FILE)).map_err(|e| stage("incline sweep")(e.to_string()))?.rows;
-    let core_seconds = rows.iter().map(|r| r.wall_time).sum();
-    let dirs = [paper_sweep, dir.as_path()];
+    Ok((report.total, rows.iter().map(|r| r.wall_time).sum()))
+}
+
+/// Runs (or resumes) the incline sweep into `out/sweep-inclines` and the crossing sweeps into
+/// `out/sweep-crossings/<speed>`, and builds quadgait's incline map from them and the paper's sweep in
+/// `paper_sweep` (at the incline sweep's speeds) into `out/map-inclines.json`.
+pub(crate) fn incline_stage(model: &RobotModel, config: &ReproduceConfig, paper_sweep: &Path, options: &SweepOptions) -> Result<InclineStage, ReproduceError> {
+    let world = |c: SweepConfig| SweepConfig { actuators: config.actuators, state: config.state, ..c };
+    let sweep_config = world(if config.quick { SweepConfig::inclines_quick() } else { SweepConfig::inclines() });
+    let mut dirs = vec![paper_sweep.to_path_buf(), config.out.join("sweep-inclines")];
+    let (mut trials, mut core_seconds) = sweep_stage(model, &sweep_config, &dirs[1], options)?;
+    let mut terrains: Vec<String> = sweep_config.terrains.iter().map(|t| t.to_string()).collect();
+    for &speed in &sweep_config.speeds {
+        let crossing = world(SweepConfig::crossings(speed, config.quick));
+        let dir = config.out.join("sweep-crossings").join(format!("{speed}"));
+        let (n, cost) = sweep_stage(model, &crossing, &dir, options)?;
+        trials += n;
+        core_seconds += cost;
+        dirs.push(dir);
+    }
+    terrains.push("level onto each of those and +12° (one sweep per speed, the corner 1 s into the window)".into());
+    let dirs: Vec<&Path> = dirs.iter().map(PathBuf::as_path).collect();
     let build = incline_map_of_sweeps(&dirs, Some(&sweep_config.speeds), config.energy).map_err(|e| stage("incline map")(e.to_string()))?;
     let text = incline_map_json(&build, &dirs, config.energy).map_err(|e| stage("incline map")(e.to_string()))?;
     std::fs::write(config.out.join("map-inclines.json"), text).map_err(|e| stage("incline map")(e.to_string()))?;
-    Ok(InclineStage { build, trials: report.total, terrains: sweep_config.terrains.iter().map(|t| t.to_string()).collect(), core_seconds })
+    Ok(InclineStage { build, trials, terrains, core_seconds })
 }
 
 /// The incline map for c = 0.5 as a Markdown table: a row per swept incline, a column per speed, the
@@ -129,7 +127,7 @@ pub(crate) fn adaptive_section(stage: &InclineStage, paper_courses: &[StrategyRe
     let b = &stage.build;
     let _ = writeln!(
         out,
-        "\"{ours}\" looks its gait up in a map indexed by the incline under the feet (signed along the heading: + uphill) and the commanded speed, built from the paper's sweep (0° and 12°) and an incline sweep of {} trials on {} (they cost {:.0} core-seconds, about {:.0} s on 2 cores). Between swept inclines the nearest answers (midway: the steeper); a gait is eligible in a cell only if every repetition there stayed up and held the commanded speed (within 10 % or 0.1 m/s), and J_e is minimised over the eligible gaits; a cell with none falls back to the gait with most such repetitions (starred below; {} of {} cells × c). A gait selector holds the row until the incline is 1.5° past the midpoint, the column until the speed is 0.05 m/s past it, and a gait for at least 1 s. Methods: fixed trot and trot-run (the gaits whose envelopes cover 0.3–2.7 m/s), Wang's method (c = 0.5, terrain-agnostic, chosen at the start), the paper's strategy (two-class map) and {ours}; every method runs on the same speeds and seeds.\n",
+        "\"{ours}\" looks its gait up in a map indexed by the incline under the feet (signed along the heading: + uphill) and the commanded speed, built from the paper's sweep (0° and 12°) and incline sweeps of {} trials on {} (they cost {:.0} core-seconds, about {:.0} s on 2 cores). Between swept inclines the nearest answers (midway: the steeper; between speeds, the higher); a gait is eligible in a cell only if every repetition there stayed up and held the commanded speed (within 10 % or 0.1 m/s) and every crossing from level ground onto that incline at that speed did too (for level ground: onto every incline), and J_e is minimised over the eligible gaits; a cell with none falls back to the gait with the fewest trials that fell or missed the speed (starred below; {} of {} cells × c). A gait selector holds the row until the incline is 1.5° past the midpoint, the column until the speed is 0.05 m/s past it, and a gait for at least 1 s. Methods: fixed trot and trot-run (the gaits whose envelopes cover 0.3–2.7 m/s), Wang's method (c = 0.5, terrain-agnostic, chosen at the start), the paper's strategy (two-class map) and {ours}; every method runs on the same speeds and seeds.\n",
         stage.trials,
         stage.terrains.join(", "),
         stage.core_seconds,

@@ -165,3 +165,42 @@ pub fn strategy_experiment(model: &RobotModel, maps: &StrategyMaps, methods: &[M
     }
     Ok(result)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(method: Method, cot: f64, stb: f64, successes: usize) -> TableRow {
+        TableRow { method, cot, cot_electrical: 0.0, stb, successes, runs: 30, switches: 0.0, transition_time: 0.0, fallbacks: 0, outside: 0 }
+    }
+
+    /// Table I as the paper has it in spirit: CoT rising and STB falling with c, c = 0.1 the cheapest,
+    /// c ≥ 0.5 the most stable and never failing, trot-run failing most.
+    fn paper_like() -> Vec<TableRow> {
+        let mut rows = vec![row(Method::Fixed(GaitId::Trot), 0.40, 0.12, 29), row(Method::Fixed(GaitId::TrotRun), 0.50, 0.50, 20), row(Method::Wang { c: 0.5 }, 0.32, 0.22, 29)];
+        for (c, cot, stb) in [(0.1, 0.30, 0.30), (0.3, 0.31, 0.25), (0.5, 0.32, 0.20), (0.7, 0.33, 0.15), (0.9, 0.34, 0.10)] {
+            rows.push(row(Method::MultiGait { c }, cot, stb, if c < 0.5 { 29 } else { 30 }));
+        }
+        rows
+    }
+
+    #[test]
+    fn the_table_i_orderings_on_tables_built_to_answer_each() {
+        let holds = |rows: &[TableRow]| table_orderings(rows).iter().map(|f| f.holds).collect::<Vec<bool>>();
+        assert_eq!(holds(&paper_like()), [true, true, true, true, true]);
+        // c = 0.9 cheaper than c = 0.7, trot the cheapest method, c = 0.7 failing once, trot failing most.
+        let mut rows = paper_like();
+        rows[7].cot = 0.325;
+        rows[0].cot = 0.25;
+        rows[6].successes = 29;
+        rows[0].successes = 15;
+        let found = table_orderings(&rows);
+        assert_eq!(found.iter().map(|f| f.holds).collect::<Vec<bool>>(), [false, true, false, false, false]);
+        assert!(found[2].evidence.contains("lowest CoT: trot 0.250"), "{}", found[2].evidence);
+        assert!(found[4].evidence.contains("fewest successes (15/30): trot"), "{}", found[4].evidence);
+        // Nobody failing: "trot-run fails most" cannot hold, and says why.
+        let all_up: Vec<TableRow> = paper_like().into_iter().map(|r| TableRow { successes: 30, ..r }).collect();
+        let found = table_orderings(&all_up);
+        assert!(!found[4].holds && found[4].evidence.contains("no method failed"), "{}", found[4].evidence);
+    }
+}

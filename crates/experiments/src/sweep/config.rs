@@ -2,7 +2,7 @@
 
 use quadgait_gait_core::{GaitId, TerrainClass};
 use quadgait_harness::{Actuators, StateSource};
-use quadgait_model::{Terrain, TerrainSpec};
+use quadgait_model::{Section, Sections, Terrain, TerrainSpec};
 use serde::{Deserialize, Serialize};
 
 /// The most trials one sweep may hold (the paper's sweep has 650; a million runs for days).
@@ -182,6 +182,20 @@ impl SweepConfig {
         SweepConfig { terrains: vec![TerrainSpec::slope(-12.0)], ..SweepConfig::reproduce_quick() }
     }
 
+    /// The crossing trials of the incline map's speed `speed` (m/s): every gait walks level ground onto
+    /// −12°, −6°, +6° and +12°, the corner about 1 s into its window ([`crossing_terrain`]), at 0.1 m/s
+    /// below and above `speed` (with the quick variant's settings when `quick`: −12° and +12° only).
+    /// Uniform inclines hide the corners where the courses' falls happen, and those falls come and go
+    /// with the speed (trot-run onto 12° falls at 2.5 and 2.6 m/s, not at 2.3 or 2.7): the two speeds
+    /// cover the band the map answers with this speed. Each speed needs its own terrains, hence a sweep
+    /// per speed (7 × 40 = 280 trials over [`SweepConfig::inclines`]' speeds).
+    pub fn crossings(speed: f64, quick: bool) -> SweepConfig {
+        let base = if quick { SweepConfig::inclines_quick() } else { SweepConfig::inclines() };
+        let inclines: &[f64] = if quick { &[-12.0, 12.0] } else { &[-12.0, -6.0, 6.0, 12.0] };
+        let around = vec![((speed - 0.1) * 10.0).round() / 10.0, ((speed + 0.1) * 10.0).round() / 10.0];
+        SweepConfig { speeds: around, terrains: inclines.iter().map(|&deg| crossing_terrain(speed, deg)).collect(), repetitions: 1, ..base }
+    }
+
     /// Reads and checks a TOML file.
     pub fn from_toml_file(path: &std::path::Path) -> Result<SweepConfig, SweepConfigError> {
         let file = path.display().to_string();
@@ -329,6 +343,27 @@ pub fn terrain_class(spec: &TerrainSpec) -> TerrainClass {
     TerrainClass::of_incline(Terrain::new(spec).steepest_incline())
 }
 
+/// Level ground onto an incline of `deg`, the corner where a trial at `speed` (m/s) is about 1 s into
+/// its window: the ramp at 1 m/s² covers v²/2, the 1 s settle v, and 1 s more v: `sections:D/0,40/deg`
+/// with D = v²/2 + 2v (at least 0.5 m).
+pub fn crossing_terrain(speed: f64, deg: f64) -> TerrainSpec {
+    let d = ((0.5 * speed * speed + 2.0 * speed) * 10.0).round() / 10.0;
+    let sections = [Section { length: d.max(0.5), deg: 0.0, mu: None }, Section { length: 40.0, deg, mu: None }];
+    TerrainSpec::Sections(Sections::new(&sections).expect("a crossing terrain is valid"))
+}
+
+/// The incline a crossing terrain ([`crossing_terrain`]: level, then one incline) leads onto (deg);
+/// `None` for any other terrain.
+pub fn terrain_crossing(spec: &TerrainSpec) -> Option<f64> {
+    match spec {
+        TerrainSpec::Sections(s) => match s.as_slice() {
+            [level, slope] if level.deg == 0.0 && level.mu.is_none() && slope.mu.is_none() && slope.deg != 0.0 => Some(slope.deg),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
 /// The incline along +x (deg, positive uphill) of a sweep terrain that is one uniform incline (`flat`,
 /// `slope:DEG`); `None` for any other terrain (a course has no single incline).
 pub fn terrain_incline(spec: &TerrainSpec) -> Option<f64> {
@@ -346,6 +381,18 @@ mod tests {
     #[test]
     fn the_default_sweep_is_650_trials() {
         assert_eq!(SweepConfig::default().trials().len(), 650);
+    }
+
+    #[test]
+    fn crossing_terrains_put_the_corner_inside_the_window_and_are_recognised() {
+        let t = crossing_terrain(2.7, 12.0);
+        assert_eq!(t.to_string(), "sections:9/0,40/12");
+        assert_eq!(terrain_crossing(&t), Some(12.0));
+        assert_eq!(crossing_terrain(0.3, -6.0).to_string(), "sections:0.6/0,40/-6");
+        assert_eq!(terrain_crossing(&TerrainSpec::FLAT_SLOPE), None);
+        assert_eq!(terrain_crossing(&"sections:3/0,40/0".parse().unwrap()), None);
+        assert_eq!(SweepConfig::crossings(1.5, false).trials().len(), 40);
+        assert_eq!(terrain_incline(&t), None, "a crossing is not a uniform incline");
     }
 
     #[test]
