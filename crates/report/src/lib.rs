@@ -9,5 +9,6 @@
 
 pub mod plot;
 pub mod reproduce;
+mod reproduce_setup;
 mod reproduce_strategy;
 pub mod strategy_files;

@@ -17,28 +17,8 @@ use quadgait_gait_core::GaitId;
 use quadgait_harness::{Actuators, StateSource};
 use quadgait_model::{RobotModel, TerrainSpec};
 
+pub use crate::reproduce_setup::{ReproduceConfig, ReproduceError};
 use crate::strategy_files::{paper_table, statistics_markdown, table_markdown, table_orderings};
-
-/// What to reproduce and where.
-#[derive(Clone, Debug)]
-pub struct ReproduceConfig {
-    /// The small variant (a 24-trial sweep, 3 runs per method and course, short holds).
-    pub quick: bool,
-    /// The output folder.
-    pub out: PathBuf,
-    /// Worker threads.
-    pub jobs: usize,
-    /// Show progress on stderr.
-    pub progress: bool,
-    /// The robot's actuators.
-    pub actuators: Actuators,
-    /// Which CoT the maps (and the findings and orderings) use.
-    pub energy: Energy,
-    /// Where the controller's state comes from.
-    pub state: StateSource,
-    /// Finished reproductions whose findings the report's ablation table sets beside this one's.
-    pub compare: Vec<PathBuf>,
-}
 
 /// The findings file of a reproduction (`findings.json`), read by another's ablation table.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -50,22 +30,6 @@ pub struct FindingsFile {
     pub quick: bool,
     /// Each finding: the claim and whether it holds.
     pub findings: Vec<(String, bool)>,
-}
-
-/// Why the reproduction stopped.
-#[derive(Debug, thiserror::Error)]
-pub enum ReproduceError {
-    /// Stopped by a signal; what finished is kept.
-    #[error("interrupted: run the same command again to resume")]
-    Interrupted,
-    /// A stage failed.
-    #[error("{stage}: {reason}")]
-    Stage {
-        /// The stage.
-        stage: &'static str,
-        /// Why.
-        reason: String,
-    },
 }
 
 fn stage(stage: &'static str) -> impl Fn(String) -> ReproduceError {

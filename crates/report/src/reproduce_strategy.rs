@@ -12,7 +12,7 @@ use quadgait_experiments::sweep_maps::{incline_map_json, incline_map_of_sweeps};
 use quadgait_metrics::InclineMapBuild;
 use quadgait_model::RobotModel;
 
-use crate::reproduce::{ReproduceConfig, ReproduceError};
+use crate::reproduce_setup::{ReproduceConfig, ReproduceError};
 use crate::strategy_files::{statistics_markdown, strategy_experiment};
 
 fn stage(stage: &'static str) -> impl Fn(String) -> ReproduceError {
