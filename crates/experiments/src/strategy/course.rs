@@ -91,9 +91,9 @@ impl Course {
         Course::drawn(terrain)
     }
 
-    /// Where the course ends along x (m).
-    pub fn end(&self) -> f64 {
-        Terrain::new(&self.terrain).course_end().expect("a course has an end (checked when built)")
+    /// Where the course ends along x (m): an error if its terrain has no end ([`course_end`]).
+    pub fn end(&self) -> Result<f64, ExperimentError> {
+        course_end(&self.terrain)
     }
 
     /// The command at `x` (m along x), `drawn` being the run's speed on a course that draws one.
@@ -223,11 +223,11 @@ mod tests {
         let names: Vec<String> = Course::built_in().into_iter().map(|c| c.name).collect();
         assert_eq!(names, ["flat-slope", "continuous-slope", "up-down", "speed-profile", "downhill-first", "friction-change"]);
         let p = Course::speed_profile();
-        assert_eq!(p.end(), 24.0);
+        assert_eq!(p.end().unwrap(), 24.0);
         assert_eq!((p.speed_at(0.0, 9.0), p.speed_at(2.99, 9.0), p.speed_at(3.0, 9.0), p.speed_at(20.0, 9.0)), (0.5, 0.5, 2.5, 1.0));
         assert_eq!(Course::downhill_first().speed_at(5.0, 1.3), 1.3, "a drawn course commands the run's speed");
         assert_eq!(Course::named("up-down").unwrap().terrain, TerrainSpec::UP_DOWN);
-        assert_eq!(Course::named("sections:4/0,5/8").unwrap().end(), 9.0);
+        assert_eq!(Course::named("sections:4/0,5/8").unwrap().end().unwrap(), 9.0);
         let err = Course::named("slope:10").unwrap_err().to_string();
         assert!(err.contains("no end") && err.contains("speed-profile"), "{err}");
         assert!(Course::named("mud").unwrap_err().to_string().contains("built in: flat-slope"));

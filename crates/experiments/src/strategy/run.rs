@@ -77,7 +77,7 @@ pub fn run_course(model: &RobotModel, maps: &StrategyMaps, config: &CourseConfig
 pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &CourseConfig, observe: &mut dyn FnMut(&TrialRun, bool)) -> Result<CourseOutcome, ExperimentError> {
     let course = &config.course;
     let terrain = Terrain::new(&course.terrain);
-    let end = super::course_end(&course.terrain)?;
+    let end = course.end()?;
     if !(config.speed.is_finite() && config.speed > 0.0) {
         return Err(ExperimentError::config("speed", format!("{} m/s is not positive", config.speed)));
     }
@@ -85,19 +85,22 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
     let start_speed = course.speed_at(0.0, config.speed);
     let start_incline = terrain.slope_angle(0.0, 0.0);
     let start_class = TerrainClass::of_incline(start_incline);
-    let mut selector = match method {
-        Method::Adaptive { c } => Some(GaitSelector::new(maps.selector, c).map_err(|e| ExperimentError::config("selector", e.to_string()))?),
+    // quadgait's strategy picks through its selector from the incline map; the others look up directly.
+    let mut adaptive = match method {
+        Method::Adaptive { c } => Some((GaitSelector::new(maps.selector, c).map_err(|e| ExperimentError::config("selector", e.to_string()))?, maps.incline_map(method)?)),
         _ => None,
     };
-    let incline_map = match method {
-        Method::Adaptive { .. } => Some(maps.incline_map(method)?),
-        _ => None,
+    let mut pick = |t: f64, class: TerrainClass, incline: f64, speed: f64| -> Result<GaitId, ExperimentError> {
+        match &mut adaptive {
+            Some((selector, map)) => {
+                let (deg, c) = (incline.to_degrees(), selector.c());
+                let err = |e: quadgait_gait_core::MapError| ExperimentError::MapLookup { terrain: class, c, speed, reason: format!("incline {deg:.1}°: {e}") };
+                Ok(selector.update(map, t, deg, speed).map_err(err)?.gait)
+            }
+            None => maps.select(method, class, speed),
+        }
     };
-    let lookup_error = |e: quadgait_gait_core::MapError, incline: f64, speed: f64| ExperimentError::MapLookup { terrain: TerrainClass::of_incline(incline.to_radians()), c: 0.0, speed, reason: format!("incline {incline:.1}°: {e}") };
-    let first_gait = match (&mut selector, incline_map) {
-        (Some(s), Some(map)) => s.update(map, 0.0, start_incline.to_degrees(), start_speed).map_err(|e| lookup_error(e, start_incline.to_degrees(), start_speed))?.gait,
-        _ => maps.select(method, start_class, start_speed)?,
-    };
+    let first_gait = pick(0.0, start_class, start_incline, start_speed)?;
     let mut trial = TrialConfig::new(first_gait, start_speed, course.terrain).with_actuators(config.actuators).with_state(config.state);
     trial.seed = config.seed;
     trial.settle_time = 0.0;
@@ -147,17 +150,11 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
         }
         if method.switches() && s.time > trial.stand_time {
             // The gait for the speed commanded (the controller ramps to it).
-            let speed = command;
-            let want = match (&mut selector, incline_map) {
-                (Some(sel), Some(map)) => sel.update(map, s.time, incline.to_degrees(), speed).map_err(|e| lookup_error(e, incline.to_degrees(), speed))?.gait,
-                _ => maps.select(method, class, speed)?,
-            };
+            let want = pick(s.time, class, incline, command)?;
             if want != requested {
                 run.controller.request_gait(want).map_err(quadgait_harness::TrialError::from)?;
                 requested = want;
-                if selector.is_none() {
-                    switches += 1;
-                }
+                switches += 1;
             }
         }
         if ticks.is_multiple_of(20) {
@@ -176,7 +173,7 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
     });
     let success = fall_reason.is_none();
     let m = run.meter_metrics(!success);
-    let counts = selector.as_ref().map(GaitSelector::counts).unwrap_or_default();
+    let counts = adaptive.as_ref().map(|(selector, _)| selector.counts()).unwrap_or_default();
     Ok(CourseOutcome {
         method,
         course: course.terrain,
@@ -188,7 +185,7 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
         cot_electrical: m.cot_electrical,
         stb: m.stb,
         sim_time: state.time,
-        switches: if selector.is_some() { counts.switches as usize } else { switches },
+        switches,
         mean_speed,
         reference_speed,
         transition_time,
