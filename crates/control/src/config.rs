@@ -63,11 +63,49 @@ pub struct SwingConfig {
     /// Largest foothold offset from the hip along x and y (m). Default (0.1, 0.12): a Go2 foot placed
     /// further ahead folds the knee until the calf meets the ground.
     pub max_offset: [f64; 2],
+    /// How the foot follows its trajectory, per gait (index: gait id; during a transition, the law of
+    /// the scheduler's current gait). Default: [`SwingLaw::Cartesian`] for walk, trot and bound,
+    /// [`SwingLaw::JOINT`] for run and trot-run: per gait the law with fewer falls over the sweeps of
+    /// `reproduce` (0°, ±6°, ±12°; ties: the lower mean J_e), docs/locomotion.md. The flight gaits lift
+    /// their legs off stretched far behind, where the Cartesian law straightens the knee.
+    pub laws: [SwingLaw; 5],
+}
+
+impl SwingConfig {
+    /// The swing law of `gait`.
+    pub fn law(&self, gait: GaitId) -> SwingLaw {
+        self.laws[gait.index()]
+    }
+}
+
+/// The feedback law of a swing leg.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SwingLaw {
+    /// A Cartesian PD at the foot, τ = Jᵀ(Kp·e + Kd·ė) (the MIT Cheetah software's). It knows nothing
+    /// of the knee: a leg that lifts off nearly straight and far behind (a fast trot's rear leg) is
+    /// pushed further straight by the force that should lift it, up to the calf's extension limit.
+    Cartesian,
+    /// A joint PD about the inverse kinematics of the trajectory, τ = K(q* − q) + D(q̇* − q̇) with
+    /// q̇* = J(q*)⁻¹v*, where K and D are the diagonals of JᵀKpJ and JᵀKdJ at the home pose (the
+    /// Cartesian gains `kp`, `kd` seen from the joints) times `stiffness` and `damping`: the leg moves
+    /// along its own bent-knee branch, inside its limits.
+    Joint {
+        /// Factor on the joint stiffness (> 0).
+        stiffness: f64,
+        /// Factor on the joint damping (> 0).
+        damping: f64,
+    },
+}
+
+impl SwingLaw {
+    /// The joint law with half the stiffness and all the damping of the Cartesian gains seen from the
+    /// joints (at the full stiffness a 2 m/s trot costs a third more energy).
+    pub const JOINT: SwingLaw = SwingLaw::Joint { stiffness: 0.5, damping: 1.0 };
 }
 
 impl Default for SwingConfig {
     fn default() -> Self {
-        SwingConfig { apex_height: 0.08, kp: [800.0; 3], kd: [20.0; 3], velocity_feedback: 0.1, max_offset: [0.1, 0.12] }
+        SwingConfig { apex_height: 0.08, kp: [800.0; 3], kd: [20.0; 3], velocity_feedback: 0.1, max_offset: [0.1, 0.12], laws: [SwingLaw::Cartesian, SwingLaw::Cartesian, SwingLaw::Cartesian, SwingLaw::JOINT, SwingLaw::JOINT] }
     }
 }
 
@@ -229,6 +267,15 @@ impl ControllerConfig {
             && !(leg_fraction.is_finite() && (0.0..=1.0).contains(&leg_fraction))
         {
             return bad("inertia.leg_fraction", format!("{leg_fraction} is outside [0, 1]"));
+        }
+        for law in self.swing.laws {
+            if let SwingLaw::Joint { stiffness, damping } = law {
+                for (field, v) in [("swing.laws.stiffness", stiffness), ("swing.laws.damping", damping)] {
+                    if !(v.is_finite() && v > 0.0) {
+                        return bad(field, format!("{v} is not a positive number"));
+                    }
+                }
+            }
         }
         Ok(())
     }

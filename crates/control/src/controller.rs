@@ -60,8 +60,9 @@ pub struct Telemetry {
 /// [`ControllerState`] (changing; [`snapshot`](Self::snapshot) / [`restore`](Self::restore)). A tick
 /// reads the robot's state and the [`Ground`] (a terrain's ground truth, or an estimate) and runs five
 /// stages: **schedule** (speed ramp, contacts, the position reference, footholds), **plan** (the MPC,
-/// or the fallback), **stance** (τ = Jᵀ(−Rᵀf) − d·q̇ on stance legs), **swing** (a Cartesian PD along
-/// smooth trajectories to Raibert footholds), **limits** (torques clamped to the effort limits), then
+/// or the fallback), **stance** (τ = Jᵀ(−Rᵀf) − d·q̇ on stance legs), **swing** (a Cartesian or a
+/// joint PD, [`SwingLaw`](crate::SwingLaw), along smooth trajectories to Raibert footholds),
+/// **limits** (torques clamped to the effort limits), then
 /// the scheduler advances. If an MPC solve gives no usable plan (its status says why) the last valid
 /// plan's forces are kept for one MPC period, then a balance controller (PD on height, attitude and
 /// velocity, its wrench shared by the stance feet within their friction cones) takes over until a

@@ -1,11 +1,12 @@
 //! Stages **stance** and **swing** of a tick: each leg's joint torques (before its gravity hold, which
 //! the tick adds, and the limits).
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use quadgait_gait_core::Leg;
 use quadgait_model::RobotState;
 
 use crate::body::BodyFrame;
+use crate::config::SwingLaw;
 use crate::controller::LocomotionController;
 use crate::swing::swing_point;
 
@@ -18,9 +19,11 @@ impl LocomotionController {
         j.transpose() * (-f_base) - qd * self.model.config.stance_damping
     }
 
-    /// A swing leg follows its trajectory from lift-off to the foothold with a Cartesian PD in the base
-    /// frame: τ = Jᵀ(Kp·e + Kd·ė).
+    /// A swing leg follows its trajectory from lift-off to the foothold under its gait's [`SwingLaw`]: a
+    /// Cartesian PD in the base frame, τ = Jᵀ(Kp·e + Kd·ė), or a joint PD about the trajectory's inverse
+    /// kinematics.
     pub(crate) fn swing_torques(&self, leg: usize, m: &RobotState, body: &BodyFrame) -> Vector3<f64> {
+        let q = m.leg_q(leg);
         let qd = m.leg_qd(leg);
         let j = &body.kin[leg].jacobian;
         let s = &self.model.config.swing;
@@ -31,10 +34,26 @@ impl LocomotionController {
         let r = &body.r;
         let p_des = r.transpose() * (p.position - m.base_position);
         let v_des = r.transpose() * (p.velocity - m.base_linear_velocity - body.omega.cross(&(p.position - m.base_position)));
-        let v = j * qd;
-        let e = p_des - body.kin[leg].foot;
-        let ev = v_des - v;
-        let f = Vector3::new(s.kp[0] * e.x + s.kd[0] * ev.x, s.kp[1] * e.y + s.kd[1] * ev.y, s.kp[2] * e.z + s.kd[2] * ev.z);
-        j.transpose() * f
+        match s.law(self.state.scheduler.gait()) {
+            SwingLaw::Cartesian => {
+                let e = p_des - body.kin[leg].foot;
+                let ev = v_des - j * qd;
+                let f = Vector3::new(s.kp[0] * e.x + s.kd[0] * ev.x, s.kp[1] * e.y + s.kd[1] * ev.y, s.kp[2] * e.z + s.kd[2] * ev.z);
+                j.transpose() * f
+            }
+            SwingLaw::Joint { stiffness, damping } => {
+                let robot = &self.model.robot;
+                let q_des = robot.leg_inverse_kinematics(leg, &p_des, q).q;
+                let j_des = robot.leg_kinematics(leg, q_des).jacobian;
+                // q̇* = J⁻¹v* by damped least squares (bounded at a straight leg).
+                let jjt = j_des * j_des.transpose() + Matrix3::identity() * VELOCITY_DAMPING;
+                let qd_des = jjt.cholesky().map_or(Vector3::zeros(), |c| j_des.transpose() * c.solve(&v_des));
+                let (kp, kd) = &self.model.swing_joint_gains[leg];
+                Vector3::from_fn(|k, _| stiffness * kp[k] * (q_des[k] - q[k]) + damping * kd[k] * (qd_des[k] - qd[k]))
+            }
+        }
     }
 }
+
+/// Damping λ² (m²) of the least-squares joint velocity of a swing trajectory.
+const VELOCITY_DAMPING: f64 = 1e-4;

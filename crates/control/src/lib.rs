@@ -28,7 +28,7 @@ mod state;
 mod swing;
 mod workspace;
 
-pub use config::{ConfigError, ControllerConfig, InertiaModel, PeriodRule, SwingConfig};
+pub use config::{ConfigError, ControllerConfig, InertiaModel, PeriodRule, SwingConfig, SwingLaw};
 pub use controller::{ControlError, LocomotionController, Telemetry};
 pub use executor::MpcExecutor;
 pub use model::ControllerModel;

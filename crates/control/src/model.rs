@@ -25,6 +25,10 @@ pub struct ControllerModel {
     pub nominal_feet: [Vector3<f64>; LEG_COUNT],
     /// Joint torque limits, canonical order (N·m).
     pub effort: [f64; JOINT_COUNT],
+    /// The swing's Cartesian stiffness and damping seen from the joints (per leg: hip, thigh, calf;
+    /// N·m/rad and N·m·s/rad): the diagonals of JᵀKpJ and JᵀKdJ at the home pose, which
+    /// [`SwingLaw::Joint`](crate::SwingLaw::Joint)'s factors scale.
+    pub swing_joint_gains: [([f64; 3], [f64; 3]); LEG_COUNT],
 }
 
 impl ControllerModel {
@@ -41,6 +45,14 @@ impl ControllerModel {
             com_in_base: body.com,
             nominal_feet: std::array::from_fn(|leg| robot.leg_kinematics(leg, HOME_LEG).foot),
             effort: robot.effort_limits(),
+            swing_joint_gains: std::array::from_fn(|leg| {
+                let j = robot.leg_kinematics(leg, HOME_LEG).jacobian;
+                let seen = |gains: [f64; 3]| {
+                    let k = j.transpose() * Matrix3::from_diagonal(&Vector3::from(gains)) * j;
+                    [k[(0, 0)], k[(1, 1)], k[(2, 2)]]
+                };
+                (seen(config.swing.kp), seen(config.swing.kd))
+            }),
         })
     }
 }

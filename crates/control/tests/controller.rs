@@ -36,6 +36,9 @@ fn settings_that_cannot_work_are_refused() {
     assert!(matches!(LocomotionController::new(&model, config, GaitId::Trot), Err(ControlError::Config(e)) if e.field == "mpc.dt"));
     let config = ControllerConfig { f_max: -1.0, ..ControllerConfig::default() };
     assert!(matches!(LocomotionController::new(&model, config, GaitId::Trot), Err(ControlError::Config(e)) if e.field == "f_max"));
+    let mut config = ControllerConfig::default();
+    config.swing.laws[GaitId::Run.index()] = quadgait_control::SwingLaw::Joint { stiffness: 0.5, damping: f64::NAN };
+    assert!(matches!(LocomotionController::new(&model, config, GaitId::Trot), Err(ControlError::Config(e)) if e.field == "swing.laws.damping"));
 }
 
 #[test]

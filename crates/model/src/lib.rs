@@ -8,7 +8,8 @@
 //!   found by leg (FR, FL, RR, RL) and role (hip, thigh, calf). Every value is validated; an error names
 //!   the file, the element and the reason.
 //! - Leg kinematics ([`RobotModel::leg_kinematics`]): foot position and Jacobian in the base frame, from
-//!   the loaded joint origins and axes; the whole-body composite inertia ([`RobotModel::composite_inertia`]).
+//!   the loaded joint origins and axes; their inverse ([`RobotModel::leg_inverse_kinematics`]); the
+//!   whole-body composite inertia ([`RobotModel::composite_inertia`]).
 //! - [`TerrainSpec`] (what a user writes, parsed once) and [`Terrain`] (its profile: flat, uniform
 //!   slopes and piecewise courses, with height, normal and slope-pitch queries); [`Ground`], the queries
 //!   a controller makes of the ground, answered by a terrain or by a [`GroundPlane`] estimate.
@@ -22,6 +23,7 @@
 mod error;
 mod ground;
 mod home;
+mod inverse_kinematics;
 mod kinematics;
 mod mesh;
 mod robot;
@@ -31,6 +33,7 @@ mod terrain_spec;
 mod urdf;
 
 pub use error::{ModelError, ModelErrorKind};
+pub use inverse_kinematics::LegInverse;
 pub use kinematics::{CompositeInertia, LegKinematics};
 pub use robot::{
     ActuatedJoint, Body, Collider, JointRole, LegChain, RobotModel, Shape, JOINT_COUNT, LEG_COUNT, LEG_NAMES,
