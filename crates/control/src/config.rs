@@ -64,10 +64,11 @@ pub struct SwingConfig {
     /// further ahead folds the knee until the calf meets the ground.
     pub max_offset: [f64; 2],
     /// How the foot follows its trajectory, per gait (index: gait id; during a transition, the law of
-    /// the scheduler's current gait). Default: [`SwingLaw::Cartesian`] for walk, trot and bound,
-    /// [`SwingLaw::JOINT`] for run and trot-run: per gait the law with fewer falls over the sweeps of
-    /// `reproduce` (0°, ±6°, ±12°; ties: the lower mean J_e), docs/locomotion.md. The flight gaits lift
-    /// their legs off stretched far behind, where the Cartesian law straightens the knee.
+    /// the scheduler's current gait). Default: [`SwingLaw::JOINT`] for trot-run, [`SwingLaw::Cartesian`]
+    /// for the others: per gait the law with fewer falls over the sweeps of `reproduce` (0°, ±6°, ±12°;
+    /// ties: the lower mean J_e), except run, whose joint law fails the acceptance matrix's run 2.7 m/s
+    /// flat cell (docs/locomotion.md). Trot-run lifts its legs off stretched far behind, where the
+    /// Cartesian law straightens the knee.
     pub laws: [SwingLaw; 5],
 }
 
@@ -105,7 +106,7 @@ impl SwingLaw {
 
 impl Default for SwingConfig {
     fn default() -> Self {
-        SwingConfig { apex_height: 0.08, kp: [800.0; 3], kd: [20.0; 3], velocity_feedback: 0.1, max_offset: [0.1, 0.12], laws: [SwingLaw::Cartesian, SwingLaw::Cartesian, SwingLaw::Cartesian, SwingLaw::JOINT, SwingLaw::JOINT] }
+        SwingConfig { apex_height: 0.08, kp: [800.0; 3], kd: [20.0; 3], velocity_feedback: 0.1, max_offset: [0.1, 0.12], laws: [SwingLaw::Cartesian, SwingLaw::Cartesian, SwingLaw::Cartesian, SwingLaw::Cartesian, SwingLaw::JOINT] }
     }
 }
 
