@@ -1,9 +1,9 @@
 //! Stages **stance** and **swing** of a tick: each leg's joint torques (before its gravity hold, which
 //! the tick adds, and the limits).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 use quadgait_gait_core::Leg;
-use quadgait_model::RobotState;
+use quadgait_model::{damped_least_squares, RobotState};
 
 use crate::body::BodyFrame;
 use crate::config::SwingLaw;
@@ -43,11 +43,10 @@ impl LocomotionController {
             }
             SwingLaw::Joint { stiffness, damping } => {
                 let robot = &self.model.robot;
-                let q_des = robot.leg_inverse_kinematics(leg, &p_des, q).q;
-                let j_des = robot.leg_kinematics(leg, q_des).jacobian;
+                let inverse = robot.leg_inverse_kinematics(leg, &p_des, q);
+                let q_des = inverse.q;
                 // q̇* = J⁻¹v* by damped least squares (bounded at a straight leg).
-                let jjt = j_des * j_des.transpose() + Matrix3::identity() * VELOCITY_DAMPING;
-                let qd_des = jjt.cholesky().map_or(Vector3::zeros(), |c| j_des.transpose() * c.solve(&v_des));
+                let qd_des = damped_least_squares(&inverse.kinematics.jacobian, &v_des, VELOCITY_DAMPING);
                 let (kp, kd) = &self.model.swing_joint_gains[leg];
                 Vector3::from_fn(|k, _| stiffness * kp[k] * (q_des[k] - q[k]) + damping * kd[k] * (qd_des[k] - qd[k]))
             }

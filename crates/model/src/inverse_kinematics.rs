@@ -4,6 +4,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::kinematics::LegKinematics;
 use crate::robot::RobotModel;
 
 /// Result of [`RobotModel::leg_inverse_kinematics`].
@@ -14,6 +15,8 @@ pub struct LegInverse {
     /// Distance from the foot at `q` to the target (m): 0 up to the tolerance where the target is
     /// reachable, the shortfall where it is not (the leg as close as its limits let it).
     pub residual: f64,
+    /// The leg's kinematics at `q` (foot, Jacobians).
+    pub kinematics: LegKinematics,
 }
 
 /// Newton steps at most; from a swing leg's measured angles (the target a few mm to cm away) 2–4
@@ -44,12 +47,12 @@ impl RobotModel {
             // A joint at a limit that the step would push through is held there: its column is dropped
             // and the others take the step.
             let mut j = kin.jacobian;
-            let mut step = damped_step(&j, &e);
+            let mut step = damped_least_squares(&j, &e, DAMPING);
             for k in 0..3 {
                 let pushed_out = (q[k] <= joints[k].lower && step[k] < 0.0) || (q[k] >= joints[k].upper && step[k] > 0.0);
                 if pushed_out {
                     j.set_column(k, &Vector3::zeros());
-                    step = damped_step(&j, &e);
+                    step = damped_least_squares(&j, &e, DAMPING);
                 }
             }
             // Backtrack until the step brings the foot closer.
@@ -68,13 +71,14 @@ impl RobotModel {
             let Some((next, next_kin, next_residual)) = accepted else { break };
             (q, kin, residual) = (next, next_kin, next_residual);
         }
-        LegInverse { q, residual }
+        LegInverse { q, residual, kinematics: kin }
     }
 }
 
-/// The damped least-squares step Jᵀ(JJᵀ + λ²I)⁻¹e.
-fn damped_step(j: &Matrix3<f64>, e: &Vector3<f64>) -> Vector3<f64> {
-    let jjt = j * j.transpose() + Matrix3::identity() * DAMPING;
+/// The damped least-squares solution Jᵀ(JJᵀ + λ²I)⁻¹e of J·x = e (`damping` = λ², > 0): bounded where
+/// J is singular (a straight leg). Zero if the system cannot be factored.
+pub fn damped_least_squares(j: &Matrix3<f64>, e: &Vector3<f64>, damping: f64) -> Vector3<f64> {
+    let jjt = j * j.transpose() + Matrix3::identity() * damping;
     jjt.cholesky().map_or(Vector3::zeros(), |c| j.transpose() * c.solve(e))
 }
 

@@ -33,7 +33,7 @@ mod terrain_spec;
 mod urdf;
 
 pub use error::{ModelError, ModelErrorKind};
-pub use inverse_kinematics::LegInverse;
+pub use inverse_kinematics::{damped_least_squares, LegInverse};
 pub use kinematics::{CompositeInertia, LegKinematics};
 pub use robot::{
     ActuatedJoint, Body, Collider, JointRole, LegChain, RobotModel, Shape, JOINT_COUNT, LEG_COUNT, LEG_NAMES,
