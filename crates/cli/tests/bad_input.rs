@@ -183,6 +183,7 @@ fn the_robot_commands_refuse_bad_input_before_joining_a_network() {
         (&["daemon", "--speed", "3.5"], &["forward", "3.5 m/s is outside [0, 2.7] m/s"]),
         (&["daemon", "--speed", "1", "--yaw-rate", "4"], &["yaw_rate", "4 rad/s is outside [-1, 1]"]),
         (&["daemon", "--rate", "5"], &["--rate", "5 Hz is outside [50, 2000]"]),
+        (&["daemon", "--body-height", "0.4"], &["--body-height", "0.4 m is outside [0.25, 0.34] m (refused, not clamped)"]),
         (&["daemon", "--network", "nosuch0"], &["--network nosuch0", "no IPv4 address"]),
         (&["daemon", "--listen", "10.1.2.3:7447"], &["--listen 10.1.2.3:7447", "127.0.0.1 only"]),
         (&["daemon", "--record", "run.txt"], &["--record", ".mcap or .jsonl"]),

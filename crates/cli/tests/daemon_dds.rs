@@ -227,11 +227,13 @@ fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
 const UNITREE_WALK_RATE: &str = "333.33333";
 
 /// The trot against unitree_mujoco, with the simulator and the daemon on a core each
-/// ([`pin_cores`]): 9 of 9 runs lasted the 20 s and lay down (10.00–10.03 m by unitree_mujoco's
-/// account); sharing the two cores, 9 of 28 (docs/daemon.md).
+/// ([`pin_cores`]), the COM carried at 0.31 m: 4 of 4 runs lasted the 20 s and lay down (10.06–10.10 m
+/// by unitree_mujoco's account), no calf nearer its extension stop than 0.33 rad. At the default
+/// 0.34 m the stance knees come within 0.02 rad of their stops at this speed and a run in CI ended
+/// with a calf past it (docs/daemon.md, "The body's height").
 #[test]
 fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s() {
-    let args = format!("--rate {UNITREE_WALK_RATE} --speed 0.5 --gait trot --duration 20");
+    let args = format!("--rate {UNITREE_WALK_RATE} --speed 0.5 --gait trot --duration 20 --body-height 0.31");
     let Some((headless, daemon, code, dir)) = against_unitree_mujoco("trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s", 32, &args, 27.0) else { return };
     assert!(code.starts_with("daemon 0"), "{code}");
     assert_eq!(headless["fell"], false, "{headless}");

@@ -85,6 +85,12 @@ pub struct DaemonArgs {
     /// Contact trust from the foot force sensors (Go2 EDU): 0 below LOW, 1 above HIGH (LowState units).
     #[arg(long, value_delimiter = ',', num_args = 2)]
     foot_force_trust: Option<Vec<f64>>,
+    /// Carry the COM this high over the ground while balancing and walking (m, on level ground; lower
+    /// on inclines, as in simulation), 0.25–0.34. Default: the controller's 0.34. Against
+    /// unitree_mujoco 0.31 keeps the knees off their stops at 0.5 m/s, but a 1.0 m/s trot needs 0.34
+    /// (docs/daemon.md).
+    #[arg(long)]
+    body_height: Option<f64>,
     /// Ignore the wireless remote.
     #[arg(long)]
     no_remote: bool,
@@ -96,6 +102,11 @@ pub struct DaemonArgs {
     #[arg(long)]
     summary: Option<PathBuf>,
 }
+
+/// The COM heights `--body-height` takes (m): from 0.25 (the lie-down, which the controller carries
+/// out, goes to 0.22) to the controller's default 0.34, above which the knees would walk at their
+/// extension stops (at 0.34 a 0.5 m/s walk on unitree_mujoco already rides them, docs/daemon.md).
+const BODY_HEIGHT_RANGE: [f64; 2] = [0.25, 0.34];
 
 fn parse_step(s: &str) -> Result<(f64, GaitId), String> {
     let (gait, at) = s.split_once(':').ok_or_else(|| format!("'{s}' is not GAIT:START"))?;
@@ -142,6 +153,12 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
     pilot.state_timeout = args.state_timeout / 1e3;
     pilot.remote = !args.no_remote;
     pilot.foot_force_trust = args.foot_force_trust.as_ref().map(|v| [v[0], v[1]]);
+    if let Some(h) = args.body_height {
+        if !(h.is_finite() && (BODY_HEIGHT_RANGE[0]..=BODY_HEIGHT_RANGE[1]).contains(&h)) {
+            return Err(input(format!("--body-height: {h} m is outside [{}, {}] m (refused, not clamped)", BODY_HEIGHT_RANGE[0], BODY_HEIGHT_RANGE[1])));
+        }
+        pilot.controller.body_height = h;
+    }
     let strategy = match &args.strategy {
         Some(path) => Some(MapStrategy::load(path, args.c, 1.0).map_err(|e| CliError::Input(format!("--strategy {e}")))?),
         None => None,
