@@ -226,15 +226,13 @@ fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
 /// (docs/daemon.md).
 const UNITREE_WALK_RATE: &str = "333.33333";
 
-/// The trot against unitree_mujoco, with the simulator and the daemon on a core each
-/// ([`pin_cores`]), the COM carried at 0.31 m: 4 of 4 runs lasted the 20 s and lay down (10.06–10.10 m
-/// by unitree_mujoco's account), no calf nearer its extension stop than 0.33 rad. At the default
-/// 0.34 m the stance knees come within 0.02 rad of their stops at this speed and a run in CI ended
-/// with a calf past it (docs/daemon.md, "The body's height").
-#[test]
-fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s() {
-    let args = format!("--rate {UNITREE_WALK_RATE} --speed 0.5 --gait trot --duration 20 --body-height 0.31");
-    let Some((headless, daemon, code, dir)) = against_unitree_mujoco("trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s", 32, &args, 27.0) else { return };
+/// A 20 s walk of `gait` at 0.5 m/s against unitree_mujoco, with the simulator and the daemon on a
+/// core each ([`pin_cores`]), at the daemon's defaults (at 0.5 m/s the COM is carried at 0.31 m): no
+/// fall, it stops and lies down, the true mean speed within 15 % of the command and the estimated
+/// distance within 10 % of the true one.
+fn walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s(test: &str, gait: &str) {
+    let args = format!("--rate {UNITREE_WALK_RATE} --speed 0.5 --gait {gait} --duration 20");
+    let Some((headless, daemon, code, dir)) = against_unitree_mujoco(test, 32, &args, 27.0) else { return };
     assert!(code.starts_with("daemon 0"), "{code}");
     assert_eq!(headless["fell"], false, "{headless}");
     assert_eq!(daemon["phase"], "done", "{daemon}");
@@ -243,6 +241,23 @@ fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s() {
     assert!((walked / 20.0 - 0.5).abs() <= 0.075, "true mean speed {:.2} m/s for 0.5 m/s", walked / 20.0);
     let estimated = daemon["distance"].as_f64().unwrap();
     assert!((estimated - walked).abs() <= 0.1 * walked, "estimated {estimated:.2} m, walked {walked:.2} m");
-    eprintln!("unitree_mujoco trot 0.5 m/s: walked {walked:.2} m (estimated {estimated:.2} m) in 20 s");
+    eprintln!("unitree_mujoco {gait} 0.5 m/s: walked {walked:.2} m (estimated {estimated:.2} m) in 20 s");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Measured with these settings (docs/daemon.md, "Speeds against unitree_mujoco"): 9 of 10 runs lasted
+/// the 20 s (10.06–10.26 m by unitree_mujoco's account); the one fault came 0.4 s into walking. At
+/// 0.34 m the stance knees come within 0.02 rad of their stops at this speed and a run in CI ended
+/// with a calf past it.
+#[test]
+fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s() {
+    walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s("trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s", "trot");
+}
+
+/// The walk starts as a trot for its first second (the pilot's rule): 7 of 7 runs lasted (9.76–9.85 m
+/// by unitree_mujoco's account); started as a walk from standing, 5 of 9 did, every one with a rear
+/// knee at its stop 0.3–0.7 s into walking.
+#[test]
+fn walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_walk() {
+    walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s("walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_walk", "walk");
 }

@@ -63,6 +63,9 @@ pub struct PilotConfig {
     pub foot_force_trust: Option<[f64; 2]>,
     /// Commands from the wireless remote.
     pub remote: bool,
+    /// The COM height carried while balancing and walking, by speed command (the controller's
+    /// `body_height` is not used once the pilot has taken over).
+    pub body_height: HeightBySpeed,
     /// The controller's settings (its `dt` is set to `period`).
     pub controller: ControllerConfig,
     /// The estimator's settings.
@@ -94,8 +97,44 @@ impl PilotConfig {
             state_timeout: 0.05,
             foot_force_trust: None,
             remote: true,
+            body_height: HeightBySpeed::GO2,
             controller,
             estimator: EstimatorConfig::default(),
+        }
+    }
+}
+
+/// The COM height over the ground (m, level ground; the controller lowers it on inclines) as a
+/// function of the speed command's magnitude: `slow[1]` at and below `slow[0]` m/s, `fast[1]` at and
+/// above `fast[0]` m/s, linear between.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeightBySpeed {
+    /// Speed (m/s) and height (m) at and below it.
+    pub slow: [f64; 2],
+    /// Speed (m/s) and height (m) at and above it.
+    pub fast: [f64; 2],
+}
+
+impl HeightBySpeed {
+    /// The Go2's, measured against unitree_mujoco (docs/daemon.md, "The body's height"): at 0.34 m a
+    /// 0.5 m/s walk rides the knees' extension stops (a leg's reach grows with its stride) and a
+    /// calf passed its stop in a 0.5 m/s trot; at 0.31 m a 1.0 m/s trot sinks, at 0.34 m it holds.
+    pub const GO2: HeightBySpeed = HeightBySpeed { slow: [0.5, 0.31], fast: [1.0, 0.34] };
+
+    /// One height at every speed.
+    pub const fn fixed(height: f64) -> HeightBySpeed {
+        HeightBySpeed { slow: [0.0, height], fast: [0.0, height] }
+    }
+
+    /// The height at `speed` (m/s, either sign).
+    pub fn at(&self, speed: f64) -> f64 {
+        let v = speed.abs();
+        if v <= self.slow[0] {
+            self.slow[1]
+        } else if v >= self.fast[0] {
+            self.fast[1]
+        } else {
+            self.slow[1] + (v - self.slow[0]) / (self.fast[0] - self.slow[0]) * (self.fast[1] - self.slow[1])
         }
     }
 }
@@ -202,8 +241,8 @@ pub struct Pilot {
     lie_from: f64,
     /// The pose held once lying (joint angles and the controller's last torques as feedforward).
     hold: Option<Hold>,
-    /// The body height commanded while it rises from where the stand-up left it to the controller's
-    /// (m, COM over the ground); `None` once there.
+    /// The body height commanded (m, COM over the ground): from where the stand-up left it towards
+    /// [`PilotConfig::body_height`] at [`HEIGHT_RATE`]; `None` before the take-over.
     height_command: Option<f64>,
     motion: Motion,
     walk_requested: bool,
@@ -223,10 +262,17 @@ pub struct Pilot {
     rest_since: Option<f64>,
 }
 
-/// How fast the body rises from the stand-up's height to the controller's after the take-over (m/s).
+/// How fast the body's height follows its target: from the stand-up's height after the take-over, and
+/// as the speed command changes (m/s).
 const HEIGHT_RATE: f64 = 0.1;
 /// The longest stop before lying down (s): a gait with a flight phase never has all feet down.
 const STOPPING_LIMIT: f64 = 2.0;
+/// A walk from standing starts as a trot for this long (s, from the start of walking), then turns
+/// into the walk (the FSM's trot → walk transition). Against unitree_mujoco a walk's first strides
+/// from standing let the body fall sideways towards the corner whose leg is lifted second (0.2 m/s
+/// by the simulator's own log); that leg then landed far out and straightened to its knee's stop in
+/// every run, and every walk fault came there, 0.3–0.4 s after the start (docs/daemon.md).
+const WALK_STARTS_AS_TROT: f64 = 1.0;
 /// How long the lowered body settles under the controller before the motors hold it (s).
 const LIE_DOWN_SETTLE: f64 = 0.3;
 /// How long the pilot waits for a usable LowState of a robot at rest (s).
@@ -252,7 +298,8 @@ impl Pilot {
         config.limits.check(&DriveCommand { forward: Some(config.start.forward), lateral: Some(config.start.lateral), yaw_rate: Some(config.start.yaw_rate), gait: None }).map_err(|e| format!("start command {e}"))?;
         let mut controller_config = config.controller;
         controller_config.dt = config.period;
-        let gait = config.start.gait.unwrap_or(GaitId::Trot);
+        // A walk starts as a trot (see WALK_STARTS_AS_TROT).
+        let gait = config.start.gait.filter(|g| *g != GaitId::Walk).unwrap_or(GaitId::Trot);
         let controller = LocomotionController::new(model, controller_config, gait).map_err(|e| format!("controller: {e}"))?;
         config.estimator.validate().map_err(|e| format!("estimator: {e}"))?;
         let limits = SafetyLimits::new(model, config.joint_margin, config.max_tilt_deg.to_radians(), config.state_timeout);
@@ -574,16 +621,21 @@ impl Pilot {
     }
 
     /// The height command: lowered to [`LIE_DOWN_HEIGHT`] over the lie-down's time while lying down,
-    /// otherwise one period nearer the controller's own (none once there).
+    /// otherwise one period nearer the target at the speed command.
     fn update_height_command(&mut self) {
         if self.phase == Phase::LieDown {
             let s = smoothstep((self.time - self.phase_start) / self.config.lie_down_time);
             self.height_command = Some(self.lie_from + s * (LIE_DOWN_HEIGHT - self.lie_from));
         } else if let Some(h) = self.height_command {
-            let target = self.controller.config().body_height;
+            let target = self.height_target();
             let step = HEIGHT_RATE * self.config.period;
-            self.height_command = ((target - h).abs() > step).then(|| h + step * (target - h).signum());
+            self.height_command = Some(if (target - h).abs() > step { h + step * (target - h).signum() } else { target });
         }
+    }
+
+    /// The height the body is carried at, at the speed command.
+    fn height_target(&self) -> f64 {
+        self.config.body_height.at(self.controller.speed_command())
     }
 
     /// Balance → walk → stopping → lie down, and the motion and gait handed to the controller.
@@ -593,7 +645,7 @@ impl Pilot {
             Phase::Balance if self.stop_requested => {
                 self.lie_down();
             }
-            Phase::Balance if in_phase >= self.config.balance_time && self.walk_requested && self.height_command.is_none() => {
+            Phase::Balance if in_phase >= self.config.balance_time && self.walk_requested && self.height_command == Some(self.height_target()) => {
                 self.controller.set_mode(Mode::Locomote);
                 self.walk_start = self.time;
                 self.enter(Phase::Walk);
@@ -626,6 +678,7 @@ impl Pilot {
                 (None, Some(s)) => s.pick(ground, yaw, forward.max(self.controller.speed_command()), self.time),
                 (None, None) => None,
             };
+            let picked = picked.map(|g| if g == GaitId::Walk && self.time - self.walk_start < WALK_STARTS_AS_TROT { GaitId::Trot } else { g });
             if let Some(g) = picked
                 && Some(g) != self.requested
             {
@@ -646,7 +699,7 @@ impl Pilot {
 
     /// The controller stands on all four feet and lowers the body (see [`Self::update_height_command`]).
     fn lie_down(&mut self) {
-        self.lie_from = self.height_command.unwrap_or(self.controller.config().body_height);
+        self.lie_from = self.height_command.unwrap_or_else(|| self.height_target());
         self.hold = None;
         self.controller.set_mode(Mode::Stand);
         self.enter(Phase::LieDown);
@@ -679,13 +732,28 @@ impl Pilot {
             t.velocity = [e.velocity.x, e.velocity.y, e.velocity.z];
             t.forward_speed = e.velocity.x * yaw.cos() + e.velocity.y * yaw.sin();
             t.incline_deg = e.ground.incline_along(yaw).to_degrees();
-            if matches!(self.phase, Phase::Balance | Phase::LieDown) {
-            self.controller.set_command(Command { body_height: self.height_command, ..Command::STAND });
-        }
-        if matches!(self.phase, Phase::Walk | Phase::Stopping) {
+            if matches!(self.phase, Phase::Walk | Phase::Stopping) {
                 t.distance += (p.x - self.last_xy[0]).hypot(p.y - self.last_xy[1]);
             }
             self.last_xy = [p.x, p.y];
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_body_height_follows_the_speed_between_its_two_points() {
+        let h = HeightBySpeed::GO2;
+        assert_eq!(h.at(0.0), 0.31);
+        assert_eq!(h.at(0.5), 0.31);
+        assert!((h.at(0.75) - 0.325).abs() < 1e-12);
+        assert!((h.at(-0.75) - 0.325).abs() < 1e-12, "backwards as forwards");
+        assert_eq!(h.at(1.0), 0.34);
+        assert_eq!(h.at(3.0), 0.34);
+        let fixed = HeightBySpeed::fixed(0.3);
+        assert!([0.0, 0.4, 2.0].iter().all(|v| fixed.at(*v) == 0.3));
     }
 }

@@ -52,3 +52,21 @@ fn lost_low_state_means_damping_within_50_ms_and_a_fault_exit() {
     assert!(ms <= 50.0 + 15.0, "damping {ms:.1} ms after the last LowState");
     assert!(ms >= 50.0, "damping {ms:.1} ms after the last LowState: not before the timeout");
 }
+
+/// A walk commanded from standing: it starts as a trot (the pilot's first second of walking) and
+/// turns into the walk, and at 0.5 m/s the body is carried at the Go2's slow height (COM 0.31 m).
+#[test]
+fn walks_at_0_5_m_s_from_a_trot_start_with_the_body_carried_at_the_slow_height() {
+    let (daemon, served) = local::run(local::scripted(GaitId::Walk, 0.5, 10.0), ServeConfig::default());
+    assert!(!daemon.fault, "{}", daemon.exit);
+    assert!(!served.fell, "{:?}", served.fall);
+    assert_eq!(daemon.gaits_walked, ["walk", "trot"], "a trot first, then the walk");
+    let v = local::mean_speed(&served.log, WALK_STARTS + 4.0, WALK_STARTS + 10.0);
+    assert!((v - 0.5).abs() <= 0.05, "true mean speed {v:.3} m/s for a 0.5 m/s walk");
+    let model = quadgait_control::ControllerModel::new(&quadgait_model::RobotModel::go2(), quadgait_control::ControllerConfig::default()).unwrap();
+    let expected = quadgait_robot::HeightBySpeed::GO2.at(0.5) - model.com_in_base.z;
+    let window: Vec<f64> = served.log.iter().filter(|s| s.t >= WALK_STARTS + 4.0 && s.t <= WALK_STARTS + 10.0).map(|s| s.pos[2]).collect();
+    let height = window.iter().sum::<f64>() / window.len() as f64;
+    eprintln!("walk 0.5 m/s: true mean speed {v:.3} m/s, base {height:.3} m (expected {expected:.3} m)");
+    assert!((height - expected).abs() <= 0.01, "base at {height:.3} m, the slow height puts it at {expected:.3} m");
+}

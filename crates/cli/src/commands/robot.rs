@@ -86,9 +86,9 @@ pub struct DaemonArgs {
     #[arg(long, value_delimiter = ',', num_args = 2)]
     foot_force_trust: Option<Vec<f64>>,
     /// Carry the COM this high over the ground while balancing and walking (m, on level ground; lower
-    /// on inclines, as in simulation), 0.25–0.34. Default: the controller's 0.34. Against
-    /// unitree_mujoco 0.31 keeps the knees off their stops at 0.5 m/s, but a 1.0 m/s trot needs 0.34
-    /// (docs/daemon.md).
+    /// on inclines, as in simulation), 0.25–0.34. Default: by the speed command, 0.31 at and below
+    /// 0.5 m/s rising to 0.34 at 1.0 m/s and above: against unitree_mujoco 0.31 keeps the knees off
+    /// their stops at 0.5 m/s, but a 1.0 m/s trot needs 0.34 (docs/daemon.md).
     #[arg(long)]
     body_height: Option<f64>,
     /// Ignore the wireless remote.
@@ -157,7 +157,7 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
         if !(h.is_finite() && (BODY_HEIGHT_RANGE[0]..=BODY_HEIGHT_RANGE[1]).contains(&h)) {
             return Err(input(format!("--body-height: {h} m is outside [{}, {}] m (refused, not clamped)", BODY_HEIGHT_RANGE[0], BODY_HEIGHT_RANGE[1])));
         }
-        pilot.controller.body_height = h;
+        pilot.body_height = quadgait_robot::HeightBySpeed::fixed(h);
     }
     let strategy = match &args.strategy {
         Some(path) => Some(MapStrategy::load(path, args.c, 1.0).map_err(|e| CliError::Input(format!("--strategy {e}")))?),
