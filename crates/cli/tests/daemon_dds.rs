@@ -226,38 +226,45 @@ fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
 /// (docs/daemon.md).
 const UNITREE_WALK_RATE: &str = "333.33333";
 
-/// A 20 s walk of `gait` at 0.5 m/s against unitree_mujoco, with the simulator and the daemon on a
-/// core each ([`pin_cores`]), at the daemon's defaults (at 0.5 m/s the COM is carried at 0.31 m): no
-/// fall, it stops and lies down, the true mean speed within 15 % of the command and the estimated
-/// distance within 10 % of the true one.
-fn walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s(test: &str, gait: &str) {
-    let args = format!("--rate {UNITREE_WALK_RATE} --speed 0.5 --gait {gait} --duration 20");
+/// A 20 s walk of `gait` at `speed` against unitree_mujoco, with the simulator and the daemon on a
+/// core each ([`pin_cores`]), at the daemon's defaults: no fall, it stops and lies down, the true mean
+/// speed within 15 % of the command and the estimated distance within 10 % of the true one.
+fn walks_the_unitree_mujoco_go2_for_20_s(test: &str, gait: &str, speed: f64) {
+    let args = format!("--rate {UNITREE_WALK_RATE} --speed {speed} --gait {gait} --duration 20");
     let Some((headless, daemon, code, dir)) = against_unitree_mujoco(test, 32, &args, 27.0) else { return };
     assert!(code.starts_with("daemon 0"), "{code}");
     assert_eq!(headless["fell"], false, "{headless}");
     assert_eq!(daemon["phase"], "done", "{daemon}");
     // unitree_mujoco's own account of the base: the stand-up and the stop move it by centimetres.
     let walked = headless["distance_x"].as_f64().unwrap();
-    assert!((walked / 20.0 - 0.5).abs() <= 0.075, "true mean speed {:.2} m/s for 0.5 m/s", walked / 20.0);
+    assert!((walked / 20.0 - speed).abs() <= 0.15 * speed, "true mean speed {:.2} m/s for {speed} m/s", walked / 20.0);
     let estimated = daemon["distance"].as_f64().unwrap();
     assert!((estimated - walked).abs() <= 0.1 * walked, "estimated {estimated:.2} m, walked {walked:.2} m");
-    eprintln!("unitree_mujoco {gait} 0.5 m/s: walked {walked:.2} m (estimated {estimated:.2} m) in 20 s");
+    eprintln!("unitree_mujoco {gait} {speed} m/s: walked {walked:.2} m (estimated {estimated:.2} m) in 20 s");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Measured with these settings (docs/daemon.md, "Speeds against unitree_mujoco"): 9 of 10 runs lasted
-/// the 20 s (10.06–10.26 m by unitree_mujoco's account); the one fault came 0.4 s into walking. At
-/// 0.34 m the stance knees come within 0.02 rad of their stops at this speed and a run in CI ended
-/// with a calf past it.
+/// With the daemon's defaults (docs/daemon.md, "Speeds against unitree_mujoco") 5 of 5 runs lasted
+/// the 20 s (10.27–10.30 m by unitree_mujoco's account); before the pilot held the COM over the feet
+/// while standing, 9 of 10 (one fault 0.4 s into walking, after the first step's sideways lurch).
 #[test]
 fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s() {
-    walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s("trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s", "trot");
+    walks_the_unitree_mujoco_go2_for_20_s("trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s", "trot", 0.5);
 }
 
-/// The walk starts as a trot for its first second (the pilot's rule): 7 of 7 runs lasted (9.76–9.85 m
-/// by unitree_mujoco's account); started as a walk from standing, 5 of 9 did, every one with a rear
-/// knee at its stop 0.3–0.7 s into walking.
+/// The body carried at 0.34 m from the start (the height of the speed asked for): 9 of 10 runs lasted
+/// (19.96–20.05 m); the fault came 16.3 s in with fresh states, a rear calf past its extension stop
+/// (at this speed the stance knees ride their stops).
+#[test]
+fn trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s() {
+    walks_the_unitree_mujoco_go2_for_20_s("trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s", "trot", 1.0);
+}
+
+/// The walk starts as a trot for its first second (the pilot's rule): with the daemon's defaults 2 of
+/// 3 runs lasted (9.89–10.00 m; the fault 14.8 s in, after a burst of stale LowStates), and 10 of 10
+/// before the COM was held over the feet while standing; started as a walk from standing, 5 of 9,
+/// every one with a rear knee at its stop 0.3–0.7 s into walking.
 #[test]
 fn walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_walk() {
-    walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s("walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_walk", "walk");
+    walks_the_unitree_mujoco_go2_for_20_s("walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_walk", "walk", 0.5);
 }

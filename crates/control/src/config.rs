@@ -187,6 +187,12 @@ pub struct ControllerConfig {
     pub pitch_integral_limit: f64,
     /// The MPC body's rotational inertia. Default: the trunk plus a quarter of the legs.
     pub inertia: InertiaModel,
+    /// While standing, hold the COM over the centre of the four feet (the position reference moves
+    /// there) instead of where it was when standing began. Both trot diagonals then pass under the
+    /// COM when walking starts; the Go2's COM sits ~2 cm ahead of its hips' centre, and a trot's first
+    /// stance on one diagonal pushed the body sideways and back at 0.2 m/s. Default false (the
+    /// simulator's studies were measured without it); the robot daemon sets it.
+    pub stand_over_feet: bool,
 }
 
 fn default_weights() -> [MpcWeights; 5] {
@@ -214,6 +220,7 @@ impl Default for ControllerConfig {
             gravity: 9.81,
             pitch_integral_gain: 2.0,
             pitch_integral_limit: 0.2,
+            stand_over_feet: false,
             inertia: InertiaModel::Trunk { leg_fraction: 0.25 },
         }
     }

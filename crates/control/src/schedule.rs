@@ -57,6 +57,10 @@ impl LocomotionController {
         s.last_contacts = contacts;
 
         let velocity_command = ground_velocity(ground, com.x, com.y, rpy.2, s.speed, s.command.lateral_speed);
+        if s.mode == Mode::Stand && config.stand_over_feet {
+            let centre = s.feet_world.iter().sum::<Vector3<f64>>() / LEG_COUNT as f64;
+            s.desired_xy = Some([centre.x, centre.y]);
+        }
         let [mut dx, mut dy] = s.desired_xy.unwrap_or([com.x, com.y]);
         dx += velocity_command.x * dt;
         dy += velocity_command.y * dt;

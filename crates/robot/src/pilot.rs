@@ -77,7 +77,7 @@ impl PilotConfig {
     pub fn at_rate(rate: f64) -> PilotConfig {
         // The MPC solves on its own thread (see `mpc_thread`), so it keeps the faster solver cache per
         // contact pattern (its setups allocate, off the loop).
-        let controller = ControllerConfig { dt: 1.0 / rate, ..ControllerConfig::default() };
+        let controller = ControllerConfig { dt: 1.0 / rate, stand_over_feet: true, ..ControllerConfig::default() };
         PilotConfig {
             period: 1.0 / rate,
             stand_up_time: 2.0,
@@ -633,9 +633,13 @@ impl Pilot {
         }
     }
 
-    /// The height the body is carried at, at the speed command.
+    /// The height the body is carried at: that of the faster of the speed asked for and the ramped
+    /// speed command, so that the body is up before it speeds up and comes down only once it has
+    /// slowed. (Rising with the ramped speed, from 0.31 to 0.34 m between 0.5 and 1.0 m/s,
+    /// unitree_mujoco's Go2 sank instead in 2 of 7 trots at 1.0 m/s; docs/daemon.md.)
     fn height_target(&self) -> f64 {
-        self.config.body_height.at(self.controller.speed_command())
+        let asked = if self.phase == Phase::Stopping { 0.0 } else { self.motion.forward };
+        self.config.body_height.at(asked.abs().max(self.controller.speed_command().abs()))
     }
 
     /// Balance → walk → stopping → lie down, and the motion and gait handed to the controller.

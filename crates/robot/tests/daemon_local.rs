@@ -70,3 +70,22 @@ fn walks_at_0_5_m_s_from_a_trot_start_with_the_body_carried_at_the_slow_height()
     eprintln!("walk 0.5 m/s: true mean speed {v:.3} m/s, base {height:.3} m (expected {expected:.3} m)");
     assert!((height - expected).abs() <= 0.01, "base at {height:.3} m, the slow height puts it at {expected:.3} m");
 }
+
+/// Standing, the pilot holds the COM over the centre of the feet, so a trot's first stance on one
+/// diagonal does not throw the body sideways: in quadgait's simulator the true sideways speed in the
+/// first seconds of a 1.0 m/s trot stays under 0.15 m/s; held where the stand-up left it (the
+/// controller's default), the same start reaches 0.2 m/s (docs/daemon.md, "The first step").
+#[test]
+fn a_trot_from_standing_starts_without_a_sideways_lurch() {
+    let largest_sideways = |over_feet: bool| {
+        let mut config = local::scripted(GaitId::Trot, 1.0, 3.0);
+        config.pilot.controller.stand_over_feet = over_feet;
+        let (daemon, served) = local::run(config, ServeConfig::default());
+        assert!(!daemon.fault, "{}", daemon.exit);
+        served.log.iter().filter(|s| s.t >= 3.0 && s.t <= 6.0).map(|s| s.vel[1].abs()).fold(0.0, f64::max)
+    };
+    let (centred, left) = (largest_sideways(true), largest_sideways(false));
+    eprintln!("largest sideways speed in the trot's start: {centred:.3} m/s over the feet, {left:.3} m/s where the stand-up left it");
+    assert!(centred < 0.15, "{centred:.3} m/s sideways with the COM over the feet");
+    assert!(left > 0.15, "{left:.3} m/s sideways where the stand-up left it (the case the setting is for)");
+}
