@@ -252,7 +252,7 @@ fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s() {
     walks_the_unitree_mujoco_go2_for_20_s("trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s", "trot", 0.5);
 }
 
-/// The body carried at 0.34 m from the start (the height of the speed asked for): 9 of 10 runs lasted
+/// The body carried at 0.34 m from the start (the height of the speed asked for): 12 of 13 runs lasted
 /// (19.96–20.05 m); the fault came 16.3 s in with fresh states, a rear calf past its extension stop
 /// (at this speed the stance knees ride their stops).
 #[test]
@@ -260,8 +260,8 @@ fn trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s() {
     walks_the_unitree_mujoco_go2_for_20_s("trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s", "trot", 1.0);
 }
 
-/// The walk starts as a trot for its first second (the pilot's rule): with the daemon's defaults 2 of
-/// 3 runs lasted (9.89–10.00 m; the fault 14.8 s in, after a burst of stale LowStates), and 10 of 10
+/// The walk starts as a trot for its first second (the pilot's rule): with the daemon's defaults 5 of
+/// 6 runs lasted (9.89–10.00 m; the fault 14.8 s in, after a burst of stale LowStates), and 10 of 10
 /// before the COM was held over the feet while standing; started as a walk from standing, 5 of 9,
 /// every one with a rear knee at its stop 0.3–0.7 s into walking.
 #[test]
