@@ -189,8 +189,9 @@ pub struct ControllerConfig {
     pub inertia: InertiaModel,
     /// While standing, hold the COM over the centre of the four feet (the position reference moves
     /// there) instead of where it was when standing began. Both trot diagonals then pass under the
-    /// COM when walking starts; the Go2's COM sits ~2 cm ahead of its hips' centre, and a trot's first
-    /// stance on one diagonal pushed the body sideways and back at 0.2 m/s. Default false (the
+    /// COM when walking starts; the stand-up left it off the centre of the feet (3.7 cm behind it in
+    /// quadgait's simulator), and a trot's first stance on one diagonal pushed the body sideways and
+    /// back at 0.2 m/s (docs/daemon.md, "The first step"). Default false (the
     /// simulator's studies were measured without it); the robot daemon sets it.
     pub stand_over_feet: bool,
 }

@@ -8,7 +8,7 @@ use quadgait_gait_core::GaitId;
 use quadgait_model::RobotModel;
 use quadgait_robot::daemon::{Daemon, DaemonConfig, DaemonSummary};
 use quadgait_robot::local_link;
-use quadgait_robot::sim_serve::{serve, ServeConfig, ServeSummary, SimServer};
+use quadgait_robot::sim_serve::{serve, ServeConfig, ServeSummary, SimServer, TruthSample};
 use quadgait_robot::{Motion, PilotConfig};
 
 /// A scripted daemon: `gait` at `speed` for `walk` seconds, lock-step unless `config` says otherwise.
@@ -43,8 +43,13 @@ pub fn run(daemon: DaemonConfig, serve_config: ServeConfig) -> (DaemonSummary, S
     (summary, served)
 }
 
-/// Mean true forward speed over [from, to] (s) of the server's log.
-pub fn mean_speed(log: &[quadgait_robot::sim_serve::TruthSample], from: f64, to: f64) -> f64 {
-    let window: Vec<f64> = log.iter().filter(|s| s.t >= from && s.t <= to).map(|s| s.vel[0]).collect();
+/// Mean of `value` over the samples in [from, to] (s) of the server's log.
+pub fn mean_of(log: &[TruthSample], from: f64, to: f64, value: impl Fn(&TruthSample) -> f64) -> f64 {
+    let window: Vec<f64> = log.iter().filter(|s| s.t >= from && s.t <= to).map(value).collect();
     window.iter().sum::<f64>() / window.len() as f64
+}
+
+/// Mean true forward speed over [from, to] (s) of the server's log.
+pub fn mean_speed(log: &[TruthSample], from: f64, to: f64) -> f64 {
+    mean_of(log, from, to, |s| s.vel[0])
 }
