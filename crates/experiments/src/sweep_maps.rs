@@ -72,15 +72,15 @@ fn row_cot(r: &SweepRow, energy: Energy) -> Result<f64, String> {
 }
 
 /// The incline-map trials of a sweep's rows, with the CoT of `energy`: uniform ones on `flat` and
-/// `slope:DEG`, crossing ones on level ground onto an incline ([`crate::sweep::crossing_terrain`]); an
+/// `slope:DEG`, crossing ones from one incline onto another ([`crate::sweep::crossing_terrain`]); an
 /// error naming the trial's terrain for any other.
 pub fn incline_trials(rows: &[SweepRow], energy: Energy) -> Result<Vec<InclineTrial>, String> {
     rows.iter()
         .map(|r| {
             let (incline, crossing) = match (terrain_incline(&r.key.terrain), terrain_crossing(&r.key.terrain)) {
-                (Some(i), _) => (i, false),
-                (None, Some(i)) => (i, true),
-                (None, None) => return Err(format!("terrain '{}': an incline map is swept on flat, slope:DEG and level-onto-incline (sections:D/0,L/DEG) terrains only", r.key.terrain)),
+                (Some(i), _) => (i, None),
+                (None, Some((from, onto))) => (onto, Some(from)),
+                (None, None) => return Err(format!("terrain '{}': an incline map is swept on flat, slope:DEG and incline-onto-incline (sections:D/FROM,L/DEG) terrains only", r.key.terrain)),
             };
             Ok(InclineTrial { incline, gait: r.key.gait, speed: r.key.speed, mean_speed: r.mean_speed, cot: row_cot(r, energy)?, stb: r.stb, failed: !r.success, crossing })
         })

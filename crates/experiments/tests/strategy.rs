@@ -4,7 +4,7 @@ use quadgait_harness::{Actuators, StateSource};
 use std::sync::atomic::AtomicBool;
 
 use quadgait_experiments::strategy::{run_course, run_strategy, strategy_result, strategy_speeds, table, Course, CourseConfig, Method, SpeedPlan, SpeedStep, StrategyMaps, StrategyPlan, TerrainSensing};
-use quadgait_gait_core::{GaitId, GaitMap, InclineMap, MapCell, TerrainClass};
+use quadgait_gait_core::{GaitId, GaitMap, GaitSet, InclineMap, MapCell, TerrainClass};
 use quadgait_model::{RobotModel, TerrainSpec};
 
 /// A hand-made map: on flat, trot below 1 m/s and trot-run above; on slopes, trot.
@@ -101,7 +101,7 @@ fn an_interrupted_experiment_resumes_from_its_journal_with_the_same_result() {
 /// A hand-made incline map (c = 0.5): level ground trot at 0.5 m/s and trot-run at 1.5; on 10° either
 /// way, trot at both speeds.
 fn incline_maps() -> StrategyMaps {
-    let e = |gait| MapCell { gait, eligible: true };
+    let e = |gait| MapCell::eligible(gait, GaitSet::EMPTY);
     let mut m = InclineMap::new(&[-10.0, 0.0, 10.0], &[0.5], &[0.5, 1.5]).unwrap();
     m.insert(0.5, -10.0, &[e(GaitId::Trot), e(GaitId::Trot)]).unwrap();
     m.insert(0.5, 0.0, &[e(GaitId::Trot), e(GaitId::TrotRun)]).unwrap();

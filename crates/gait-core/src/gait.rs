@@ -115,6 +115,62 @@ impl FromStr for GaitId {
     }
 }
 
+/// A set of gaits (at most the five), allocation-free: the gaits eligible in a map cell, say.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct GaitSet(u8);
+
+impl GaitSet {
+    /// The empty set.
+    pub const EMPTY: GaitSet = GaitSet(0);
+
+    /// The set holding `gait` alone.
+    pub const fn of(gait: GaitId) -> GaitSet {
+        GaitSet(1 << gait as u8)
+    }
+
+    /// This set with `gait` added.
+    pub const fn with(self, gait: GaitId) -> GaitSet {
+        GaitSet(self.0 | 1 << gait as u8)
+    }
+
+    /// True if `gait` is in the set.
+    pub const fn contains(self, gait: GaitId) -> bool {
+        self.0 & (1 << gait as u8) != 0
+    }
+
+    /// True if the set holds no gait.
+    pub const fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// The gaits of the set in id order.
+    pub fn iter(self) -> impl Iterator<Item = GaitId> {
+        GaitId::ALL.into_iter().filter(move |&g| self.contains(g))
+    }
+}
+
+impl FromIterator<GaitId> for GaitSet {
+    fn from_iter<I: IntoIterator<Item = GaitId>>(gaits: I) -> GaitSet {
+        gaits.into_iter().fold(GaitSet::EMPTY, GaitSet::with)
+    }
+}
+
+/// A list of gait names, in id order.
+#[cfg(feature = "serde")]
+impl serde::Serialize for GaitSet {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.iter())
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for GaitSet {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let gaits: heapless::Vec<GaitId, 5> = heapless::Vec::deserialize(d)?;
+        Ok(gaits.into_iter().collect())
+    }
+}
+
 #[cfg(feature = "serde")]
 impl serde::Serialize for GaitId {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {

@@ -11,7 +11,7 @@
 
 use heapless::Vec;
 
-use crate::gait::GaitId;
+use crate::gait::{GaitId, GaitSet};
 use crate::gait_map::MapError;
 
 /// Most swept inclines an incline map holds.
@@ -27,14 +27,52 @@ const MAX_CELLS: usize = MAX_ROWS * MAX_INCLINE_MAP_SPEEDS;
 /// Two values of c or of an incline closer than this are the same.
 const TOLERANCE: f64 = 1e-9;
 
-/// One cell of an incline map: the gait, and whether it was eligible in the sweep.
+/// One cell of an incline map: the gait, whether it was eligible in the sweep, and every gait that was.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct MapCell {
     /// The gait chosen in the cell.
     pub gait: GaitId,
     /// False if no gait was eligible in the cell and `gait` is its fallback.
     pub eligible: bool,
+    /// Every gait eligible in the cell, `gait` among them (empty in a fallback cell). A
+    /// [`GaitSelector`](crate::GaitSelector) keeps its gait across a change of incline while the gait
+    /// is in this set.
+    pub eligible_gaits: GaitSet,
+}
+
+impl MapCell {
+    /// A cell whose chosen `gait` was eligible, with the other eligible gaits `others` (`gait` is added).
+    pub fn eligible(gait: GaitId, others: GaitSet) -> MapCell {
+        MapCell { gait, eligible: true, eligible_gaits: others.with(gait) }
+    }
+
+    /// A cell where no gait was eligible, holding the fallback `gait`.
+    pub fn fallback(gait: GaitId) -> MapCell {
+        MapCell { gait, eligible: false, eligible_gaits: GaitSet::EMPTY }
+    }
+}
+
+/// `{"gait", "eligible", "eligible_gaits": [..]}`; a cell without `eligible_gaits` (a map written before
+/// the field) reads as holding its own gait alone if eligible; a cell whose set disagrees with `eligible`
+/// (holds its gait though a fallback, or lacks it though eligible) is refused.
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for MapCell {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Raw {
+            gait: GaitId,
+            eligible: bool,
+            eligible_gaits: Option<GaitSet>,
+        }
+        let raw = Raw::deserialize(d)?;
+        let set = raw.eligible_gaits.unwrap_or(if raw.eligible { GaitSet::of(raw.gait) } else { GaitSet::EMPTY });
+        if set.contains(raw.gait) != raw.eligible || (!raw.eligible && !set.is_empty()) {
+            return Err(serde::de::Error::custom(format_args!("cell of {}: eligible_gaits must hold the cell's gait if it is eligible and be empty if it is a fallback", raw.gait)));
+        }
+        Ok(MapCell { gait: raw.gait, eligible: raw.eligible, eligible_gaits: set })
+    }
 }
 
 /// The answer of an incline-map query.
@@ -44,6 +82,8 @@ pub struct Selection {
     pub gait: GaitId,
     /// False if the cell holds a fallback (no gait was eligible there).
     pub eligible: bool,
+    /// Every gait eligible in the cell.
+    pub eligible_gaits: GaitSet,
     /// The index of the swept incline used.
     pub incline_index: usize,
     /// The index of the swept speed used.
@@ -119,7 +159,7 @@ impl InclineMap {
             map.coefficients.push(c).map_err(|_| MapError::TooManyInclineMapCoefficients(coefficients.len()))?;
         }
         let rows = map.coefficients.len() * map.inclines.len();
-        let placeholder = MapCell { gait: GaitId::Trot, eligible: false };
+        let placeholder = MapCell::fallback(GaitId::Trot);
         // Cannot fail: the counts are within the capacities checked above.
         let _ = map.cells.resize(rows * map.speeds.len(), placeholder);
         let _ = map.filled.resize(rows, false);
@@ -222,7 +262,7 @@ impl InclineMap {
         let cell = self.cell(c, incline_index, speed_index)?;
         let (lo, hi) = (self.inclines[0], self.inclines[self.inclines.len() - 1]);
         let outside = incline < lo - TOLERANCE || incline > hi + TOLERANCE || speed > self.speeds[self.speeds.len() - 1] + TOLERANCE || speed < self.speeds[0] - TOLERANCE;
-        Ok(Selection { gait: cell.gait, eligible: cell.eligible, incline_index, speed_index, outside })
+        Ok(Selection { gait: cell.gait, eligible: cell.eligible, eligible_gaits: cell.eligible_gaits, incline_index, speed_index, outside })
     }
 }
 
@@ -326,14 +366,14 @@ mod tests {
     use GaitId::*;
 
     fn cell(gait: GaitId) -> MapCell {
-        MapCell { gait, eligible: true }
+        MapCell::eligible(gait, GaitSet::EMPTY)
     }
 
     fn sample() -> InclineMap {
         let mut m = InclineMap::new(&[-10.0, 0.0, 10.0], &[0.5], &[0.5, 1.5]).unwrap();
         m.insert(0.5, -10.0, &[cell(Walk), cell(Trot)]).unwrap();
         m.insert(0.5, 0.0, &[cell(Trot), cell(TrotRun)]).unwrap();
-        m.insert(0.5, 10.0, &[cell(Trot), MapCell { gait: Trot, eligible: false }]).unwrap();
+        m.insert(0.5, 10.0, &[cell(Trot), MapCell::fallback(Trot)]).unwrap();
         m
     }
 

@@ -47,7 +47,7 @@ mod selector;
 mod transition;
 
 pub use fsm::{Action, ActionPlan, GaitFsm};
-pub use gait::{Gait, GaitError, GaitId, GaitPeriods, UnknownGait, GAIT_NAMES};
+pub use gait::{Gait, GaitError, GaitId, GaitPeriods, GaitSet, UnknownGait, GAIT_NAMES};
 pub use leg::{Contact, Leg, LegContacts, LEG_COUNT};
 pub use gait_map::{GaitMap, MapError, TerrainClass, MAX_MAP_C_VALUES, MAX_MAP_SPEEDS, MAX_MAP_TERRAINS};
 pub use incline_map::{InclineMap, MapCell, Selection, MAX_INCLINE_MAP_C_VALUES, MAX_INCLINE_MAP_SPEEDS, MAX_MAP_INCLINES};

@@ -6,6 +6,14 @@
 //! gone past the midpoint by `speed_margin`; a new cell's gait is requested only once `min_dwell` has
 //! passed since the last change (the first selection is immediate). Noise in the ground estimate or
 //! the speed command smaller than the margins changes nothing.
+//!
+//! **A change of incline keeps the gait while it stays eligible.** When only the row changes (the
+//! ground's incline, at the same speed column), the gait wanted stays the one wanted before if it is
+//! among the new cell's eligible gaits ([`MapCell::eligible_gaits`](crate::MapCell::eligible_gaits)),
+//! and becomes the cell's gait only if it is not. A change of speed column always wants the cell's
+//! gait (its lowest J_e). A switch at a corner of the terrain is a risk no sweep trial measured (every
+//! trial holds one gait), and the corners are where the strategy's falls were: switching there only to
+//! stay eligible trades some J_e on the incline for not changing gait on the corner.
 
 use crate::gait::GaitId;
 use crate::gait_map::MapError;
@@ -42,6 +50,8 @@ pub struct SelectorCounts {
     pub fallback_entries: u32,
     /// Times a query went beyond the swept inclines or speeds, the first included.
     pub outside_entries: u32,
+    /// Changes of incline row that kept the gait (still eligible) where the new cell's gait differs.
+    pub kept: u32,
 }
 
 /// One update's answer.
@@ -68,7 +78,10 @@ pub struct GaitSelector {
 struct Held {
     incline_index: usize,
     speed_index: usize,
+    /// The gait being walked.
     gait: GaitId,
+    /// The gait wanted in the current cell (the cell's, or the one kept across a change of incline).
+    want: GaitId,
     since: f64,
     selection: Selection,
     held: bool,
@@ -112,7 +125,7 @@ impl GaitSelector {
         let Some(mut held) = self.state else {
             self.counts.fallback_entries += u32::from(!query.eligible);
             self.counts.outside_entries += u32::from(query.outside);
-            let held = Held { incline_index: query.incline_index, speed_index: query.speed_index, gait: query.gait, since: t, selection: query, held: false };
+            let held = Held { incline_index: query.incline_index, speed_index: query.speed_index, gait: query.gait, want: query.gait, since: t, selection: query, held: false };
             self.state = Some(held);
             return Ok(SelectorStep { gait: query.gait, changed: false, selection: query });
         };
@@ -122,15 +135,18 @@ impl GaitSelector {
         if (ii, si) != (held.incline_index, held.speed_index) {
             self.counts.fallback_entries += u32::from(!selection.eligible && held.selection.eligible);
             held.held = false;
+            let keep = si == held.speed_index && selection.eligible_gaits.contains(held.want);
+            self.counts.kept += u32::from(keep && held.want != selection.gait);
+            held.want = if keep { held.want } else { selection.gait };
         }
         self.counts.outside_entries += u32::from(selection.outside && !held.selection.outside);
         held.incline_index = ii;
         held.speed_index = si;
         held.selection = selection;
         let mut changed = false;
-        if selection.gait != held.gait {
+        if held.want != held.gait {
             if t - held.since >= self.config.min_dwell {
-                held.gait = selection.gait;
+                held.gait = held.want;
                 held.since = t;
                 self.counts.switches += 1;
                 changed = true;
@@ -147,16 +163,17 @@ impl GaitSelector {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::gait::GaitSet;
     use crate::incline_map::MapCell;
     use GaitId::*;
 
     /// Inclines −10, 0, 10°; speeds 0.5, 1.5 m/s: walk/trot downhill, trot/trot-run level, trot/trot uphill.
     fn map() -> InclineMap {
-        let e = |gait| MapCell { gait, eligible: true };
+        let e = |gait| MapCell::eligible(gait, GaitSet::EMPTY);
         let mut m = InclineMap::new(&[-10.0, 0.0, 10.0], &[0.5], &[0.5, 1.5]).unwrap();
         m.insert(0.5, -10.0, &[e(Walk), e(Trot)]).unwrap();
         m.insert(0.5, 0.0, &[e(Trot), e(TrotRun)]).unwrap();
-        m.insert(0.5, 10.0, &[e(Trot), MapCell { gait: Trot, eligible: false }]).unwrap();
+        m.insert(0.5, 10.0, &[e(Trot), MapCell::fallback(Trot)]).unwrap();
         m
     }
 
@@ -186,7 +203,35 @@ mod tests {
         assert_eq!(s.update(&m, 3.0, -4.0, 1.5).unwrap().selection.incline_index, 0);
         let level = s.update(&m, 3.1, -3.4, 1.5).unwrap();
         assert_eq!((level.selection.incline_index, level.gait, level.changed), (1, TrotRun, true));
-        assert_eq!(s.counts(), SelectorCounts { switches: 2, held: 1, fallback_entries: 0, outside_entries: 0 });
+        assert_eq!(s.counts(), SelectorCounts { switches: 2, held: 1, fallback_entries: 0, outside_entries: 0, kept: 0 });
+    }
+
+    #[test]
+    fn a_change_of_incline_keeps_a_gait_that_stays_eligible_and_a_change_of_speed_does_not() {
+        // As `map()`, but on the descent at 1.5 m/s trot-run is eligible too (trot has the lower J_e).
+        let mut m = map();
+        m.insert(0.5, -10.0, &[MapCell::eligible(Walk, GaitSet::of(Trot)), MapCell::eligible(Trot, GaitSet::of(TrotRun))]).unwrap();
+        let mut s = GaitSelector::new(SelectorConfig::default(), 0.5).unwrap();
+        assert_eq!(s.update(&m, 0.0, 0.0, 1.5).unwrap().gait, TrotRun);
+        // Onto the descent: trot-run stays (no switch on the corner), though the cell's gait is trot.
+        for i in 1..50 {
+            let step = s.update(&m, 0.1 * f64::from(i), -9.0, 1.5).unwrap();
+            assert_eq!((step.gait, step.selection.gait, step.changed), (TrotRun, Trot, false), "tick {i}");
+        }
+        // The command drops to 0.5 m/s on the descent: a new column, its gait walk (trot-run is not
+        // eligible there, and a speed change takes the cell's gait whatever is eligible).
+        let slow = s.update(&m, 5.0, -9.0, 0.5).unwrap();
+        assert_eq!((slow.gait, slow.changed), (Walk, true));
+        // Back onto level ground at 0.5 m/s: walk is not eligible there (trot is, alone): trot.
+        assert_eq!(s.update(&m, 7.0, 0.0, 0.5).unwrap().gait, Trot);
+        // Up onto the 10° climb at 0.5 m/s: trot is eligible there, the cell's gait too: nothing kept.
+        assert_eq!(s.update(&m, 9.0, 9.0, 0.5).unwrap().gait, Trot);
+        assert_eq!(s.counts(), SelectorCounts { switches: 2, held: 0, fallback_entries: 0, outside_entries: 0, kept: 1 });
+        // A gait kept across a change of incline is dropped for a fallback cell: up at 1.5 m/s the
+        // cell holds no eligible gait, and the fallback (trot) is wanted.
+        let mut s = GaitSelector::new(SelectorConfig { min_dwell: 0.0, ..SelectorConfig::default() }, 0.5).unwrap();
+        s.update(&m, 0.0, 0.0, 1.5).unwrap();
+        assert_eq!(s.update(&m, 1.0, 9.0, 1.5).unwrap().gait, Trot);
     }
 
     #[test]
@@ -198,7 +243,7 @@ mod tests {
             let step = s.update(&m, f64::from(i), 12.0, 1.5).unwrap();
             assert!(!step.selection.eligible && step.selection.outside);
         }
-        assert_eq!(s.counts(), SelectorCounts { switches: 0, held: 0, fallback_entries: 1, outside_entries: 1 });
+        assert_eq!(s.counts(), SelectorCounts { switches: 0, held: 0, fallback_entries: 1, outside_entries: 1, kept: 0 });
         assert!(GaitSelector::new(SelectorConfig { min_dwell: -1.0, ..SelectorConfig::default() }, 0.5).is_err());
     }
 }

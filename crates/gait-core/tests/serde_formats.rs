@@ -43,14 +43,21 @@ fn gaits_deserialise_only_when_valid() {
 
 #[test]
 fn an_incline_map_round_trips_and_a_missing_row_is_refused() {
-    use quadgait_gait_core::{InclineMap, MapCell};
+    use quadgait_gait_core::{GaitSet, InclineMap, MapCell};
     let mut m = InclineMap::new(&[-10.0, 0.0], &[0.5], &[0.5, 1.5]).unwrap();
-    m.insert(0.5, -10.0, &[MapCell { gait: GaitId::Walk, eligible: true }, MapCell { gait: GaitId::Trot, eligible: false }]).unwrap();
-    m.insert(0.5, 0.0, &[MapCell { gait: GaitId::Trot, eligible: true }; 2]).unwrap();
+    m.insert(0.5, -10.0, &[MapCell::eligible(GaitId::Walk, GaitSet::of(GaitId::Trot)), MapCell::fallback(GaitId::Trot)]).unwrap();
+    m.insert(0.5, 0.0, &[MapCell::eligible(GaitId::Trot, GaitSet::EMPTY); 2]).unwrap();
     let json = serde_json::to_string(&m).unwrap();
-    assert!(json.contains(r#""rows":[{"c":0.5,"incline":-10.0,"cells":[{"gait":"walk","eligible":true}"#), "{json}");
+    assert!(json.contains(r#""rows":[{"c":0.5,"incline":-10.0,"cells":[{"gait":"walk","eligible":true,"eligible_gaits":["walk","trot"]},{"gait":"trot","eligible":false,"eligible_gaits":[]}"#), "{json}");
     let back: InclineMap = serde_json::from_str(&json).unwrap();
     assert_eq!(back, m);
+    // A map written before cells listed their eligible gaits: an eligible cell holds its own gait.
+    let old = r#"{"inclines":[0.0],"coefficients":[0.5],"speeds":[1.0],"rows":[{"c":0.5,"incline":0.0,"cells":[{"gait":"trot","eligible":true}]}]}"#;
+    let old: InclineMap = serde_json::from_str(old).unwrap();
+    assert_eq!(old.row(0.5, 0.0).unwrap()[0].eligible_gaits, GaitSet::of(GaitId::Trot));
+    let inconsistent = r#"{"inclines":[0.0],"coefficients":[0.5],"speeds":[1.0],"rows":[{"c":0.5,"incline":0.0,"cells":[{"gait":"trot","eligible":true,"eligible_gaits":["walk"]}]}]}"#;
+    let err = serde_json::from_str::<InclineMap>(inconsistent).unwrap_err().to_string();
+    assert!(err.contains("cell of trot: eligible_gaits must hold"), "{err}");
     let missing = r#"{"inclines":[-10.0,0.0],"coefficients":[0.5],"speeds":[1.0],"rows":[{"c":0.5,"incline":0.0,"cells":[{"gait":"trot","eligible":true}]}]}"#;
     let err = serde_json::from_str::<InclineMap>(missing).unwrap_err().to_string();
     assert!(err.contains("c = 0.5 on -10°"), "{err}");

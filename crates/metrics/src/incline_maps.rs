@@ -3,11 +3,14 @@
 //! **Eligibility.** A gait is eligible in a cell (incline, speed) if every one of its repetitions there
 //! stayed up and tracked the commanded speed: a mean speed within 10 % or 0.1 m/s of the command,
 //! whichever is larger ([`tracks_speed`], the acceptance matrix's rule), and if it also crossed, in
-//! every repetition, from level ground onto the incline at that speed (a *crossing* trial; one onto
-//! any incline counts for the level cell too, since a robot on level ground meets whatever incline
-//! comes next). Uniform inclines alone hide the corners where the courses' falls happen (trot-run at
+//! every repetition, from the incline onto the next at that speed (a *crossing* trial from one incline
+//! onto another counts for the cell it starts from: the gait walked there is the one that meets the
+//! corner, and a [`GaitSelector`](quadgait_gait_core::GaitSelector) keeps it past the corner while it
+//! is eligible; level ground onto each incline, so that a level cell answers for whatever incline comes
+//! next, and the crest of a ridge, +12° onto −12°, for the climb). Uniform inclines alone hide the corners where the courses' falls happen (trot-run at
 //! 2.6 m/s into the 12° slope). The map picks, for each c, the eligible gait of lowest mean
-//! J_e = c·STB + (1 − c)·CoT over the uniform trials (ties to the lower gait id).
+//! J_e = c·STB + (1 − c)·CoT over the uniform trials (ties to the lower gait id), and lists every eligible
+//! gait of the cell ([`MapCell::eligible_gaits`]: the gaits a selector may keep on a change of incline).
 //!
 //! **Fallback.** A cell where no gait is eligible gets the gait with the fewest trials, uniform and
 //! crossing, that fell or missed the speed, ties to the lowest mean J_e; the cell is marked not eligible in the map and listed in
@@ -42,10 +45,11 @@ pub struct InclineTrial {
     pub stb: f64,
     /// True if the trial fell.
     pub failed: bool,
-    /// A crossing trial: from level ground onto `incline` inside its window. It counts toward the
-    /// eligibility of the cells at `incline` and at 0° of the nearest swept speed (so that trials a
-    /// little off the grid speeds cover the speeds between them), not toward their means.
-    pub crossing: bool,
+    /// A crossing trial from ground of this incline (deg; 0 for level ground) onto `incline` inside its
+    /// window. It counts toward the eligibility of the cell at the incline it comes from, of the nearest
+    /// swept speed (so that trials a little off the grid speeds cover the speeds between them), not
+    /// toward its means. `None` for a uniform trial.
+    pub crossing: Option<f64>,
 }
 
 /// The trials of one (incline, gait, speed) cell, summarised.
@@ -67,7 +71,7 @@ pub struct InclineCell {
     pub failures: usize,
     /// Trials that stayed up but missed the speed.
     pub untracked: usize,
-    /// Crossing trials counted here (from level ground onto this incline, or onto any for 0°).
+    /// Crossing trials counted here (from this incline onto another).
     pub crossings: usize,
     /// Of those, the ones that fell or missed the speed.
     pub crossing_failures: usize,
@@ -123,10 +127,10 @@ fn same(a: f64, b: f64) -> bool {
 }
 
 /// The cells of `trials`, ordered by incline, gait and speed (crossing trials counted on the cells of
-/// their incline and of 0° that uniform trials made; [`build_incline_map`] refuses one without them).
+/// the incline they start from that uniform trials made; [`build_incline_map`] refuses one without them).
 pub fn incline_cells(trials: &[InclineTrial]) -> Vec<InclineCell> {
     let mut cells: Vec<InclineCell> = Vec::new();
-    for t in trials.iter().filter(|t| !t.crossing) {
+    for t in trials.iter().filter(|t| t.crossing.is_none()) {
         let untracked = usize::from(!t.failed && !tracks_speed(t.speed, t.mean_speed));
         match cells.iter_mut().find(|c| same(c.incline, t.incline) && c.gait == t.gait && same(c.speed, t.speed)) {
             Some(c) => {
@@ -140,10 +144,11 @@ pub fn incline_cells(trials: &[InclineTrial]) -> Vec<InclineCell> {
         }
     }
     let speeds = grid(cells.iter().map(|c| c.speed));
-    for t in trials.iter().filter(|t| t.crossing) {
+    for t in trials.iter() {
+        let Some(from) = t.crossing else { continue };
         let bad = usize::from(t.failed || !tracks_speed(t.speed, t.mean_speed));
         let Some(&speed) = speeds.iter().min_by(|a, b| (*a - t.speed).abs().total_cmp(&(*b - t.speed).abs())) else { continue };
-        for c in cells.iter_mut().filter(|c| (same(c.incline, t.incline) || same(c.incline, 0.0)) && c.gait == t.gait && same(c.speed, speed)) {
+        for c in cells.iter_mut().filter(|c| same(c.incline, from) && c.gait == t.gait && same(c.speed, speed)) {
             c.crossings += 1;
             c.crossing_failures += bad;
         }
@@ -169,9 +174,10 @@ pub fn build_incline_map(trials: &[InclineTrial], coefficients: &[f64]) -> Resul
     if trials.is_empty() {
         return Err(MapBuildError::Empty);
     }
-    for t in trials.iter().filter(|t| t.crossing) {
-        for incline in [t.incline, 0.0] {
-            if !trials.iter().any(|u| !u.crossing && same(u.incline, incline) && u.gait == t.gait) {
+    for t in trials.iter() {
+        let Some(from) = t.crossing else { continue };
+        for incline in [t.incline, from] {
+            if !trials.iter().any(|u| u.crossing.is_none() && same(u.incline, incline) && u.gait == t.gait) {
                 return Err(MapBuildError::MissingInclineCell { incline, gait: t.gait, speed: t.speed });
             }
         }
@@ -202,11 +208,11 @@ pub fn build_incline_map(trials: &[InclineTrial], coefficients: &[f64]) -> Resul
                 // Gaits in id order, so that a strict comparison sends ties to the lower id.
                 let best = column.iter().filter(|x| x.eligible()).fold(None::<&InclineCell>, |b, x| if b.is_none_or(|b| j(x) < j(b)) { Some(x) } else { b });
                 let cell = match best {
-                    Some(x) => MapCell { gait: x.gait, eligible: true },
+                    Some(x) => MapCell::eligible(x.gait, column.iter().filter(|x| x.eligible()).map(|x| x.gait).collect()),
                     None => {
                         let x = column.iter().fold(column[0], |b, x| if x.bad() < b.bad() || (x.bad() == b.bad() && j(x) < j(b)) { x } else { b });
                         fallbacks.push(Fallback { incline, speed, c, gait: x.gait, good: x.good(), trials: x.trials });
-                        MapCell { gait: x.gait, eligible: false }
+                        MapCell::fallback(x.gait)
                     }
                 };
                 row.push(cell);
@@ -220,10 +226,11 @@ pub fn build_incline_map(trials: &[InclineTrial], coefficients: &[f64]) -> Resul
 #[cfg(test)]
 mod tests {
     use super::*;
+    use quadgait_gait_core::GaitSet;
     use GaitId::*;
 
     fn trial(incline: f64, gait: GaitId, speed: f64, cot: f64, stb: f64) -> InclineTrial {
-        InclineTrial { incline, gait, speed, mean_speed: speed, cot, stb, failed: false, crossing: false }
+        InclineTrial { incline, gait, speed, mean_speed: speed, cot, stb, failed: false, crossing: None }
     }
 
     #[test]
@@ -250,7 +257,9 @@ mod tests {
         }
         let build = build_incline_map(&trials, &[0.5]).unwrap();
         assert_eq!(build.map.lookup(0.5, 12.0, 1.5).unwrap().gait, Trot);
+        assert_eq!(build.map.lookup(0.5, 12.0, 1.5).unwrap().eligible_gaits, GaitSet::of(Trot));
         assert_eq!(build.map.lookup(0.5, 0.0, 1.5).unwrap().gait, Run);
+        assert_eq!(build.map.lookup(0.5, 0.0, 1.5).unwrap().eligible_gaits.iter().collect::<Vec<_>>(), [Trot, Run, TrotRun]);
         assert!(build.fallbacks.is_empty());
         let run = build.cells.iter().find(|c| c.incline == 12.0 && c.gait == Run).unwrap();
         assert_eq!((run.trials, run.failures, run.untracked, run.eligible()), (2, 0, 1, false));
@@ -263,32 +272,42 @@ mod tests {
         let trials = vec![bad(Trot, false), bad(Trot, true), bad(Trot, true), bad(Bound, false), bad(Bound, false), bad(Bound, true)];
         let build = build_incline_map(&trials, &[0.1, 0.9]).unwrap();
         let s = build.map.lookup(0.9, -15.0, 2.5).unwrap();
-        assert_eq!((s.gait, s.eligible), (Bound, false));
+        assert_eq!((s.gait, s.eligible, s.eligible_gaits), (Bound, false, GaitSet::EMPTY));
         assert_eq!(build.fallbacks.len(), 2, "one per c");
         assert_eq!(build.fallbacks[0], Fallback { incline: -15.0, speed: 2.5, c: 0.1, gait: Bound, good: 2, trials: 3 });
     }
 
     #[test]
-    fn a_gait_that_falls_crossing_onto_the_incline_is_ineligible_there_and_on_the_level() {
-        // At 2.7 m/s trot-run is cheaper than trot on level ground and on 12° and never fell on either,
-        // but fell once of two crossing from level onto 12°: trot is chosen on both; at −12° (no
-        // crossing trials) trot-run stays.
+    fn a_gait_that_falls_on_a_corner_is_ineligible_where_the_corner_starts() {
+        // At 2.7 m/s trot-run is cheaper than trot on level ground and on ±12° and never fell on any,
+        // but fell once of two crossing from level onto 12°: trot is chosen on level ground, where the
+        // corner is met; on ±12° (walked after the corner, or started on) trot-run stays.
         let mut trials = Vec::new();
         for incline in [-12.0, 0.0, 12.0] {
             trials.push(trial(incline, Trot, 2.7, 0.6, 0.3));
             trials.push(trial(incline, TrotRun, 2.7, 0.4, 0.3));
         }
-        let crossing = |failed| InclineTrial { failed, crossing: true, ..trial(12.0, TrotRun, 2.7, 1.25, 1.36) };
-        trials.extend([crossing(false), crossing(true), InclineTrial { crossing: true, ..trial(12.0, Trot, 2.7, 0.6, 0.3) }]);
+        let crossing = |failed| InclineTrial { failed, crossing: Some(0.0), ..trial(12.0, TrotRun, 2.7, 1.25, 1.36) };
+        trials.extend([crossing(false), crossing(true), InclineTrial { crossing: Some(0.0), ..trial(12.0, Trot, 2.7, 0.6, 0.3) }]);
         let build = build_incline_map(&trials, &[0.5]).unwrap();
         let gait = |incline| build.map.lookup(0.5, incline, 2.7).unwrap().gait;
-        assert_eq!((gait(-12.0), gait(0.0), gait(12.0)), (TrotRun, Trot, Trot));
+        assert_eq!((gait(-12.0), gait(0.0), gait(12.0)), (TrotRun, Trot, TrotRun));
         let level = build.cells.iter().find(|c| c.incline == 0.0 && c.gait == TrotRun).unwrap();
         assert_eq!((level.trials, level.crossings, level.crossing_failures, level.eligible()), (1, 2, 1, false));
         assert!((level.cot - 0.4).abs() < 1e-12, "crossings do not enter the means");
-        // A crossing onto an incline that was never swept uniformly is refused.
-        trials.push(InclineTrial { crossing: true, ..trial(6.0, Trot, 2.7, 0.6, 0.3) });
+        // A crest, 12° onto −12°, where trot-run falls: it counts for the climb alone.
+        let mut crest = trials.clone();
+        crest.push(InclineTrial { failed: true, crossing: Some(12.0), ..trial(-12.0, TrotRun, 2.7, 1.25, 1.36) });
+        let build = build_incline_map(&crest, &[0.5]).unwrap();
+        let gait = |incline| build.map.lookup(0.5, incline, 2.7).unwrap().gait;
+        assert_eq!((gait(-12.0), gait(0.0), gait(12.0)), (TrotRun, Trot, Trot));
+        let cell = |incline| build.cells.iter().find(|c| c.incline == incline && c.gait == TrotRun).unwrap();
+        assert_eq!([cell(-12.0).crossing_failures, cell(0.0).crossing_failures, cell(12.0).crossing_failures], [0, 1, 1]);
+        // A crossing onto an incline that was never swept uniformly is refused, and one from it.
+        trials.push(InclineTrial { crossing: Some(0.0), ..trial(6.0, Trot, 2.7, 0.6, 0.3) });
         assert!(build_incline_map(&trials, &[0.5]).unwrap_err().to_string().contains("on 6°"));
+        crest.push(InclineTrial { crossing: Some(6.0), ..trial(-12.0, Trot, 2.7, 0.6, 0.3) });
+        assert!(build_incline_map(&crest, &[0.5]).unwrap_err().to_string().contains("on 6°"));
     }
 
     #[test]

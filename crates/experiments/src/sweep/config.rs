@@ -184,16 +184,32 @@ impl SweepConfig {
 
     /// The crossing trials of the incline map's speed `speed` (m/s): every gait walks level ground onto
     /// −12°, −6°, +6° and +12°, the corner about 1 s into its window ([`crossing_terrain`]), at 0.1 m/s
-    /// below and above `speed` (with the quick variant's settings when `quick`: −12° and +12° only).
-    /// Uniform inclines hide the corners where the courses' falls happen, and those falls come and go
-    /// with the speed (trot-run onto 12° falls at 2.5 and 2.6 m/s, not at 2.3 or 2.7): the two speeds
-    /// cover the band the map answers with this speed. Each speed needs its own terrains, hence a sweep
-    /// per speed (7 × 40 = 280 trials over [`SweepConfig::inclines`]' speeds).
+    /// below and above `speed`, within the swept speeds (at the slowest and fastest swept speed, that
+    /// speed itself and its inner neighbour: no trial beyond the speeds the map answers for) (with the
+    /// quick variant's settings when `quick`: −12° and +12° only). Uniform inclines hide the corners
+    /// where the courses' falls happen, and those falls come and go with the speed (trot-run onto 12°
+    /// falls at 2.5 and 2.6 m/s, not at 2.3 or 2.7): the two speeds cover the band the map answers
+    /// with this speed. Each speed needs its own terrains, hence a sweep per speed (7 × 40 = 280
+    /// trials over [`SweepConfig::inclines`]' speeds), and the crest of a 12° ridge (+12° onto −12°: the up-down
+    /// course's falls are all just past its crest, a corner no level-onto-incline trial has) (7 × 10 = 70).
     pub fn crossings(speed: f64, quick: bool) -> SweepConfig {
         let base = if quick { SweepConfig::inclines_quick() } else { SweepConfig::inclines() };
         let inclines: &[f64] = if quick { &[-12.0, 12.0] } else { &[-12.0, -6.0, 6.0, 12.0] };
-        let around = vec![((speed - 0.1) * 10.0).round() / 10.0, ((speed + 0.1) * 10.0).round() / 10.0];
-        SweepConfig { speeds: around, terrains: inclines.iter().map(|&deg| crossing_terrain(speed, deg)).collect(), repetitions: 1, ..base }
+        let (lo, hi) = (base.speeds[0], base.speeds[base.speeds.len() - 1]);
+        let tenth = |v: f64| (v * 10.0).round() / 10.0;
+        let (a, b) = if speed - 0.1 < lo - 1e-9 {
+            (speed, speed + 0.1)
+        } else if speed + 0.1 > hi + 1e-9 {
+            (speed - 0.1, speed)
+        } else {
+            (speed - 0.1, speed + 0.1)
+        };
+        let around = vec![tenth(a), tenth(b)];
+        let mut terrains: Vec<TerrainSpec> = inclines.iter().map(|&deg| crossing_terrain(speed, 0.0, deg)).collect();
+        if !quick {
+            terrains.push(crossing_terrain(speed, 12.0, -12.0));
+        }
+        SweepConfig { speeds: around, terrains, repetitions: 1, ..base }
     }
 
     /// Reads and checks a TOML file.
@@ -343,21 +359,23 @@ pub fn terrain_class(spec: &TerrainSpec) -> TerrainClass {
     TerrainClass::of_incline(Terrain::new(spec).steepest_incline())
 }
 
-/// Level ground onto an incline of `deg`, the corner where a trial at `speed` (m/s) is about 1 s into
-/// its window: the ramp at 1 m/s² covers v²/2, the 1 s settle v, and 1 s more v: `sections:D/0,40/deg`
-/// with D = v²/2 + 2v (at least 0.5 m).
-pub fn crossing_terrain(speed: f64, deg: f64) -> TerrainSpec {
+/// Ground of incline `from` onto an incline of `deg`, the corner where a trial at `speed` (m/s) is
+/// about 1 s into its window: the ramp at 1 m/s² covers v²/2, the 1 s settle v, and 1 s more v:
+/// `sections:D/from,40/deg` with D = v²/2 + 2v (at least 0.5 m). With `from` = 0, level ground onto
+/// the incline; with `from` = 12 and `deg` = −12, the crest of a 12° ridge (the trial starts at the
+/// foot of the climb).
+pub fn crossing_terrain(speed: f64, from: f64, deg: f64) -> TerrainSpec {
     let d = ((0.5 * speed * speed + 2.0 * speed) * 10.0).round() / 10.0;
-    let sections = [Section { length: d.max(0.5), deg: 0.0, mu: None }, Section { length: 40.0, deg, mu: None }];
+    let sections = [Section { length: d.max(0.5), deg: from, mu: None }, Section { length: 40.0, deg, mu: None }];
     TerrainSpec::Sections(Sections::new(&sections).expect("a crossing terrain is valid"))
 }
 
-/// The incline a crossing terrain ([`crossing_terrain`]: level, then one incline) leads onto (deg);
-/// `None` for any other terrain.
-pub fn terrain_crossing(spec: &TerrainSpec) -> Option<f64> {
+/// The inclines a crossing terrain ([`crossing_terrain`]: one incline, then another) leads from and
+/// onto (deg); `None` for any other terrain.
+pub fn terrain_crossing(spec: &TerrainSpec) -> Option<(f64, f64)> {
     match spec {
         TerrainSpec::Sections(s) => match s.as_slice() {
-            [level, slope] if level.deg == 0.0 && level.mu.is_none() && slope.mu.is_none() && slope.deg != 0.0 => Some(slope.deg),
+            [first, second] if first.mu.is_none() && second.mu.is_none() && second.deg != first.deg => Some((first.deg, second.deg)),
             _ => None,
         },
         _ => None,
@@ -385,13 +403,19 @@ mod tests {
 
     #[test]
     fn crossing_terrains_put_the_corner_inside_the_window_and_are_recognised() {
-        let t = crossing_terrain(2.7, 12.0);
+        let t = crossing_terrain(2.7, 0.0, 12.0);
         assert_eq!(t.to_string(), "sections:9/0,40/12");
-        assert_eq!(terrain_crossing(&t), Some(12.0));
-        assert_eq!(crossing_terrain(0.3, -6.0).to_string(), "sections:0.6/0,40/-6");
+        assert_eq!(terrain_crossing(&t), Some((0.0, 12.0)));
+        assert_eq!(crossing_terrain(0.3, 0.0, -6.0).to_string(), "sections:0.6/0,40/-6");
+        let crest = crossing_terrain(1.5, 12.0, -12.0);
+        assert_eq!((crest.to_string(), terrain_crossing(&crest)), ("sections:4.1/12,40/-12".to_string(), Some((12.0, -12.0))));
         assert_eq!(terrain_crossing(&TerrainSpec::FLAT_SLOPE), None);
         assert_eq!(terrain_crossing(&"sections:3/0,40/0".parse().unwrap()), None);
-        assert_eq!(SweepConfig::crossings(1.5, false).trials().len(), 40);
+        assert_eq!(SweepConfig::crossings(1.5, false).trials().len(), 50, "5 gaits × 2 speeds × (4 inclines + the crest)");
+        assert_eq!(SweepConfig::crossings(1.3, true).trials().len(), 16, "quick: 4 gaits, ±12° only, no crest");
+        assert_eq!(SweepConfig::crossings(1.5, false).speeds, [1.4, 1.6]);
+        assert_eq!(SweepConfig::crossings(0.3, false).speeds, [0.3, 0.4], "never below the slowest swept speed");
+        assert_eq!(SweepConfig::crossings(2.7, false).speeds, [2.6, 2.7], "never above the fastest");
         assert_eq!(terrain_incline(&t), None, "a crossing is not a uniform incline");
     }
 
