@@ -130,9 +130,9 @@ pub fn build_incline_map(records_json: &str, coefficients: Option<Vec<f64>>) -> 
     for (i, r) in inputs.iter().enumerate() {
         let terrain: TerrainSpec = r.terrain.parse().map_err(|e| value_error(format!("sweep rows: row {i}: terrain: {e}")))?;
         let (incline, crossing) = match (quadgait_experiments::sweep::terrain_incline(&terrain), quadgait_experiments::sweep::terrain_crossing(&terrain)) {
-            (Some(i), _) => (i, false),
-            (None, Some(i)) => (i, true),
-            (None, None) => return Err(value_error(format!("sweep rows: row {i}: terrain '{terrain}': an incline map is swept on flat, slope:DEG and level-onto-incline (sections:D/0,L/DEG) terrains only"))),
+            (Some(i), _) => (i, None),
+            (None, Some((from, onto))) => (onto, Some(from)),
+            (None, None) => return Err(value_error(format!("sweep rows: row {i}: terrain '{terrain}': an incline map is swept on flat, slope:DEG and incline-onto-incline (sections:D/FROM,L/DEG) terrains only"))),
         };
         let mean_speed = r.mean_speed.filter(|v| v.is_finite()).ok_or_else(|| value_error(format!("sweep rows: row {i}: mean_speed is needed (eligibility checks the speed held)")))?;
         trials.push(InclineTrial { incline, gait: r.gait, speed: r.speed, mean_speed, cot: r.cot, stb: r.stb, failed: !r.success, crossing });
