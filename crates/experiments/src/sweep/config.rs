@@ -183,33 +183,36 @@ impl SweepConfig {
     }
 
     /// The crossing trials of the incline map's speed `speed` (m/s): every gait walks level ground onto
-    /// −12°, −6°, +6° and +12°, the corner about 1 s into its window ([`crossing_terrain`]), at 0.1 m/s
-    /// below and above `speed`, within the swept speeds (at the slowest and fastest swept speed, that
-    /// speed itself and its inner neighbour: no trial beyond the speeds the map answers for) (with the
-    /// quick variant's settings when `quick`: −12° and +12° only). Uniform inclines hide the corners
-    /// where the courses' falls happen, and those falls come and go with the speed (trot-run onto 12°
-    /// falls at 2.5 and 2.6 m/s, not at 2.3 or 2.7): the two speeds cover the band the map answers
-    /// with this speed. Each speed needs its own terrains, hence a sweep per speed (7 × 40 = 280
-    /// trials over [`SweepConfig::inclines`]' speeds), and the crest of a 12° ridge (+12° onto −12°: the up-down
-    /// course's falls are all just past its crest, a corner no level-onto-incline trial has) (7 × 10 = 70).
+    /// −12° and onto +12°, and over the crest of a 12° ridge (+12° onto −12°), the corner about 1 s
+    /// into its window ([`crossing_terrain`]), at three speeds: `speed` and 0.1 m/s either side, within
+    /// the swept speeds (at the slowest and fastest swept speed, that speed and 0.05 and 0.1 m/s inward:
+    /// no trial beyond the speeds the map answers for). With the quick variant's settings when `quick`,
+    /// and no crest.
+    ///
+    /// Uniform inclines hide the corners where the courses' falls happen, and those falls come and go
+    /// with the speed and the corner's place in the stride (trot-run over the crest failed at 1.16 and
+    /// 1.25 m/s on the up-down course and passed the crest trials at 1.0 and 1.2): three speeds put the
+    /// corner at three places. The up-down course's falls are all just past its crest, a corner no
+    /// level-onto-incline trial has. The ±6° corners of earlier sweeps are left out: in 140 of them
+    /// (2026-12-17) no gait failed one at a speed where it passed the ±12° corner of the same sign.
+    /// Each speed needs its own terrains, hence a sweep per speed (7 × 45 = 315 trials over
+    /// [`SweepConfig::inclines`]' speeds).
     pub fn crossings(speed: f64, quick: bool) -> SweepConfig {
         let base = if quick { SweepConfig::inclines_quick() } else { SweepConfig::inclines() };
-        let inclines: &[f64] = if quick { &[-12.0, 12.0] } else { &[-12.0, -6.0, 6.0, 12.0] };
         let (lo, hi) = (base.speeds[0], base.speeds[base.speeds.len() - 1]);
-        let tenth = |v: f64| (v * 10.0).round() / 10.0;
-        let (a, b) = if speed - 0.1 < lo - 1e-9 {
-            (speed, speed + 0.1)
+        let twentieth = |v: f64| (v * 20.0).round() / 20.0;
+        let around: Vec<f64> = if speed - 0.1 < lo - 1e-9 {
+            vec![speed, speed + 0.05, speed + 0.1]
         } else if speed + 0.1 > hi + 1e-9 {
-            (speed - 0.1, speed)
+            vec![speed - 0.1, speed - 0.05, speed]
         } else {
-            (speed - 0.1, speed + 0.1)
+            vec![speed - 0.1, speed, speed + 0.1]
         };
-        let around = vec![tenth(a), tenth(b)];
-        let mut terrains: Vec<TerrainSpec> = inclines.iter().map(|&deg| crossing_terrain(speed, 0.0, deg)).collect();
+        let mut terrains = vec![crossing_terrain(speed, 0.0, -12.0), crossing_terrain(speed, 0.0, 12.0)];
         if !quick {
             terrains.push(crossing_terrain(speed, 12.0, -12.0));
         }
-        SweepConfig { speeds: around, terrains, repetitions: 1, ..base }
+        SweepConfig { speeds: around.into_iter().map(twentieth).collect(), terrains, repetitions: 1, ..base }
     }
 
     /// Reads and checks a TOML file.
@@ -411,11 +414,11 @@ mod tests {
         assert_eq!((crest.to_string(), terrain_crossing(&crest)), ("sections:4.1/12,40/-12".to_string(), Some((12.0, -12.0))));
         assert_eq!(terrain_crossing(&TerrainSpec::FLAT_SLOPE), None);
         assert_eq!(terrain_crossing(&"sections:3/0,40/0".parse().unwrap()), None);
-        assert_eq!(SweepConfig::crossings(1.5, false).trials().len(), 50, "5 gaits × 2 speeds × (4 inclines + the crest)");
-        assert_eq!(SweepConfig::crossings(1.3, true).trials().len(), 16, "quick: 4 gaits, ±12° only, no crest");
-        assert_eq!(SweepConfig::crossings(1.5, false).speeds, [1.4, 1.6]);
-        assert_eq!(SweepConfig::crossings(0.3, false).speeds, [0.3, 0.4], "never below the slowest swept speed");
-        assert_eq!(SweepConfig::crossings(2.7, false).speeds, [2.6, 2.7], "never above the fastest");
+        assert_eq!(SweepConfig::crossings(1.5, false).trials().len(), 45, "5 gaits × 3 speeds × (±12° + the crest)");
+        assert_eq!(SweepConfig::crossings(1.3, true).trials().len(), 24, "quick: 4 gaits, ±12° only, no crest");
+        assert_eq!(SweepConfig::crossings(1.5, false).speeds, [1.4, 1.5, 1.6]);
+        assert_eq!(SweepConfig::crossings(0.3, false).speeds, [0.3, 0.35, 0.4], "never below the slowest swept speed");
+        assert_eq!(SweepConfig::crossings(2.7, false).speeds, [2.6, 2.65, 2.7], "never above the fastest");
         assert_eq!(terrain_incline(&t), None, "a crossing is not a uniform incline");
     }
 
