@@ -8,6 +8,13 @@ import textwrap
 import time
 
 
+def _child(script):
+    """A Python child running `script` with Ctrl-C at its default: a shell that started this suite in the
+    background (no job control) leaves SIGINT ignored, and Python installs no KeyboardInterrupt handler
+    for a signal ignored at its start."""
+    return subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+
+
 def test_sigint_interrupts_a_long_trial_and_the_recording_is_complete(tmp_path):
     path = tmp_path / "long.mcap"
     script = textwrap.dedent(f"""
@@ -19,7 +26,7 @@ def test_sigint_interrupts_a_long_trial_and_the_recording_is_complete(tmp_path):
             print("interrupted", flush=True)
             sys.exit(3)
     """)
-    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    child = _child(script)
     assert child.stdout.readline().strip() == "started"
     deadline = time.time() + 60
     while not (path.exists() and path.stat().st_size > 100_000):
@@ -50,7 +57,7 @@ def test_sigint_interrupts_a_local_sweep():
             print("interrupted", flush=True)
             sys.exit(3)
     """)
-    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    child = _child(script)
     assert child.stdout.readline().strip() == "started"
     time.sleep(1.0)
     os.kill(child.pid, signal.SIGINT)

@@ -18,6 +18,7 @@ use quadgait_harness::{Actuators, StateSource};
 use quadgait_model::{RobotModel, TerrainSpec};
 
 pub use crate::reproduce_setup::{ReproduceConfig, ReproduceError};
+use crate::reproduce_setup::set_aside_other_sweep;
 use crate::strategy_files::{paper_table, statistics_markdown, table_markdown, table_orderings};
 
 /// The findings file of a reproduction (`findings.json`), read by another's ablation table.
@@ -105,6 +106,7 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
     let sweep_config = SweepConfig { actuators: config.actuators, state: config.state, ..if config.quick { SweepConfig::reproduce_quick() } else { SweepConfig::default() } };
     let sweep_dir = out.join("sweep");
     let options = SweepOptions { jobs: config.jobs, resume: true, progress: config.progress, stop: stop.clone() };
+    set_aside_other_sweep(&sweep_dir, &sweep_config, "sweep")?;
     let sweep = run_sweep(model, &sweep_config, &sweep_dir, &options).map_err(|e| stage("sweep")(e.to_string()))?;
     if sweep.interrupted || stop.load(Ordering::Relaxed) {
         return Err(ReproduceError::Interrupted);

@@ -12,7 +12,7 @@ use quadgait_experiments::sweep_maps::{incline_map_json, incline_map_of_sweeps};
 use quadgait_metrics::InclineMapBuild;
 use quadgait_model::RobotModel;
 
-use crate::reproduce_setup::{ReproduceConfig, ReproduceError};
+use crate::reproduce_setup::{set_aside_other_sweep, ReproduceConfig, ReproduceError};
 use crate::strategy_files::{statistics_markdown, strategy_experiment};
 
 fn stage(stage: &'static str) -> impl Fn(String) -> ReproduceError {
@@ -39,9 +39,10 @@ pub(crate) struct InclineStage {
     pub core_seconds: f64,
 }
 
-/// Runs (or resumes) a sweep into `dir`: its trial count and cost (core-seconds, the sum of its
+/// Runs (or resumes) a sweep into `dir` (one of another configuration set aside first): its trial count and cost (core-seconds, the sum of its
 /// trials' wall times).
 fn sweep_stage(model: &RobotModel, sweep_config: &SweepConfig, dir: &Path, options: &SweepOptions) -> Result<(usize, f64), ReproduceError> {
+    set_aside_other_sweep(dir, sweep_config, "incline sweep")?;
     let report = run_sweep(model, sweep_config, dir, options).map_err(|e| stage("incline sweep")(e.to_string()))?;
     if report.interrupted || options.stop.load(Ordering::Relaxed) {
         return Err(ReproduceError::Interrupted);
