@@ -2,6 +2,7 @@
 //! steps through transitions, computes horizons and the map answers queries.
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use quadgait_gait_core::{Contact, GaitId, GaitMap, GaitScheduler, SchedulerConfig, TerrainClass};
@@ -10,10 +11,18 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Counting on this thread only: the measured loop's allocations, not the test harness's own
+    /// threads' (one of those allocated 4 times during the loop in a CI run on a loaded machine).
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
 // SAFETY: forwards to the system allocator unchanged; only counts calls.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNTING.try_with(Cell::get).unwrap_or(false) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -33,6 +42,7 @@ fn scheduler_fsm_horizon_and_map_do_not_allocate() {
     let targets = [GaitId::Run, GaitId::TrotRun, GaitId::Walk, GaitId::Bound];
 
     let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
     let mut checksum = 0usize;
     for tick in 0..20_000 {
         if tick % 2500 == 0 {
@@ -47,6 +57,7 @@ fn scheduler_fsm_horizon_and_map_do_not_allocate() {
         checksum += map.lookup(TerrainClass::Flat, 0.5, speed).unwrap().index();
         checksum += s.legs().iter().filter(|l| l.progress > 0.5).count();
     }
+    COUNTING.with(|c| c.set(false));
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert!(checksum > 0);
     assert_eq!(after - before, 0, "gait-core allocated {} times", after - before);
