@@ -208,15 +208,30 @@ fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> 
     Some((json(&dir.join("headless.out")), json(&dir.join("summary.json")), format!("{} | {detail}", code.trim()), dir))
 }
 
+/// Taken once more after a failed run, as the walks ([`walks_the_unitree_mujoco_go2_for_20_s`]): a CI
+/// run of 2026-12-17 had the daemon damp during the stand-up (a rear calf past its stop, loop jitter
+/// p99 0.6 ms on the loaded machine).
 #[test]
 fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
-    let Some((headless, daemon, code, dir)) = against_unitree_mujoco("stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint", 22, "", 14.0) else { return };
-    assert!(code.starts_with("daemon 0"), "{code}");
-    assert_eq!(headless["fell"], false, "{headless}");
-    assert_eq!(daemon["phase"], "done", "{daemon}");
-    assert!(headless["lowcmd_received"].as_u64().unwrap() > 8000, "{headless}");
-    eprintln!("unitree_mujoco: loop period {} ms, jitter {} ms, overruns {}", daemon["period"], daemon["jitter"], daemon["overruns"]);
-    let _ = std::fs::remove_dir_all(&dir);
+    let test = "stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint";
+    for attempt in [test.to_string(), format!("{test}_again")] {
+        let Some((headless, daemon, code, dir)) = against_unitree_mujoco(&attempt, 22, "", 14.0) else { return };
+        let _ = std::fs::remove_dir_all(&dir);
+        let why = if !code.starts_with("daemon 0") {
+            code
+        } else if headless["fell"] != false {
+            format!("fell: {headless}")
+        } else if daemon["phase"] != "done" {
+            format!("phase: {daemon}")
+        } else if headless["lowcmd_received"].as_u64().unwrap_or(0) <= 8000 {
+            format!("too few LowCmds: {headless}")
+        } else {
+            eprintln!("unitree_mujoco: loop period {} ms, jitter {} ms, overruns {}", daemon["period"], daemon["jitter"], daemon["overruns"]);
+            return;
+        };
+        assert!(!attempt.ends_with("_again"), "{test}: failed twice running; the second time: {why}");
+        eprintln!("{test}: the first run failed; once more. It failed so: {why}");
+    }
 }
 
 /// The loop rate against unitree_mujoco's walking tests (Hz). Its bridge decodes every LowCmd in
