@@ -213,24 +213,35 @@ fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> 
 /// p99 0.6 ms on the loaded machine).
 #[test]
 fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
-    let test = "stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint";
-    for attempt in [test.to_string(), format!("{test}_again")] {
-        let Some((headless, daemon, code, dir)) = against_unitree_mujoco(&attempt, 22, "", 14.0) else { return };
+    once_more_after_a_failure("stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint", |attempt| {
+        let (headless, daemon, code, dir) = against_unitree_mujoco(attempt, 22, "", 14.0)?;
         let _ = std::fs::remove_dir_all(&dir);
-        let why = if !code.starts_with("daemon 0") {
-            code
+        Some(if !code.starts_with("daemon 0") {
+            Err(code)
         } else if headless["fell"] != false {
-            format!("fell: {headless}")
+            Err(format!("fell: {headless}"))
         } else if daemon["phase"] != "done" {
-            format!("phase: {daemon}")
+            Err(format!("phase: {daemon}"))
         } else if headless["lowcmd_received"].as_u64().unwrap_or(0) <= 8000 {
-            format!("too few LowCmds: {headless}")
+            Err(format!("too few LowCmds: {headless}"))
         } else {
             eprintln!("unitree_mujoco: loop period {} ms, jitter {} ms, overruns {}", daemon["period"], daemon["jitter"], daemon["overruns"]);
-            return;
-        };
-        assert!(!attempt.ends_with("_again"), "{test}: failed twice running; the second time: {why}");
-        eprintln!("{test}: the first run failed; once more. It failed so: {why}");
+            Ok(())
+        })
+    });
+}
+
+/// Runs `run` under the name `test`; if it fails, once more under `<test>_again` (its own scratch
+/// folder), and panics if that fails too. `run` answers `None` when the test is skipped.
+fn once_more_after_a_failure(test: &str, run: impl Fn(&str) -> Option<Result<(), String>>) {
+    match run(test) {
+        None | Some(Ok(())) => {}
+        Some(Err(why)) => {
+            eprintln!("{test}: the first run failed; once more. It failed so: {why}");
+            if let Some(Err(why)) = run(&format!("{test}_again")) {
+                panic!("{test}: failed twice running; the second time: {why}");
+            }
+        }
     }
 }
 
@@ -252,14 +263,7 @@ const UNITREE_WALK_RATE: &str = "333.33333";
 /// machine in real time. One retry makes a test with a 1-in-6 fault rate fail 1 in 36 runs, and a
 /// daemon that faults every time still fails it.
 fn walks_the_unitree_mujoco_go2_for_20_s(test: &str, gait: &str, speed: f64) {
-    for attempt in [test.to_string(), format!("{test}_again")] {
-        match walk_once(&attempt, gait, speed) {
-            None => return,
-            Some(Ok(())) => return,
-            Some(Err(why)) if !attempt.ends_with("_again") => eprintln!("{test}: the first run failed; once more. It failed so: {why}"),
-            Some(Err(why)) => panic!("{test}: failed twice running; the second time: {why}"),
-        }
-    }
+    once_more_after_a_failure(test, |attempt| walk_once(attempt, gait, speed));
 }
 
 /// One run of [`walks_the_unitree_mujoco_go2_for_20_s`]: `None` if skipped, else what failed.
@@ -267,24 +271,23 @@ fn walk_once(test: &str, gait: &str, speed: f64) -> Option<Result<(), String>> {
     let args = format!("--rate {UNITREE_WALK_RATE} --speed {speed} --gait {gait} --duration 20");
     let (headless, daemon, code, dir) = against_unitree_mujoco(test, 32, &args, 27.0)?;
     let check = || -> Result<(), String> {
-        let fail = |what: String| Err(what);
         if !code.starts_with("daemon 0") {
-            return fail(code.clone());
+            return Err(code.clone());
         }
         if headless["fell"] != false {
-            return fail(format!("fell: {headless}"));
+            return Err(format!("fell: {headless}"));
         }
         if daemon["phase"] != "done" {
-            return fail(format!("phase: {daemon}"));
+            return Err(format!("phase: {daemon}"));
         }
         // unitree_mujoco's own account of the base: the stand-up and the stop move it by centimetres.
         let walked = headless["distance_x"].as_f64().ok_or("no distance_x from headless.py")?;
         if (walked / 20.0 - speed).abs() > 0.15 * speed {
-            return fail(format!("true mean speed {:.2} m/s for {speed} m/s", walked / 20.0));
+            return Err(format!("true mean speed {:.2} m/s for {speed} m/s", walked / 20.0));
         }
         let estimated = daemon["distance"].as_f64().ok_or("no distance in the daemon's summary")?;
         if (estimated - walked).abs() > 0.1 * walked {
-            return fail(format!("estimated {estimated:.2} m, walked {walked:.2} m"));
+            return Err(format!("estimated {estimated:.2} m, walked {walked:.2} m"));
         }
         eprintln!("unitree_mujoco {gait} {speed} m/s: walked {walked:.2} m (estimated {estimated:.2} m) in 20 s");
         Ok(())
