@@ -19,7 +19,7 @@ use crate::command::{Action, CommandMessage};
 use crate::mpc_thread::ThreadedMpc;
 use crate::msg::{LowCmd, LowState};
 use crate::pilot::{Phase, Pilot, PilotConfig, PilotTelemetry};
-use crate::rt::{now_ns, request_real_time, sleep_until, Histogram, RealTimeGrant};
+use crate::rt::{now_ns, request_real_time, Histogram, RealTimeGrant, RobotClock};
 use crate::samples::SampleClock;
 use crate::strategy::MapStrategy;
 use crate::transport::RobotLink;
@@ -43,6 +43,9 @@ pub struct DaemonConfig {
     /// The robot's LowState period (s): the interval between samples the estimator takes when
     /// LowState's tick does not advance (unitree_mujoco leaves it 0). The Go2: 0.002.
     pub state_period: f64,
+    /// The loop's clock ([`RobotClock`]): real time, or slower for a simulator paced slower than real
+    /// time. The loop's period, the state timeout and the LowStates' arrival intervals are robot time.
+    pub clock: RobotClock,
     /// Record every period to this `.mcap` or `.jsonl` file ([`crate::record`]).
     pub record: Option<std::path::PathBuf>,
     /// Called by the loop thread around each period's work (not around its wait): for tests that
@@ -67,7 +70,7 @@ pub enum PeriodEvent {
 impl DaemonConfig {
     /// The defaults around `pilot`.
     pub fn new(pilot: PilotConfig) -> DaemonConfig {
-        DaemonConfig { pilot, lockstep: false, real_time_priority: Some(80), wait_for_state: Duration::from_secs(10), listen: None, damping_hold: 0.5, state_period: 0.002, record: None, period_hook: None }
+        DaemonConfig { pilot, lockstep: false, real_time_priority: Some(80), wait_for_state: Duration::from_secs(10), listen: None, damping_hold: 0.5, state_period: 0.002, clock: RobotClock::REAL_TIME, record: None, period_hook: None }
     }
 }
 
@@ -220,6 +223,7 @@ impl Daemon {
         // Every LowState also goes through a ring, so that the estimator integrates each sample once.
         let (mut samples_ring_in, mut samples_ring) = rtrb::RingBuffer::<Stamped>::new(SAMPLE_RING);
         let received = Arc::new(AtomicU64::new(0));
+        let clock = config.clock;
         {
             let (stop, received) = (helpers_stop.clone(), received.clone());
             helpers.push(spawn("quadgait-lowstate", move || {
@@ -228,7 +232,7 @@ impl Daemon {
                     match receiver.recv(Duration::from_millis(5)) {
                         Ok(Some(state)) => {
                             seq += 1;
-                            let stamped = Stamped { at_ns: now_ns(), state };
+                            let stamped = Stamped { at_ns: clock.now_ns(), state };
                             let _ = samples_ring_in.push(stamped);
                             state_in.write(stamped);
                             received.store(seq, Ordering::Release);
@@ -311,18 +315,18 @@ impl Daemon {
                 let mut jitter = Histogram::new(Duration::from_micros(1), Duration::from_millis(20));
                 let mut compute = Histogram::new(Duration::from_micros(5), Duration::from_millis(20));
                 let (mut overruns, mut skipped) = (0u64, 0u64);
-                let mut deadline = now_ns();
+                let mut deadline = clock.now_ns();
                 let mut last_wake = 0u64;
                 let mut last_tick: Option<u32> = None;
                 let mut last_cmd = LowCmd::default();
                 let mut dropped = 0u64;
                 let mut period_p99 = 0.0;
-                let mut clock = SampleClock::new(lockstep, state_period);
-                let mut current = Stamped { at_ns: now_ns(), state: LowState::default() };
+                let mut arrivals = SampleClock::new(lockstep, state_period);
+                let mut current = Stamped { at_ns: clock.now_ns(), state: LowState::default() };
                 while let Ok(first) = samples_ring.pop() {
                     current = first;
                 }
-                clock.start(&current.state, current.at_ns);
+                arrivals.start(&current.state, current.at_ns);
                 let mut finished_at: Option<f64> = None;
                 let (mut walk_time, mut walk_distance) = (0.0, 0.0);
                 loop {
@@ -355,9 +359,9 @@ impl Daemon {
                             }
                         }
                     } else {
-                        sleep_until(deadline);
+                        clock.sleep_until(deadline);
                     }
-                    let wake = now_ns();
+                    let wake = clock.now_ns();
                     if let Some(h) = hook {
                         h(PeriodEvent::Begin { index: periods.count(), phase: pilot.phase() });
                     }
@@ -372,7 +376,7 @@ impl Daemon {
                     let mut sample: Option<f64> = None;
                     while let Ok(next) = samples_ring.pop() {
                         // A repeat of the reading before (lock-step: the same tick) is integrated once.
-                        let Some(interval) = clock.accept(&next.state, next.at_ns) else { continue };
+                        let Some(interval) = arrivals.accept(&next.state, next.at_ns) else { continue };
                         if let Some(earlier) = sample {
                             pilot.absorb(&current.state, earlier);
                         }
@@ -414,7 +418,7 @@ impl Daemon {
                     }
                     *status_in.input_buffer_mut() = LoopStatus { phase: Some(pilot.phase()), telemetry: *t, period_p99, overruns };
                     status_in.publish();
-                    let done = now_ns();
+                    let done = clock.now_ns();
                     compute.add(done - wake);
                     if recording {
                         let sample = crate::record::LoopSample { phase: pilot.phase(), period_ms: dt * 1e3, compute_ms: (done - wake) as f64 * 1e-6, overruns, state_age_ms: age * 1e3, telemetry: *t };

@@ -25,6 +25,78 @@ pub fn sleep_until(deadline_ns: u64) {
     }
 }
 
+/// The loop's clock: the robot's time, which is the wall clock's scaled by `scale` (robot seconds per
+/// wall second). 1 for a robot or a simulator paced in real time; below 1 for a simulator paced
+/// slower than real time (unitree_mujoco's `headless.py --rate 0.5`), so that the loop's periods, the
+/// LowState stamps and the intervals the estimator integrates are the simulator's seconds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotClock {
+    scale: f64,
+}
+
+impl RobotClock {
+    /// The real-time clock.
+    pub const REAL_TIME: RobotClock = RobotClock { scale: 1.0 };
+
+    /// A clock running `scale` robot seconds per wall second; `None` unless 0 < scale ≤ 1 (a loop
+    /// paced faster than real time would only add to the machine's load).
+    pub fn scaled(scale: f64) -> Option<RobotClock> {
+        (scale > 0.0 && scale <= 1.0).then_some(RobotClock { scale })
+    }
+
+    /// Robot seconds per wall second.
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// Robot nanoseconds (from `CLOCK_MONOTONIC`'s origin).
+    pub fn now_ns(&self) -> u64 {
+        if self.scale == 1.0 { now_ns() } else { (now_ns() as f64 * self.scale) as u64 }
+    }
+
+    /// Sleeps until the robot time `deadline_ns`.
+    pub fn sleep_until(&self, deadline_ns: u64) {
+        sleep_until(if self.scale == 1.0 { deadline_ns } else { (deadline_ns as f64 / self.scale).ceil() as u64 });
+    }
+}
+
+/// How late a sleeping thread wakes on this machine: what the control loop's timing cannot beat.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WakeLateness {
+    /// `SCHED_FIFO` granted to the measuring thread (the daemon's loop asks for it too).
+    pub fifo: bool,
+    /// Wake-ups measured.
+    pub count: u64,
+    /// Median, 99th percentile and largest lateness past the deadline (ms).
+    pub p50_ms: f64,
+    /// See `p50_ms`.
+    pub p99_ms: f64,
+    /// See `p50_ms`.
+    pub max_ms: f64,
+    /// The share of wake-ups more than 1 ms late.
+    pub late_over_1_ms: f64,
+}
+
+/// Measures [`WakeLateness`] as cyclictest does: the calling thread, at `SCHED_FIFO` `priority` where
+/// permitted, sleeps to `count` absolute deadlines `period` apart and records how late each wake-up
+/// comes. On a machine fit for the daemon it is tens of microseconds; a virtual machine whose host
+/// takes its cores away wakes the thread milliseconds late.
+pub fn wake_lateness(period: Duration, count: u64, priority: Option<i32>) -> WakeLateness {
+    let fifo = priority.map(|p| request_real_time(p).fifo).unwrap_or(false);
+    let mut late = Histogram::new(Duration::from_micros(5), Duration::from_millis(50));
+    let mut over = 0u64;
+    let mut deadline = now_ns();
+    for _ in 0..count {
+        deadline += period.as_nanos() as u64;
+        sleep_until(deadline);
+        let ns = now_ns().saturating_sub(deadline);
+        late.add(ns);
+        over += u64::from(ns > 1_000_000);
+    }
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    WakeLateness { fifo, count, p50_ms: ms(late.quantile(0.5)), p99_ms: ms(late.quantile(0.99)), max_ms: ms(late.max()), late_over_1_ms: over as f64 / count.max(1) as f64 }
+}
+
 /// What real-time scheduling the loop thread got.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct RealTimeGrant {
@@ -141,5 +213,25 @@ mod tests {
         let deadline = start + 3_000_000;
         sleep_until(deadline);
         assert!(now_ns() >= deadline);
+    }
+
+    #[test]
+    fn wake_lateness_counts_every_wake_up_and_is_never_negative() {
+        let w = wake_lateness(Duration::from_millis(1), 50, None);
+        assert_eq!(w.count, 50);
+        assert!(!w.fifo);
+        assert!(0.0 <= w.p50_ms && w.p50_ms <= w.p99_ms && w.p99_ms <= w.max_ms + 0.005);
+        assert!((0.0..=1.0).contains(&w.late_over_1_ms));
+    }
+
+    #[test]
+    fn a_clock_at_half_speed_sleeps_twice_as_long_in_wall_time() {
+        assert!(RobotClock::scaled(0.0).is_none() && RobotClock::scaled(1.5).is_none() && RobotClock::scaled(f64::NAN).is_none());
+        let clock = RobotClock::scaled(0.5).unwrap();
+        let (wall, robot) = (now_ns(), clock.now_ns());
+        assert!(robot.abs_diff(wall / 2) < 1_000_000, "robot time is half the wall time");
+        clock.sleep_until(robot + 3_000_000);
+        assert!(now_ns() - wall >= 6_000_000, "3 ms of robot time are 6 ms of wall time");
+        assert!(clock.now_ns() >= robot + 3_000_000);
     }
 }

@@ -25,6 +25,9 @@ pub enum BenchTarget {
     Estimator,
     /// Sweep throughput: the quick reproduction's 24 trials on --jobs threads.
     Sweep,
+    /// How late a sleeping SCHED_FIFO thread wakes on this machine (--ticks deadlines 3 ms apart, as
+    /// cyclictest): the daemon's loop timing cannot beat it. Not part of `all`.
+    Wake,
     /// All of the above.
     All,
 }
@@ -216,9 +219,24 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
         BenchTarget::Loop => json(closed_loop(args, m)?),
         BenchTarget::Estimator => json(estimator(args, m)?),
         BenchTarget::Sweep => json(sweep(args, m)?),
+        BenchTarget::Wake => wake(args),
         BenchTarget::All => json(AllBench { sim: sim(args, m)?, mpc: mpc(args, m)?, control: control(args, m)?, closed_loop: closed_loop(args, m)?, estimator: estimator(args, m)?, sweep: sweep(args, m)? }),
     };
     if args.json { print_json(&report) } else { Ok(()) }
+}
+
+fn wake(args: &BenchArgs) -> serde_json::Value {
+    let w = quadgait_robot::rt::wake_lateness(std::time::Duration::from_millis(3), args.ticks as u64, Some(80));
+    println!(
+        "wake: {} wake-ups 3 ms apart{}: lateness median {:.3} ms, p99 {:.3} ms, max {:.3} ms; {:.1} % over 1 ms",
+        w.count,
+        if w.fifo { " (SCHED_FIFO 80)" } else { " (SCHED_FIFO refused: normal scheduling)" },
+        w.p50_ms,
+        w.p99_ms,
+        w.max_ms,
+        100.0 * w.late_over_1_ms
+    );
+    serde_json::json!({"fifo": w.fifo, "count": w.count, "p50_ms": w.p50_ms, "p99_ms": w.p99_ms, "max_ms": w.max_ms, "late_over_1_ms": w.late_over_1_ms})
 }
 
 fn json(report: impl Serialize) -> serde_json::Value {

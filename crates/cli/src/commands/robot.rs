@@ -76,6 +76,11 @@ pub struct DaemonArgs {
     /// Do not ask for SCHED_FIFO and locked memory.
     #[arg(long)]
     no_realtime: bool,
+    /// Robot seconds per wall-clock second, in (0, 1]: below 1 against a simulator paced slower than
+    /// real time (unitree_mujoco's `headless.py --rate`, the same factor), for a machine that cannot
+    /// run both in real time. The loop's period, the timeouts and the walk's duration are robot time.
+    #[arg(long, default_value_t = 1.0)]
+    time_scale: f64,
     /// Damping and exit when no LowState came for this long (ms).
     #[arg(long, default_value_t = 50.0)]
     state_timeout: f64,
@@ -166,6 +171,10 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
     let mut config = DaemonConfig::new(pilot);
     config.lockstep = args.lockstep;
     config.real_time_priority = (!args.no_realtime).then_some(80);
+    config.clock = quadgait_robot::rt::RobotClock::scaled(args.time_scale).ok_or_else(|| input(format!("--time-scale: {} is not in (0, 1]", args.time_scale)))?;
+    if args.lockstep && args.time_scale != 1.0 {
+        return Err(input("--time-scale: lock-step runs take the simulator's time; give one or the other"));
+    }
     config.wait_for_state = Duration::from_secs_f64(args.wait.max(0.0));
     config.listen = args.listen;
     if let Some(p) = &args.record {
