@@ -309,7 +309,9 @@ const UNITREE_WALK_RATE: &str = "333.33333";
 /// each of the two CI runs of 2026-12-17, a different test each time: trot 0.5 a hip past its range
 /// 17.3 s in, trot 1.0 a rear calf past its stop 1.7 s in): unitree_mujoco and the daemon share the
 /// machine in real time. One retry makes a test with a 1-in-6 fault rate fail 1 in 36 runs, and a
-/// daemon that faults every time still fails it.
+/// daemon that faults every time still fails it. Those rates were measured on the machine of the
+/// morning of 2026-12-17; where `bench wake` finds the machine slower to wake a thread than that
+/// ([`UNFIT_LATE_SHARE`]), a failed run is inconclusive ([`Machine::judge`]), not taken again.
 fn walks_the_unitree_mujoco_go2_for_20_s(test: &str, gait: &str, speed: f64) {
     once_more_after_a_failure(test, |attempt| walk_once(attempt, gait, speed));
 }
