@@ -69,11 +69,12 @@ def test_a_map_from_the_sweep_and_the_strategy_table(local):
 
 
 def test_the_incline_map_and_the_adaptive_strategy_on_a_speed_profile(local):
-    # The small sweep is flat and 12° only: an incline map of two inclines, every cell eligible or listed.
+    # The small sweep is flat and 12° only: an incline map of two inclines, every cell eligible or listed;
+    # its speeds are the swept two and their midpoint (eligible there only where eligible at both).
     incline = quadgait.build_incline_map(local)
-    assert incline["inclines"] == [0.0, 12.0] and incline["speeds"] == [0.5, 1.2]
+    assert incline["inclines"] == [0.0, 12.0] and incline["speeds"] == pytest.approx([0.5, 0.85, 1.2])
     cells = [c for row in incline["rows"] for c in row["cells"]]
-    assert len(cells) == 2 * 2 * 5
+    assert len(cells) == 2 * 3 * 5
     assert sum(not c["eligible"] for c in cells) == len(incline["source"]["fallbacks"])
     table = quadgait.strategy(quadgait.build_map(local), course="sections:3/0,2/12", runs=2, sweep=local, incline_map=incline, methods=["trot", "wang", "adaptive c=0.5"])
     assert list(table["method"]) == ["trot", "Wang's method", "adaptive c=0.5"]

@@ -225,7 +225,9 @@ impl Machine {
     fn judge(&self, test: &str, failure: Result<(), String>) -> Result<(), String> {
         match failure {
             Err(why) if !self.holds_real_time() => {
-                eprintln!("INCONCLUSIVE {test}: the machine does not hold real time (bench wake on the daemon's core: {}), and the run failed: {why}", self.wake);
+                // Straight to the process's stderr, past the test harness's capture: a CI log shows it.
+                use std::io::Write as _;
+                let _ = writeln!(std::io::stderr(), "INCONCLUSIVE {test}: the machine does not hold real time (bench wake on the daemon's core: {}), and the run failed: {why}", self.wake);
                 Ok(())
             }
             other => other,

@@ -123,7 +123,7 @@ fn the_adaptive_strategy_follows_the_speed_profile_and_the_incline_with_one_swit
     let o = run_course(&model, &incline_maps(), &config).unwrap();
     assert!(o.success, "{:?}", o.fall_reason);
     assert_eq!(o.switches, 2, "up to trot-run, back to trot on the climb");
-    assert_eq!((o.fallbacks, o.outside), (0, 0));
+    assert_eq!((o.fallbacks, o.outside, o.kept), (0, 0, 0), "trot-run is not eligible on the climb: not kept");
     let gaits: Vec<GaitId> = o.samples.iter().map(|s| s.gait).collect();
     let first_fast = gaits.iter().position(|&g| g == GaitId::TrotRun).expect("trot-run was reached");
     assert!(o.samples[first_fast].command > 1.0 && o.samples[first_fast].x < 4.0, "trot-run once the command passed 1 m/s, on the level");

@@ -12,11 +12,19 @@
 //! J_e = c·STB + (1 − c)·CoT over the uniform trials (ties to the lower gait id), and lists every eligible
 //! gait of the cell ([`MapCell::eligible_gaits`]: the gaits a selector may keep on a change of incline).
 //!
+//! **Between two swept speeds.** The map has a column at each swept speed and one at the midpoint of
+//! each neighbouring pair. A nearest-speed lookup sends a query to a swept column only within a quarter
+//! of the speed step of it, the range its own trials cover (the crossing trials lie 0.1 m/s either side
+//! of a swept speed 0.4 m/s apart); a query between those ranges goes to the midpoint, where a gait is
+//! eligible only if it is eligible at both neighbours (its J_e their mean). No trial ran there, so the
+//! map claims no more than both sides support: trot-run passed level onto −12° at 1.8–2.0 m/s and fell
+//! at 2.2, and a course run at 2.08 m/s in trot-run fell where trot passed.
+//!
 //! **Fallback.** A cell where no gait is eligible gets the gait with the fewest trials, uniform and
 //! crossing, that fell or missed the speed, ties to the lowest mean J_e; the cell is marked not eligible in the map and listed in
 //! [`InclineMapBuild::fallbacks`], so that the strategy can count and log every use of it.
 
-use quadgait_gait_core::{GaitId, InclineMap, MapCell};
+use quadgait_gait_core::{GaitId, GaitSet, InclineMap, MapCell};
 use serde::Serialize;
 
 use crate::indices::combined_index;
@@ -188,7 +196,8 @@ pub fn build_incline_map(trials: &[InclineTrial], coefficients: &[f64]) -> Resul
     let mut gaits: Vec<GaitId> = cells.iter().map(|c| c.gait).collect();
     gaits.sort();
     gaits.dedup();
-    let mut map = InclineMap::new(&inclines, coefficients, &speeds)?;
+    let map_speeds = with_midpoints(&speeds);
+    let mut map = InclineMap::new(&inclines, coefficients, &map_speeds)?;
     let mut fallbacks = Vec::new();
     for &incline in &inclines {
         // The cells of each speed, every gait present.
@@ -202,20 +211,18 @@ pub fn build_incline_map(trials: &[InclineTrial], coefficients: &[f64]) -> Resul
             columns.push(column);
         }
         for &c in coefficients {
-            let j = |x: &InclineCell| combined_index(c, x.stb, x.cot);
-            let mut row = Vec::with_capacity(speeds.len());
-            for (column, &speed) in columns.iter().zip(&speeds) {
-                // Gaits in id order, so that a strict comparison sends ties to the lower id.
-                let best = column.iter().filter(|x| x.eligible()).fold(None::<&InclineCell>, |b, x| if b.is_none_or(|b| j(x) < j(b)) { Some(x) } else { b });
-                let cell = match best {
-                    Some(x) => MapCell::eligible(x.gait, column.iter().filter(|x| x.eligible()).map(|x| x.gait).collect()),
-                    None => {
-                        let x = column.iter().fold(column[0], |b, x| if x.bad() < b.bad() || (x.bad() == b.bad() && j(x) < j(b)) { x } else { b });
-                        fallbacks.push(Fallback { incline, speed, c, gait: x.gait, good: x.good(), trials: x.trials });
-                        MapCell::fallback(x.gait)
-                    }
-                };
-                row.push(cell);
+            let evidence = |x: &InclineCell| Evidence { gait: x.gait, eligible: x.eligible(), j: combined_index(c, x.stb, x.cot), bad: x.bad(), good: x.good(), trials: x.trials };
+            let mut row = Vec::with_capacity(map_speeds.len());
+            for (k, column) in columns.iter().enumerate() {
+                if k > 0 {
+                    // Between two swept speeds: both neighbours' evidence, gait by gait; with no gait
+                    // eligible at both, the fallback is one eligible at either (if any is).
+                    let between: Vec<Evidence> = columns[k - 1].iter().zip(column).map(|(a, b)| evidence(a).and(&evidence(b))).collect();
+                    let either: GaitSet = columns[k - 1].iter().chain(column).filter(|x| x.eligible()).map(|x| x.gait).collect();
+                    row.push(choose(&between, either, incline, 0.5 * (speeds[k - 1] + speeds[k]), c, &mut fallbacks));
+                }
+                let here: Vec<Evidence> = column.iter().map(|x| evidence(x)).collect();
+                row.push(choose(&here, GaitSet::EMPTY, incline, speeds[k], c, &mut fallbacks));
             }
             map.insert(c, incline, &row)?;
         }
@@ -223,10 +230,56 @@ pub fn build_incline_map(trials: &[InclineTrial], coefficients: &[f64]) -> Resul
     Ok(InclineMapBuild { map, cells, fallbacks })
 }
 
+/// The swept `speeds` with the midpoint of each neighbouring pair between them.
+fn with_midpoints(speeds: &[f64]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(2 * speeds.len());
+    for (k, &v) in speeds.iter().enumerate() {
+        if k > 0 {
+            out.push(0.5 * (speeds[k - 1] + v));
+        }
+        out.push(v);
+    }
+    out
+}
+
+/// What a map column knows of one gait: from one swept speed's cell, or two ([`Evidence::and`]).
+#[derive(Clone, Copy)]
+struct Evidence {
+    gait: GaitId,
+    eligible: bool,
+    /// Mean J_e.
+    j: f64,
+    bad: usize,
+    good: usize,
+    trials: usize,
+}
+
+impl Evidence {
+    /// The evidence of two swept speeds together: eligible only if eligible at both, J_e their mean.
+    fn and(self, other: &Evidence) -> Evidence {
+        Evidence { gait: self.gait, eligible: self.eligible && other.eligible, j: 0.5 * (self.j + other.j), bad: self.bad + other.bad, good: self.good + other.good, trials: self.trials + other.trials }
+    }
+}
+
+/// The map cell of one column's `column` (every gait, in id order): the eligible gait of lowest J_e
+/// (ties to the lower id), or the fallback (fewest bad trials, then lowest J_e) among the gaits of
+/// `candidates` (every gait if none is), recorded in `fallbacks`.
+fn choose(column: &[Evidence], candidates: GaitSet, incline: f64, speed: f64, c: f64, fallbacks: &mut Vec<Fallback>) -> MapCell {
+    let best = column.iter().filter(|x| x.eligible).fold(None::<&Evidence>, |b, x| if b.is_none_or(|b| x.j < b.j) { Some(x) } else { b });
+    match best {
+        Some(x) => MapCell::eligible(x.gait, column.iter().filter(|x| x.eligible).map(|x| x.gait).collect()),
+        None => {
+            let pool: Vec<&Evidence> = column.iter().filter(|x| candidates.is_empty() || candidates.contains(x.gait)).collect();
+            let x = pool.iter().fold(pool[0], |b, x| if x.bad < b.bad || (x.bad == b.bad && x.j < b.j) { x } else { b });
+            fallbacks.push(Fallback { incline, speed, c, gait: x.gait, good: x.good, trials: x.trials });
+            MapCell::fallback(x.gait)
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use quadgait_gait_core::GaitSet;
     use GaitId::*;
 
     fn trial(incline: f64, gait: GaitId, speed: f64, cot: f64, stb: f64) -> InclineTrial {
@@ -308,6 +361,53 @@ mod tests {
         assert!(build_incline_map(&trials, &[0.5]).unwrap_err().to_string().contains("on 6°"));
         crest.push(InclineTrial { crossing: Some(6.0), ..trial(-12.0, Trot, 2.7, 0.6, 0.3) });
         assert!(build_incline_map(&crest, &[0.5]).unwrap_err().to_string().contains("on 6°"));
+    }
+
+    #[test]
+    fn between_two_swept_speeds_a_gait_is_eligible_only_where_it_is_at_both() {
+        // Level ground at 1.9 and 2.3 m/s: trot-run is cheaper than trot at both, and passed its
+        // crossing onto −12° at 2.0 but fell on the one at 2.2 (the 2.3 cell's). 1.9 answers for
+        // 1.8–2.0 (trot-run), 2.3 for 2.2–2.4 (trot), and the midpoint 2.1 for the speeds between,
+        // where trot-run is not eligible on one side: trot, with both gaits' J_e the mean of the two.
+        let mut trials = Vec::new();
+        for incline in [-12.0, 0.0] {
+            for speed in [1.9, 2.3] {
+                trials.push(trial(incline, Trot, speed, 0.6, 0.3));
+                trials.push(trial(incline, TrotRun, speed, 0.4, 0.3));
+            }
+        }
+        trials.push(InclineTrial { crossing: Some(0.0), ..trial(-12.0, TrotRun, 2.0, 0.4, 0.3) });
+        trials.push(InclineTrial { failed: true, crossing: Some(0.0), ..trial(-12.0, TrotRun, 2.2, 1.25, 1.36) });
+        let build = build_incline_map(&trials, &[0.5]).unwrap();
+        let close = |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12);
+        assert!(close(build.map.speeds(), &[1.9, 2.1, 2.3]), "{:?}", build.map.speeds());
+        let level = |speed| build.map.lookup(0.5, 0.0, speed).unwrap();
+        assert_eq!([level(1.85).gait, level(1.99).gait, level(2.01).gait, level(2.08).gait, level(2.19).gait, level(2.3).gait], [TrotRun, TrotRun, Trot, Trot, Trot, Trot]);
+        assert_eq!(level(2.08).eligible_gaits, GaitSet::of(Trot));
+        // Downhill both gaits are eligible at both speeds: trot-run at the midpoint too.
+        assert_eq!(build.map.lookup(0.5, -12.0, 2.08).unwrap().eligible_gaits, GaitSet::of(Trot).with(TrotRun));
+        assert_eq!(build.map.lookup(0.5, -12.0, 2.08).unwrap().gait, TrotRun);
+        // A midpoint with no gait eligible on both sides falls back, and is listed.
+        let mut unsafe_sides = trials.clone();
+        unsafe_sides.push(InclineTrial { failed: true, crossing: Some(0.0), ..trial(-12.0, Trot, 1.8, 1.25, 1.36) });
+        let build = build_incline_map(&unsafe_sides, &[0.5]).unwrap();
+        assert!(!build.map.lookup(0.5, 0.0, 2.1).unwrap().eligible);
+        assert!(build.fallbacks.iter().any(|f| f.incline == 0.0 && (f.speed - 2.1).abs() < 1e-12 && f.trials == 2), "{:?}", build.fallbacks);
+        // That fallback is a gait eligible on one side: bound, cheapest and with no more bad trials
+        // (one missed speed each side against trot's and trot-run's two falls) but eligible on
+        // neither side, is not taken there.
+        for t in [InclineTrial { failed: true, crossing: Some(0.0), ..trial(-12.0, Trot, 1.8, 1.25, 1.36) }, InclineTrial { failed: true, crossing: Some(0.0), ..trial(-12.0, TrotRun, 2.2, 1.25, 1.36) }] {
+            unsafe_sides.push(t);
+        }
+        for incline in [-12.0, 0.0] {
+            for speed in [1.9, 2.3] {
+                unsafe_sides.push(InclineTrial { mean_speed: if incline == 0.0 { 0.5 * speed } else { speed }, ..trial(incline, Bound, speed, 0.3, 0.3) });
+            }
+        }
+        let build = build_incline_map(&unsafe_sides, &[0.5]).unwrap();
+        let between = build.map.lookup(0.5, 0.0, 2.1).unwrap();
+        assert!(!between.eligible && [Trot, TrotRun].contains(&between.gait), "{between:?}");
+        assert_eq!(build.map.lookup(0.5, 0.0, 2.3).unwrap().gait, Trot, "trot is eligible at 2.3");
     }
 
     #[test]

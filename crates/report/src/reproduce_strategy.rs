@@ -82,7 +82,8 @@ fn incline_map_markdown(build: &InclineMapBuild, c: f64) -> String {
     let map = &build.map;
     let mut out = String::from("| incline \\ speed (m/s) |");
     for v in map.speeds() {
-        let _ = write!(out, " {v} |");
+        // Midpoints carry the sum's rounding (2.0999…): three decimals, trailing zeros dropped.
+        let _ = write!(out, " {} |", (v * 1000.0).round() / 1000.0);
     }
     out.push_str("\n|---|");
     out.push_str(&"---|".repeat(map.speeds().len()));
@@ -128,7 +129,7 @@ pub(crate) fn adaptive_section(stage: &InclineStage, paper_courses: &[StrategyRe
     let b = &stage.build;
     let _ = writeln!(
         out,
-        "\"{ours}\" looks its gait up in a map indexed by the incline under the feet (signed along the heading: + uphill) and the commanded speed, built from the paper's sweep (0° and 12°) and incline sweeps of {} trials on {} (they cost {:.0} core-seconds, about {:.0} s on 2 cores). Between swept inclines the nearest answers (midway: the steeper; between speeds, the higher); a gait is eligible in a cell only if every repetition there stayed up and held the commanded speed (within 10 % or 0.1 m/s) and every crossing from that incline at that speed did too (the gait walked there meets the corner: level ground onto ±12°, so a level cell answers for whatever comes next, and the crest from +12° onto −12°; the crossings at the speed and 0.1 m/s either side, within the swept speeds), and J_e is minimised over the eligible gaits; a cell with none falls back to the gait with the fewest trials that fell or missed the speed (starred below; {} of {} cells × c). A gait selector holds the row until the incline is 1.5° past the midpoint, the column until the speed is 0.05 m/s past it, and a gait for at least 1 s; a change of incline keeps the gait while it is eligible in the new cell (a switch on a terrain's corner is what no sweep trial measured), a change of speed takes the new cell's gait. Methods: fixed trot and trot-run (the gaits whose envelopes cover 0.3–2.7 m/s), Wang's method (c = 0.5, terrain-agnostic, chosen at the start), the paper's strategy (two-class map) and {ours}; every method runs on the same speeds and seeds.\n",
+        "\"{ours}\" looks its gait up in a map indexed by the incline under the feet (signed along the heading: + uphill) and the commanded speed, built from the paper's sweep (0° and 12°) and incline sweeps of {} trials on {} (they cost {:.0} core-seconds, about {:.0} s on 2 cores). Between swept inclines the nearest answers (midway: the steeper); the map has a column at each swept speed, answering within 0.1 m/s of it (the range its crossing trials cover), and one at each midpoint between two, answering the speeds between, where a gait is eligible only if it is eligible at both neighbours (its J_e their mean); a gait is eligible in a cell only if every repetition there stayed up and held the commanded speed (within 10 % or 0.1 m/s) and every crossing from that incline at that speed did too (the gait walked there meets the corner: level ground onto ±12°, so a level cell answers for whatever comes next, and the crest from +12° onto −12°; the crossings at the speed and 0.1 m/s either side, within the swept speeds), and J_e is minimised over the eligible gaits; a cell with none falls back to the gait with the fewest trials that fell or missed the speed (starred below; {} of {} cells × c). A gait selector holds the row until the incline is 1.5° past the midpoint, the column until the speed is 0.05 m/s past it, and a gait for at least 1 s; a change of incline keeps the gait while it is eligible in the new cell (a switch on a terrain's corner is what no sweep trial measured), a change of speed takes the new cell's gait. Methods: fixed trot and trot-run (the gaits whose envelopes cover 0.3–2.7 m/s), Wang's method (c = 0.5, terrain-agnostic, chosen at the start), the paper's strategy (two-class map) and {ours}; every method runs on the same speeds and seeds.\n",
         stage.trials,
         stage.terrains.join(", "),
         stage.core_seconds,
@@ -140,7 +141,7 @@ pub(crate) fn adaptive_section(stage: &InclineStage, paper_courses: &[StrategyRe
     for s in new_courses {
         let _ = writeln!(out, "### {} (`{}`)\n\n![{}](strategy/{}.png)\n\n{}", s.course.name, s.course.terrain, s.course.name, s.course.name, statistics_markdown(&s.statistics));
         let mean = |f: &dyn Fn(&TableRow) -> f64| s.table.iter().find(|r| r.method == ours).map_or(0.0, f);
-        let _ = writeln!(out, "{ours}: {:.1} gait switches and {:.2} s in transitions per run on average; {} fallback-cell entries and {} lookups beyond the map over all runs.\n", mean(&|r| r.switches), mean(&|r| r.transition_time), mean(&|r| f64::from(r.fallbacks)), mean(&|r| f64::from(r.outside)));
+        let _ = writeln!(out, "{ours}: {:.1} gait switches and {:.2} s in transitions per run on average; {} fallback-cell entries, {} lookups beyond the map and {} gaits kept across a change of incline over all runs.\n", mean(&|r| r.switches), mean(&|r| r.transition_time), mean(&|r| f64::from(r.fallbacks)), mean(&|r| f64::from(r.outside)), mean(&|r| f64::from(r.kept)));
     }
     let _ = writeln!(
         out,

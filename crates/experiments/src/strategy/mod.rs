@@ -126,6 +126,10 @@ pub struct CourseOutcome {
     /// Lookups beyond the swept inclines or speeds (quadgait's strategy; 0 for the others).
     #[serde(default)]
     pub outside: u32,
+    /// Changes of incline on which quadgait's strategy kept its gait (still eligible) where the new
+    /// cell's gait differed (`SelectorCounts::kept`; 0 for the others).
+    #[serde(default)]
+    pub kept: u32,
     /// Samples every 20 ms, for the figure (not serialised).
     #[serde(skip)]
     pub samples: Vec<CourseSample>,
@@ -159,6 +163,9 @@ pub struct TableRow {
     /// Lookups beyond the map over all runs.
     #[serde(default)]
     pub outside: u32,
+    /// Gaits kept across a change of incline over all runs.
+    #[serde(default)]
+    pub kept: u32,
 }
 
 /// What a strategy experiment runs: every method on `course` at `runs` seeded speeds, on `jobs` threads.
@@ -215,6 +222,7 @@ pub fn table(methods: &[Method], outcomes: &[CourseOutcome]) -> Vec<TableRow> {
                 transition_time: mine.iter().map(|o| o.transition_time).sum::<f64>() / n,
                 fallbacks: mine.iter().map(|o| o.fallbacks).sum(),
                 outside: mine.iter().map(|o| o.outside).sum(),
+                kept: mine.iter().map(|o| o.kept).sum(),
             }
         })
         .collect()

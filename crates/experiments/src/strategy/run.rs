@@ -191,6 +191,7 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
         transition_time,
         fallbacks: counts.fallback_entries,
         outside: counts.outside_entries,
+        kept: counts.kept,
         samples,
     })
 }

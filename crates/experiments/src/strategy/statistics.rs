@@ -166,6 +166,7 @@ mod tests {
             transition_time: 0.0,
             fallbacks: 0,
             outside: 0,
+            kept: 0,
             samples: Vec::new(),
         }
     }
