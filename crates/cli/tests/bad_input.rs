@@ -187,6 +187,8 @@ fn the_robot_commands_refuse_bad_input_before_joining_a_network() {
         (&["daemon", "--network", "nosuch0"], &["--network nosuch0", "no IPv4 address"]),
         (&["daemon", "--listen", "10.1.2.3:7447"], &["--listen 10.1.2.3:7447", "127.0.0.1 only"]),
         (&["daemon", "--record", "run.txt"], &["--record", ".mcap or .jsonl"]),
+        (&["daemon", "--time-scale", "2"], &["--time-scale", "2 is not in (0, 1]"]),
+        (&["daemon", "--lockstep", "--time-scale", "0.5"], &["--time-scale", "lock-step runs take the simulator's time"]),
         (&["daemon", "--sequence", "trot:soon"], &["--sequence", "'soon' in 'trot:soon' is not a time"]),
         (&["daemon", "--strategy", missing.to_str().unwrap()], &["--strategy", "missing.json"]),
         (&["sim-serve", "--rate", "0"], &["--rate", "0 is not a positive real-time factor"]),
