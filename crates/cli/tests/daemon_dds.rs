@@ -192,15 +192,13 @@ fn pin_cores(python: &Path) -> String {
 /// median 0.79 ms against 0.34), headless.py alone took 67 % of a core and with the daemon's LowCmds
 /// all of it (LowState came at 57 % of its rate), a sleeping `SCHED_FIFO` thread woke over 1 ms late
 /// in 3.5 % of 3 ms periods (up to 4.3 ms, the hypervisor's), and every walk in real time faulted
-/// within 1–6 s of walking (CI: 6 of 6; by hand, trot 1.0: 0 of 7 at 333 or 200 Hz). At half real time
-/// the same machine walked them all (docs/daemon.md, "Half real time"). The daemon's loop still runs
-/// on the wall clock with its own deadlines; in robot time its period and timing are those of a
-/// machine twice as fast.
+/// within 1–6 s of walking (CI: 6 of 6; by hand, trot 1.0: 0 of 9 at 333 or 200 Hz). At half real time
+/// LowState comes at its full rate and the robot-time lateness halves, but on that machine the walks
+/// still faulted (trot 1.0 lasted 1 of 4, trot 0.5 2 of 2, walk 0.5 0 of 2: docs/daemon.md, "The
+/// machine's timing, and half real time"); hence [`Machine::judge`]. The daemon's loop still runs on
+/// the wall clock with its own deadlines; in robot time its timing is that of a machine twice as fast.
 const UNITREE_TIME_SCALE: f64 = 0.5;
 
-/// The daemon against unitree_mujoco: headless.py for `sim` seconds; the daemon with `args`, sent
-/// SIGINT after `stop_after` seconds (it stops and lies down) and again when headless.py is done (all
-/// three in robot time, at [`UNITREE_TIME_SCALE`]).
 /// The share of a sleeping thread's wake-ups more than 1 ms late (`quadgait bench wake` on the
 /// daemon's core, 3 s before each run) above which the machine does not hold the real-time pair,
 /// and a failed run is reported as inconclusive instead of failing the test. 1 ms of wall time is
@@ -235,6 +233,9 @@ impl Machine {
     }
 }
 
+/// The daemon against unitree_mujoco: headless.py for `sim` seconds; the daemon with `args`, sent
+/// SIGINT after `stop_after` seconds (it stops and lies down) and again when headless.py is done (all
+/// three in robot time, at [`UNITREE_TIME_SCALE`]); `bench wake` on the daemon's core before both.
 fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> Option<(serde_json::Value, serde_json::Value, String, PathBuf, Machine)> {
     if !private_network(test) {
         return None;

@@ -219,7 +219,7 @@ pub fn build_incline_map(trials: &[InclineTrial], coefficients: &[f64]) -> Resul
                     // eligible at both, the fallback is one eligible at either (if any is).
                     let between: Vec<Evidence> = columns[k - 1].iter().zip(column).map(|(a, b)| evidence(a).and(&evidence(b))).collect();
                     let either: GaitSet = columns[k - 1].iter().chain(column).filter(|x| x.eligible()).map(|x| x.gait).collect();
-                    row.push(choose(&between, either, incline, 0.5 * (speeds[k - 1] + speeds[k]), c, &mut fallbacks));
+                    row.push(choose(&between, either, incline, midpoint(speeds[k - 1], speeds[k]), c, &mut fallbacks));
                 }
                 let here: Vec<Evidence> = column.iter().map(|x| evidence(x)).collect();
                 row.push(choose(&here, GaitSet::EMPTY, incline, speeds[k], c, &mut fallbacks));
@@ -235,11 +235,17 @@ fn with_midpoints(speeds: &[f64]) -> Vec<f64> {
     let mut out = Vec::with_capacity(2 * speeds.len());
     for (k, &v) in speeds.iter().enumerate() {
         if k > 0 {
-            out.push(0.5 * (speeds[k - 1] + v));
+            out.push(midpoint(speeds[k - 1], v));
         }
         out.push(v);
     }
     out
+}
+
+/// The speed midway between `a` and `b` to a micrometre per second, so that the map's file says 2.1
+/// where the sum's rounding gives 2.0999999999999996.
+fn midpoint(a: f64, b: f64) -> f64 {
+    (0.5 * (a + b) * 1e6).round() / 1e6
 }
 
 /// What a map column knows of one gait: from one swept speed's cell, or two ([`Evidence::and`]).
@@ -379,8 +385,7 @@ mod tests {
         trials.push(InclineTrial { crossing: Some(0.0), ..trial(-12.0, TrotRun, 2.0, 0.4, 0.3) });
         trials.push(InclineTrial { failed: true, crossing: Some(0.0), ..trial(-12.0, TrotRun, 2.2, 1.25, 1.36) });
         let build = build_incline_map(&trials, &[0.5]).unwrap();
-        let close = |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12);
-        assert!(close(build.map.speeds(), &[1.9, 2.1, 2.3]), "{:?}", build.map.speeds());
+        assert_eq!(build.map.speeds(), &[1.9, 2.1, 2.3]);
         let level = |speed| build.map.lookup(0.5, 0.0, speed).unwrap();
         assert_eq!([level(1.85).gait, level(1.99).gait, level(2.01).gait, level(2.08).gait, level(2.19).gait, level(2.3).gait], [TrotRun, TrotRun, Trot, Trot, Trot, Trot]);
         assert_eq!(level(2.08).eligible_gaits, GaitSet::of(Trot));

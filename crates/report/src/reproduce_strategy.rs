@@ -82,8 +82,7 @@ fn incline_map_markdown(build: &InclineMapBuild, c: f64) -> String {
     let map = &build.map;
     let mut out = String::from("| incline \\ speed (m/s) |");
     for v in map.speeds() {
-        // Midpoints carry the sum's rounding (2.0999…): three decimals, trailing zeros dropped.
-        let _ = write!(out, " {} |", (v * 1000.0).round() / 1000.0);
+        let _ = write!(out, " {v} |");
     }
     out.push_str("\n|---|");
     out.push_str(&"---|".repeat(map.speeds().len()));

@@ -44,11 +44,6 @@ impl RobotClock {
         (scale > 0.0 && scale <= 1.0).then_some(RobotClock { scale })
     }
 
-    /// Robot seconds per wall second.
-    pub fn scale(&self) -> f64 {
-        self.scale
-    }
-
     /// Robot nanoseconds (from `CLOCK_MONOTONIC`'s origin).
     pub fn now_ns(&self) -> u64 {
         if self.scale == 1.0 { now_ns() } else { (now_ns() as f64 * self.scale) as u64 }
