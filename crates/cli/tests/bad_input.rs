@@ -142,6 +142,15 @@ fn corrupted_or_foreign_results_and_configs_are_refused() {
         refused(&["map", "--sweep", sweep.to_str().unwrap(), "--out", dir.join("map.json").to_str().unwrap()], &[r]);
         assert!(!dir.join("map.json").exists());
     }
+    // An incline map's first incline sweep must sweep uniform inclines (its speeds are the map's); it
+    // draws no figures.
+    let crossing = dir.join("crossing/results.jsonl");
+    write(&crossing, "{\"format\":\"quadgait-sweep\",\"version\":1,\"config\":{\"speeds\":[2.2],\"gaits\":[\"trot\"],\"terrains\":[\"sections:7.2/0,40/-12\"],\"repetitions\":1,\"duration\":5.0,\"seed\":0}}\n");
+    let map = dir.join("map-inclines.json");
+    let (paper, crossings) = (dir.join("foreign"), dir.join("crossing"));
+    refused(&["map", "--sweep", paper.to_str().unwrap(), "--inclines", crossings.to_str().unwrap(), "--out", map.to_str().unwrap()], &[crossing.to_str().unwrap(), "terrains", "is a crossing", "uniform inclines"]);
+    refused(&["map", "--sweep", paper.to_str().unwrap(), "--inclines", crossings.to_str().unwrap(), "--plot", dir.to_str().unwrap(), "--out", map.to_str().unwrap()], &["--plot", "not an incline map"]);
+    assert!(!map.exists());
     // A TOML field that does not exist is an error, not ignored; so are bad values, by field.
     for (text, expected) in [
         ("speeds = [1.0]\nrepetitons = 2\n", "unknown field `repetitons`"),

@@ -30,6 +30,20 @@ fn reproduce_quick_writes_every_figure_and_table_and_a_second_run_resumes() {
     let map: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("map.json")).unwrap()).unwrap();
     assert_eq!(map["source"]["state"], "estimated");
     assert!(report.contains("on estimated state"), "report.md does not say its state");
+    // `quadgait map --inclines` on the same sweeps builds the same incline map.
+    let mut crossings: Vec<String> = std::fs::read_dir(out.join("sweep-crossings")).unwrap().map(|e| e.unwrap().path().display().to_string()).collect();
+    crossings.sort();
+    let inclines = std::iter::once(out.join("sweep-inclines").display().to_string()).chain(crossings).collect::<Vec<_>>().join(",");
+    let rebuilt = out.join("rebuilt-map-inclines.json");
+    let built = quadgait(&["map", "--sweep", out.join("sweep").to_str().unwrap(), "--inclines", &inclines, "--out", rebuilt.to_str().unwrap()]);
+    assert!(built.status.success(), "{}", String::from_utf8_lossy(&built.stderr));
+    assert!(String::from_utf8_lossy(&built.stdout).contains("+12.0° c = 0.5: "), "{}", String::from_utf8_lossy(&built.stdout));
+    let read = |f: &str| -> serde_json::Value { serde_json::from_str(&std::fs::read_to_string(out.join(f)).unwrap()).unwrap() };
+    let (theirs, ours) = (read("map-inclines.json"), read("rebuilt-map-inclines.json"));
+    for key in ["inclines", "speeds", "coefficients", "rows"] {
+        assert_eq!(theirs[key], ours[key], "map --inclines differs from reproduce's map in {key}");
+    }
+    assert_eq!(theirs["source"]["fallbacks"], ours["source"]["fallbacks"]);
     let csv = std::fs::read_to_string(out.join("strategy/flat-slope.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 9, "a header, Table I's eight methods and quadgait's strategy");
     // Everything is kept: the second run only rewrites the report.

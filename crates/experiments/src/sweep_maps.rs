@@ -108,6 +108,22 @@ pub fn incline_map_of_sweeps(dirs: &[&Path], speeds: Option<&[f64]>, energy: Ene
     build_incline_map(&trials, &MAP_COEFFICIENTS).map_err(|e| MapsError::Sweep { path: names.join(" + "), reason: e.to_string() })
 }
 
+/// The incline map of the paper's sweep in `paper` and the incline and crossing sweeps in `inclines`
+/// (see [`incline_map_of_sweeps`]), at the speeds of the first of `inclines`, which must sweep uniform
+/// inclines (a crossing sweep's speeds lie off the grid on purpose).
+pub fn incline_map_of_folders(paper: &Path, inclines: &[&Path], energy: Energy) -> Result<InclineMapBuild, MapsError> {
+    let Some(first) = inclines.first() else {
+        return Err(MapsError::Sweep { path: paper.join(RESULTS_FILE).display().to_string(), reason: "an incline map needs at least one sweep over inclines beside it".into() });
+    };
+    let path = first.join(RESULTS_FILE);
+    let config = read_results(&path)?.header.config;
+    if let Some(t) = config.terrains.iter().find(|t| terrain_crossing(t).is_some()) {
+        return Err(MapsError::Sweep { path: path.display().to_string(), reason: format!("terrains: {t} is a crossing; the first incline sweep must sweep uniform inclines, its speeds are the map's") });
+    }
+    let dirs: Vec<&Path> = std::iter::once(paper).chain(inclines.iter().copied()).collect();
+    incline_map_of_sweeps(&dirs, Some(&config.speeds), energy)
+}
+
 /// An incline map as JSON with its provenance (the world and energy of the sweep in `dirs[0]`, the
 /// sweeps) and its fallbacks under `"source"` (readers of the map ignore it).
 pub fn incline_map_json(build: &InclineMapBuild, dirs: &[&Path], energy: Energy) -> Result<String, MapsError> {

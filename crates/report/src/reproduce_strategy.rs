@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use quadgait_experiments::strategy::{Course, Method, StrategyMaps, StrategyPlan, StrategyResult, TableRow, TerrainSensing};
 use quadgait_experiments::sweep::{read_results, run_sweep, SweepConfig, SweepOptions, RESULTS_FILE};
-use quadgait_experiments::sweep_maps::{incline_map_json, incline_map_of_sweeps};
+use quadgait_experiments::sweep_maps::{incline_map_json, incline_map_of_folders};
 use quadgait_metrics::InclineMapBuild;
 use quadgait_model::RobotModel;
 
@@ -70,7 +70,7 @@ pub(crate) fn incline_stage(model: &RobotModel, config: &ReproduceConfig, paper_
     }
     terrains.push(if config.quick { "level onto −12° and +12° (one sweep per speed, three speeds around it, the corner 1 s into the window)" } else { "level onto −12° and +12°, and the crest of a 12° ridge (+12° onto −12°) (one sweep per speed, three speeds around it, the corner 1 s into the window)" }.into());
     let dirs: Vec<&Path> = dirs.iter().map(PathBuf::as_path).collect();
-    let build = incline_map_of_sweeps(&dirs, Some(&sweep_config.speeds), config.energy).map_err(|e| stage("incline map")(e.to_string()))?;
+    let build = incline_map_of_folders(dirs[0], &dirs[1..], config.energy).map_err(|e| stage("incline map")(e.to_string()))?;
     let text = incline_map_json(&build, &dirs, config.energy).map_err(|e| stage("incline map")(e.to_string()))?;
     std::fs::write(config.out.join("map-inclines.json"), text).map_err(|e| stage("incline map")(e.to_string()))?;
     Ok(InclineStage { build, trials, terrains, core_seconds })

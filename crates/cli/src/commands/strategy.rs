@@ -28,7 +28,7 @@ pub struct StrategyArgs {
     /// speed profile; docs/strategy.md).
     #[arg(long, default_value = "flat-slope")]
     course: String,
-    /// quadgait's incline map (from `quadgait map --inclines`), for the adaptive strategy.
+    /// quadgait's incline map (from `quadgait map --inclines`, or `reproduce`'s map-inclines.json), for the adaptive strategy.
     #[arg(long)]
     incline_map: Option<PathBuf>,
     /// The methods, comma-separated (default: the paper's Table I; with --incline-map, the comparison

@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use clap::Args;
-use quadgait_experiments::sweep_maps::{maps_of_sweep, Energy, MapsError};
+use quadgait_experiments::sweep_maps::{incline_map_json, incline_map_of_folders, maps_of_sweep, Energy, MapsError};
 use quadgait_model::RobotModel;
 use quadgait_experiments::sweep::{run_sweep, SweepConfig, SweepError, SweepOptions};
 
@@ -111,9 +111,18 @@ pub struct MapArgs {
     /// default, comparable with the paper's maps) or electrical (what the battery pays).
     #[arg(long, default_value = "mechanical")]
     energy: Energy,
+    /// Build quadgait's incline map instead (docs/strategy.md): the trials of --sweep (the paper's,
+    /// 0° and 12°) and of these sweep folders, comma-separated: first a sweep over uniform inclines,
+    /// whose speeds are the map's, then any crossing sweeps (`out/reproduce/sweep-inclines`, then
+    /// `out/reproduce/sweep-crossings/*`).
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    inclines: Vec<PathBuf>,
 }
 
 pub fn map(args: &MapArgs) -> Result<(), CliError> {
+    if !args.inclines.is_empty() {
+        return incline_map(args);
+    }
     let (map, cells) = maps_of_sweep(&args.sweep, args.energy).map_err(|e: MapsError| CliError::Input(e.to_string()))?;
     let text = quadgait_experiments::sweep_maps::map_json(&map, &args.sweep, args.energy).map_err(|e: MapsError| CliError::Input(e.to_string()))?;
     std::fs::write(&args.out, text).map_err(|e| CliError::Input(format!("--out: {}: {e}", args.out.display())))?;
@@ -133,5 +142,30 @@ pub fn map(args: &MapArgs) -> Result<(), CliError> {
             println!("figure       {}", p.display());
         }
     }
+    Ok(())
+}
+
+/// `quadgait map --inclines`: the incline map of the sweeps, written as JSON, its rows printed.
+fn incline_map(args: &MapArgs) -> Result<(), CliError> {
+    if args.plot.is_some() {
+        return Err(CliError::Input("--plot: draws the paper's maps (Fig. 6 and 7), not an incline map; leave out --inclines or --plot".into()));
+    }
+    let folders: Vec<&std::path::Path> = args.inclines.iter().map(PathBuf::as_path).collect();
+    let build = incline_map_of_folders(&args.sweep, &folders, args.energy).map_err(|e| CliError::Input(e.to_string()))?;
+    let dirs: Vec<&std::path::Path> = std::iter::once(args.sweep.as_path()).chain(folders.iter().copied()).collect();
+    let text = incline_map_json(&build, &dirs, args.energy).map_err(|e| CliError::Input(e.to_string()))?;
+    std::fs::write(&args.out, text).map_err(|e| CliError::Input(format!("--out: {}: {e}", args.out.display())))?;
+    let map = &build.map;
+    println!("incline map of {} cells ({} energy, {} inclines × {} speeds with the midpoints) written to {}", build.cells.len(), args.energy, map.inclines().len(), map.speeds().len(), args.out.display());
+    let speeds: Vec<String> = map.speeds().iter().map(|v| v.to_string()).collect();
+    println!("  speeds (m/s): {}", speeds.join(" "));
+    for &c in map.coefficients() {
+        for &incline in map.inclines().iter().rev() {
+            let row = map.row(c, incline).map_err(|e| CliError::Run(e.to_string()))?;
+            let names: Vec<String> = row.iter().map(|x| format!("{}{}", x.gait.name(), if x.eligible { "" } else { "*" })).collect();
+            println!("  {incline:+5.1}° c = {c:.1}: {}", names.join(" "));
+        }
+    }
+    println!("{} of {} cells × c have no eligible gait (starred: the fallback, the gait with the fewest trials that fell or missed the speed)", build.fallbacks.len(), map.inclines().len() * map.speeds().len() * map.coefficients().len());
     Ok(())
 }
