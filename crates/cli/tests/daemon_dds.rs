@@ -186,23 +186,25 @@ fn pin_cores(python: &Path) -> String {
     )
 }
 
-/// The pace of the runs against unitree_mujoco: robot seconds per wall second (headless.py `--rate`,
-/// the daemon's `--time-scale`). Half real time, because this kind of machine no longer holds the pair
-/// in real time: on 2026-12-17 its cores ran 2.3 times slower than on 2026-12-15 (`bench mpc`: N = 10
-/// median 0.79 ms against 0.34), headless.py alone took 67 % of a core and with the daemon's LowCmds
-/// all of it (LowState came at 57 % of its rate), a sleeping `SCHED_FIFO` thread woke over 1 ms late
-/// in 3.5 % of 3 ms periods (up to 4.3 ms, the hypervisor's), and every walk in real time faulted
-/// within 1–6 s of walking (CI: 6 of 6; by hand, trot 1.0: 0 of 9 at 333 or 200 Hz). At half real time
-/// LowState comes at its full rate and the robot-time lateness halves, but on that machine the walks
-/// still faulted (trot 1.0 lasted 1 of 4, trot 0.5 2 of 2, walk 0.5 0 of 2: docs/daemon.md, "The
-/// machine's timing, and half real time"); hence [`Machine::judge`]. The daemon's loop still runs on
-/// the wall clock with its own deadlines; in robot time its timing is that of a machine twice as fast.
-const UNITREE_TIME_SCALE: f64 = 0.5;
+/// The pace of the runs against unitree_mujoco on a machine that does not wake a thread on time
+/// ([`UNFIT_LATE_SHARE`]): robot seconds per wall second (headless.py `--rate`, the daemon's
+/// `--time-scale`); where it does, they run in real time. On 2026-12-17 this kind of VM woke a sleeping
+/// `SCHED_FIFO` thread over 1 ms late in 3.5 % of 3 ms periods (up to 4.3 ms, the hypervisor's), its
+/// cores ran 2.3 times slower than on 2026-12-15 (`bench mpc`: N = 10 median 0.79 ms against 0.34),
+/// headless.py alone took 67 % of a core and with the daemon's LowCmds all of it (LowState came at
+/// 57 % of its rate), and every walk in real time faulted within 1–6 s of walking (CI: 6 of 6; by
+/// hand, trot 1.0: 0 of 9 at 333 or 200 Hz). At half real time LowState comes at its full rate and
+/// the robot-time lateness halves, but on that machine the walks still faulted (trot 1.0 lasted 1 of
+/// 4, trot 0.5 2 of 2, walk 0.5 0 of 2); hence [`Machine::judge`]. On 2026-12-22 a VM as slow in its
+/// cores but waking on time (p99 0.05–0.12 ms) walked every run in real time (trot 1.0 3 of 3, trot
+/// 0.5 1 of 1, walk 0.5 2 of 2; docs/daemon.md): the lateness is what faults the walks, so a machine
+/// that wakes on time is held to real time, the daemon's real job.
+const UNFIT_TIME_SCALE: f64 = 0.5;
 
 /// The share of a sleeping thread's wake-ups more than 1 ms late (`quadgait bench wake` on the
 /// daemon's core, 3 s before each run) above which the machine does not hold the real-time pair,
 /// and a failed run is reported as inconclusive instead of failing the test. 1 ms of wall time is
-/// half a ms of robot time at [`UNITREE_TIME_SCALE`]; the walks were tuned where the daemon's own
+/// half a ms of robot time at [`UNFIT_TIME_SCALE`]; the walks were tuned where the daemon's own
 /// loop jitter had a p99 of 0.03–0.07 ms (issue 19), and they fault where 3.5 % of wake-ups come
 /// over 1 ms late (the VM of 2026-12-17, above).
 const UNFIT_LATE_SHARE: f64 = 0.01;
@@ -235,7 +237,8 @@ impl Machine {
 
 /// The daemon against unitree_mujoco: headless.py for `sim` seconds; the daemon with `args`, sent
 /// SIGINT after `stop_after` seconds (it stops and lies down) and again when headless.py is done (all
-/// three in robot time, at [`UNITREE_TIME_SCALE`]); `bench wake` on the daemon's core before both.
+/// three in robot time). `bench wake` on the daemon's core first sets the pace: real time where at most
+/// [`UNFIT_LATE_SHARE`] of its wake-ups came over 1 ms late, else [`UNFIT_TIME_SCALE`].
 fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> Option<(serde_json::Value, serde_json::Value, String, PathBuf, Machine)> {
     if !private_network(test) {
         return None;
@@ -243,19 +246,21 @@ fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> 
     let (third_party, python) = unitree(test)?;
     let dir = scratch(test);
     let script = format!(
-        "export PYTHONPATH={tp}/unitree_sdk2_python\n{pin}\n$DAEMON_PIN $Q bench wake --ticks 1000 --json > wake.json 2> wake.err\n$SIM_PIN {py} {tp}/unitree_mujoco/headless.py --duration {sim} --rate {scale} --log truth.jsonl > headless.out 2> headless.err &\nHP=$!\nsleep 1\n\
-         $DAEMON_PIN $Q daemon {args} --time-scale {scale} --rest 60 --state-timeout {TIMEOUT} --summary summary.json > daemon.json 2> daemon.err &\nDP=$!\nsleep {wall_stop}\nkill -INT $DP\nwait $HP\nkill -INT $DP\nwait $DP; echo \"daemon $?\" > daemon.code",
+        "export PYTHONPATH={tp}/unitree_sdk2_python\n{pin}\n$DAEMON_PIN $Q bench wake --ticks 1000 --json > wake.json 2> wake.err\n\
+         SCALE=$({py} -c \"import json; w = json.loads(open('wake.json').read().splitlines()[-1]); print(1.0 if w['late_over_1_ms'] <= {UNFIT_LATE_SHARE} else {UNFIT_TIME_SCALE})\")\necho $SCALE > scale.txt\n\
+         $SIM_PIN {py} {tp}/unitree_mujoco/headless.py --duration {sim} --rate $SCALE --log truth.jsonl > headless.out 2> headless.err &\nHP=$!\nsleep 1\n\
+         $DAEMON_PIN $Q daemon {args} --time-scale $SCALE --rest 60 --state-timeout {TIMEOUT} --summary summary.json > daemon.json 2> daemon.err &\nDP=$!\nsleep $({py} -c \"print({stop_after} / $SCALE)\")\nkill -INT $DP\nwait $HP\nkill -INT $DP\nwait $DP; echo \"daemon $?\" > daemon.code",
         tp = third_party.display(),
         py = python.display(),
         pin = pin_cores(&python),
-        scale = UNITREE_TIME_SCALE,
-        wall_stop = stop_after / UNITREE_TIME_SCALE
     );
     let out = in_namespace(&script, &dir);
     let code = std::fs::read_to_string(dir.join("daemon.code")).unwrap_or_default();
     let detail = show(&out, &dir);
     assert!(dir.join("headless.out").exists(), "{detail}");
     let machine = Machine { wake: json(&dir.join("wake.json")) };
+    let pace = std::fs::read_to_string(dir.join("scale.txt")).unwrap_or_default();
+    eprintln!("{test}: robot seconds per wall second {} (bench wake on the daemon's core: {})", pace.trim(), machine.wake);
     Some((json(&dir.join("headless.out")), json(&dir.join("summary.json")), format!("{} | {detail}", code.trim()), dir, machine))
 }
 
