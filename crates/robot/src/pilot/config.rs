@@ -1,0 +1,141 @@
+//! How the pilot stands up, walks and stops: its settings, and the body's height by speed.
+
+use quadgait_control::ControllerConfig;
+use quadgait_estimation::EstimatorConfig;
+use quadgait_gait_core::GaitId;
+
+use crate::command::{CommandLimits, Motion};
+
+/// How the pilot stands up, walks and stops.
+#[derive(Clone, Debug)]
+pub struct PilotConfig {
+    /// The control period (s).
+    pub period: f64,
+    /// Time to move the joints from where they are to the stand pose (s).
+    pub stand_up_time: f64,
+    /// Time held in the stand pose before the controller takes over (s).
+    pub settle_time: f64,
+    /// Time the controller balances standing before walking (s).
+    pub balance_time: f64,
+    /// Time to lie down (s).
+    pub lie_down_time: f64,
+    /// Time the crouch is held after lying down, before damping (s).
+    pub rest_time: f64,
+    /// Joint PD gains while standing up and lying down (unitree_mujoco's `stand_go2.py`: Kp 50, Kd 3.5).
+    pub stand_gains: [f64; 2],
+    /// kd of damping mode (N·m·s/rad).
+    pub damping_kd: f64,
+    /// The first motion, and whether to walk as soon as the robot stands.
+    pub start: Motion,
+    /// Walk at once after balancing (scripted runs); otherwise wait for `walk`.
+    pub walk_at_start: bool,
+    /// Stop and lie down after walking this long (s).
+    pub walk_duration: Option<f64>,
+    /// A scripted gait sequence while walking: each gait from its start time (s after walking began),
+    /// in order (e.g. the paper's Fig. 5 sequences).
+    pub sequence: Vec<(f64, GaitId)>,
+    /// Command ranges.
+    pub limits: CommandLimits,
+    /// Largest tilt from upright before damping (deg).
+    pub max_tilt_deg: f64,
+    /// Joint range margin (rad).
+    pub joint_margin: f64,
+    /// LowState timeout (s).
+    pub state_timeout: f64,
+    /// Foot force thresholds (LowState units) for contact trust from the foot sensors; `None`: from the schedule.
+    pub foot_force_trust: Option<[f64; 2]>,
+    /// Commands from the wireless remote.
+    pub remote: bool,
+    /// The COM height carried while balancing and walking, by speed command (the controller's
+    /// `body_height` is not used once the pilot has taken over).
+    pub body_height: HeightBySpeed,
+    /// The controller's settings (its `dt` is set to `period`).
+    pub controller: ControllerConfig,
+    /// The estimator's settings.
+    pub estimator: EstimatorConfig,
+}
+
+impl PilotConfig {
+    /// The defaults at `rate` Hz.
+    pub fn at_rate(rate: f64) -> PilotConfig {
+        // The MPC solves on its own thread (see `mpc_thread`), so it keeps the faster solver cache per
+        // contact pattern (its setups allocate, off the loop).
+        let controller = ControllerConfig { dt: 1.0 / rate, stand_over_feet: true, ..ControllerConfig::default() };
+        PilotConfig {
+            period: 1.0 / rate,
+            stand_up_time: 2.0,
+            settle_time: 0.5,
+            balance_time: 1.0,
+            lie_down_time: 2.0,
+            rest_time: 1.0,
+            stand_gains: [50.0, 3.5],
+            damping_kd: 2.0,
+            start: Motion { forward: 0.0, lateral: 0.0, yaw_rate: 0.0, gait: Some(GaitId::Trot) },
+            walk_at_start: false,
+            walk_duration: None,
+            sequence: Vec::new(),
+            limits: CommandLimits::default(),
+            max_tilt_deg: 45.0,
+            joint_margin: 0.1,
+            state_timeout: 0.05,
+            foot_force_trust: None,
+            remote: true,
+            body_height: HeightBySpeed::GO2,
+            controller,
+            estimator: EstimatorConfig::default(),
+        }
+    }
+}
+
+/// The COM height over the ground (m, level ground; the controller lowers it on inclines) as a
+/// function of the speed command's magnitude: `slow[1]` at and below `slow[0]` m/s, `fast[1]` at and
+/// above `fast[0]` m/s, linear between.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeightBySpeed {
+    /// Speed (m/s) and height (m) at and below it.
+    pub slow: [f64; 2],
+    /// Speed (m/s) and height (m) at and above it.
+    pub fast: [f64; 2],
+}
+
+impl HeightBySpeed {
+    /// The Go2's, measured against unitree_mujoco (docs/daemon.md, "The body's height"): at 0.34 m a
+    /// 0.5 m/s walk rides the knees' extension stops (a leg's reach grows with its stride) and a
+    /// calf passed its stop in a 0.5 m/s trot; at 0.31 m a 1.0 m/s trot sinks, at 0.34 m it holds.
+    pub const GO2: HeightBySpeed = HeightBySpeed { slow: [0.5, 0.31], fast: [1.0, 0.34] };
+
+    /// One height at every speed.
+    pub const fn fixed(height: f64) -> HeightBySpeed {
+        HeightBySpeed { slow: [0.0, height], fast: [0.0, height] }
+    }
+
+    /// The height at `speed` (m/s, either sign).
+    pub fn at(&self, speed: f64) -> f64 {
+        let v = speed.abs();
+        if v <= self.slow[0] {
+            self.slow[1]
+        } else if v >= self.fast[0] {
+            self.fast[1]
+        } else {
+            self.slow[1] + (v - self.slow[0]) / (self.fast[0] - self.slow[0]) * (self.fast[1] - self.slow[1])
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_body_height_follows_the_speed_between_its_two_points() {
+        let h = HeightBySpeed::GO2;
+        assert_eq!(h.at(0.0), 0.31);
+        assert_eq!(h.at(0.5), 0.31);
+        assert!((h.at(0.75) - 0.325).abs() < 1e-12);
+        assert!((h.at(-0.75) - 0.325).abs() < 1e-12, "backwards as forwards");
+        assert_eq!(h.at(1.0), 0.34);
+        assert_eq!(h.at(3.0), 0.34);
+        let fixed = HeightBySpeed::fixed(0.3);
+        assert!([0.0, 0.4, 2.0].iter().all(|v| fixed.at(*v) == 0.3));
+    }
+}

@@ -1,0 +1,89 @@
+//! Where the pilot is, and what one period did.
+
+use quadgait_gait_core::GaitId;
+use quadgait_model::{JOINT_COUNT, LEG_COUNT};
+use serde::Serialize;
+
+/// Where the pilot is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Phase {
+    /// Waiting for a LowState that can be used (a unit IMU quaternion, finite values) of a robot at
+    /// rest for 0.3 s: damping.
+    Wait,
+    /// Joint PD from wherever the joints are to the stand pose.
+    StandUp,
+    /// The controller standing on four feet.
+    Balance,
+    /// Walking.
+    Walk,
+    /// Slowing to a stop before lying down.
+    Stopping,
+    /// The controller lowering the body on four feet to the crouch, then the motors holding it.
+    LieDown,
+    /// Lying, done: the crouch held by the motors' PD.
+    Done,
+    /// A fault: damping.
+    Damping,
+}
+
+impl Phase {
+    /// The name in status lines.
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Wait => "wait",
+            Phase::StandUp => "stand-up",
+            Phase::Balance => "balance",
+            Phase::Walk => "walk",
+            Phase::Stopping => "stopping",
+            Phase::LieDown => "lie-down",
+            Phase::Done => "done",
+            Phase::Damping => "damping",
+        }
+    }
+}
+
+/// What one period did, for the status line and the records.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct PilotTelemetry {
+    /// Time since the first LowState (s).
+    pub time: f64,
+    /// Estimated base position (world, m).
+    pub position: [f64; 3],
+    /// Estimated base velocity (world, m/s).
+    pub velocity: [f64; 3],
+    /// Forward speed along the heading (estimated, m/s).
+    pub forward_speed: f64,
+    /// The ramped speed command (m/s).
+    pub speed_command: f64,
+    /// The gait now.
+    pub gait: Option<GaitId>,
+    /// The estimated incline along the heading (deg).
+    pub incline_deg: f64,
+    /// Distance walked (estimated, m).
+    pub distance: f64,
+    /// Positive mechanical work of the motors (J).
+    pub energy: f64,
+    /// Battery energy (J; from LowState's power_v·power_a, zero where the robot does not report it).
+    pub battery_energy: f64,
+    /// Torques that hit a limit this period.
+    pub saturated: u32,
+    /// The gaits walked so far (bit `GaitId::index()`).
+    pub gaits_walked: u8,
+    /// Estimated base orientation (w, x, y, z).
+    pub orientation: [f64; 4],
+    /// Joint angles as read (rad).
+    pub q: [f64; JOINT_COUNT],
+    /// Joint velocities as read (rad/s).
+    pub qd: [f64; JOINT_COUNT],
+    /// The torques commanded, or predicted from the PD gains (N·m).
+    pub tau: [f64; JOINT_COUNT],
+    /// The estimator's contact trust per foot.
+    pub contact_trust: [f64; LEG_COUNT],
+    /// The last MPC solve's time (ms).
+    pub mpc_ms: f64,
+    /// The IMU's specific force as read (m/s², IMU frame).
+    pub accelerometer: [f64; 3],
+    /// The IMU's angular velocity as read (rad/s, IMU frame).
+    pub gyroscope: [f64; 3],
+}
