@@ -209,15 +209,18 @@ const UNFIT_TIME_SCALE: f64 = 0.5;
 /// over 1 ms late (the VM of 2026-12-17, above).
 const UNFIT_LATE_SHARE: f64 = 0.01;
 
-/// How late a sleeping `SCHED_FIFO` thread woke on the daemon's core just before a run.
+/// How late a sleeping `SCHED_FIFO` thread woke on the daemon's core just before a run, and the pace
+/// the run script chose from it (robot seconds per wall second).
 struct Machine {
     wake: serde_json::Value,
+    pace: f64,
 }
 
 impl Machine {
-    /// Whether the machine holds the timing the walks were tuned at ([`UNFIT_LATE_SHARE`]).
+    /// Whether the run was held to real time: the script found the machine waking on time
+    /// ([`UNFIT_LATE_SHARE`]; a pace it did not write counts as real time, so such a failure fails).
     fn holds_real_time(&self) -> bool {
-        self.wake["late_over_1_ms"].as_f64().is_some_and(|share| share <= UNFIT_LATE_SHARE)
+        self.pace >= 1.0
     }
 
     /// A verdict on a failed run: the failure itself where the machine held its timing, else an
@@ -258,9 +261,9 @@ fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> 
     let code = std::fs::read_to_string(dir.join("daemon.code")).unwrap_or_default();
     let detail = show(&out, &dir);
     assert!(dir.join("headless.out").exists(), "{detail}");
-    let machine = Machine { wake: json(&dir.join("wake.json")) };
-    let pace = std::fs::read_to_string(dir.join("scale.txt")).unwrap_or_default();
-    eprintln!("{test}: robot seconds per wall second {} (bench wake on the daemon's core: {})", pace.trim(), machine.wake);
+    let pace = std::fs::read_to_string(dir.join("scale.txt")).ok().and_then(|p| p.trim().parse().ok()).unwrap_or(1.0);
+    let machine = Machine { wake: json(&dir.join("wake.json")), pace };
+    eprintln!("{test}: robot seconds per wall second {pace} (bench wake on the daemon's core: {})", machine.wake);
     Some((json(&dir.join("headless.out")), json(&dir.join("summary.json")), format!("{} | {detail}", code.trim()), dir, machine))
 }
 
