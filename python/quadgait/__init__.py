@@ -298,7 +298,9 @@ def strategy(
     One row per method: ``successes``, ``runs`` and the Wilson interval of the success rate
     (``success_low``, ``success_high``); the means of ``cot``, ``stb`` and ``j_e`` with 95 % bootstrap
     intervals (``*_low``, ``*_high``); ``cot_electrical``, ``switches`` and ``transition_time`` (means per
-    run). ``.attrs["comparisons"]``: the strategy against each other method, run by run on J_e (wins,
+    run); ``fallbacks``, ``outside``, ``kept`` and ``late`` (totals over the runs: entries into cells with no
+    eligible gait, lookups beyond the map, gaits kept across a change of incline, changes dropped as
+    too near a corner in view; quadgait's strategies only, 0 for the others). ``.attrs["comparisons"]``: the strategy against each other method, run by run on J_e (wins,
     mean difference and its interval, sign test, significance); ``.attrs["speeds"]``, ``.attrs["runs"]``.
 
     ``sweep`` (a :func:`sweep` DataFrame) gives Wang's terrain-agnostic map; without it, the map's
@@ -335,6 +337,7 @@ def strategy(
             "stb": s["stb"]["mean"], "stb_low": s["stb"]["low"], "stb_high": s["stb"]["high"],
             "j_e": s["j_e"]["mean"], "j_e_low": s["j_e"]["low"], "j_e_high": s["j_e"]["high"],
             "cot_electrical": r["cot_electrical"], "switches": r["switches"], "transition_time": r["transition_time"],
+            "fallbacks": r["fallbacks"], "outside": r["outside"], "kept": r["kept"], "late": r["late"],
         })
     df = pd.DataFrame(records)
     df.attrs["c"] = full["statistics"]["c"]

@@ -85,6 +85,9 @@ def test_the_incline_map_and_the_adaptive_strategy_on_a_speed_profile(local):
     assert table.attrs["strategy"] == "lookahead c=0.5"
     assert [c["baseline"] for c in table.attrs["comparisons"]] == ["trot", "Wang's method", "adaptive c=0.5"]
     assert all(c["strategy_wins"] + c["ties"] + c["baseline_wins"] == 2 for c in table.attrs["comparisons"])
+    # The selector's counts are quadgait's strategies' alone: a fixed gait and Wang's keep none.
+    fixed = table[table["method"].isin(["trot", "Wang's method"])]
+    assert (fixed[["fallbacks", "outside", "kept", "late"]] == 0).all().all()
     # A map without the views (a file from before them) still serves the blind strategy, not lookahead.
     blind = {k: v for k, v in incline.items() if k != "ahead"}
     with pytest.raises(ValueError, match="lookahead c=0.5 needs the incline maps of the views"):

@@ -2,6 +2,8 @@
 //! (harness, experiments, report, record, bench), text or JSON out. Bad input exits with status 2 and a
 //! one-line message naming the argument and the reason.
 
+#[macro_use]
+mod stdout;
 mod commands;
 mod errors;
 

@@ -73,3 +73,22 @@ fn bad_numbers_exit_2_naming_the_argument() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--dt"));
 }
+
+#[test]
+fn a_reader_that_stops_early_ends_the_output_quietly() {
+    use std::io::Read;
+    // `quadgait schedule … | head -c 100`: 3.9 MB of rows, the reader gone after 100 bytes.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_quadgait"))
+        .args(["schedule", "--gait", "trot", "--duration", "100", "--dt", "0.001"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run quadgait");
+    let mut head = [0u8; 100];
+    child.stdout.take().expect("piped").read_exact(&mut head).expect("the first rows");
+    let out = child.wait_with_output().expect("quadgait ends");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(stderr.is_empty(), "nothing to say about a closed pipe: {stderr}");
+    assert_eq!(out.status.code(), Some(141), "the status of a command a closed pipe ended");
+}

@@ -167,6 +167,7 @@ fn the_lookahead_strategy_switches_for_a_climb_it_sees_before_reaching_it() {
     let changes: Vec<(f64, GaitId)> = walked.iter().enumerate().filter(|(i, s)| *i == 0 || walked[i - 1].gait != s.gait).map(|(_, s)| (s.x, s.gait)).collect();
     assert_eq!(changes.iter().map(|c| c.1).collect::<Vec<_>>(), [GaitId::TrotRun, GaitId::Trot], "level ground ahead at the start, then the climb: {changes:?}");
     assert!((2.0..5.0).contains(&changes[1].0), "trot from x = {:.2} m: at least a metre before the corner at 6 m", changes[1].0);
+    assert_eq!(o.late, 0, "begun early enough: no change dropped as too near the corner");
     // Blind, the same maps' blind layer insures against the climb from the start: trot all the way.
     let blind = run_course(&model, &maps, &CourseConfig { method: Method::Adaptive { c: 0.5 }, ..config.clone() }).unwrap();
     assert!(blind.success && blind.switches == 0 && blind.samples.iter().all(|s| s.gait == GaitId::Trot));

@@ -133,11 +133,11 @@ fn sim_config(args: &BenchArgs) -> SimConfig {
 fn sim(args: &BenchArgs, model: &RobotModel) -> Result<SimBench, CliError> {
     let b = bench::bench_sim(model, sim_config(args), args.steps, args.repeats).map_err(run_err)?;
     if !args.json {
-        println!(
+        outln!(
             "sim: {:.0} steps/s median over {} × {} steps (min {:.0}, max {:.0}), dt {} s, {} substeps × {} PGS iterations → real-time factor {:.1}",
             b.steps_per_s, b.repeats, b.steps, b.min_steps_per_s, b.max_steps_per_s, b.dt, b.substeps, b.pgs_iterations, b.rtf
         );
-        println!("  joints: feet {:.3} mm from their kinematic positions standing, stops overshot by {:.3} rad at full torque", b.foot_drift_mm, b.stop_overshoot_rad);
+        outln!("  joints: feet {:.3} mm from their kinematic positions standing, stops overshot by {:.3} rad at full torque", b.foot_drift_mm, b.stop_overshoot_rad);
     }
     Ok(b)
 }
@@ -146,9 +146,9 @@ fn mpc(args: &BenchArgs, model: &RobotModel) -> Result<Vec<MpcBench>, CliError> 
     let cases = [(10, false), (16, false), (20, false), (10, true)];
     let results = cases.into_iter().map(|(n, fixed)| bench::bench_mpc(model, n, 0.03, fixed, 50, 200)).collect::<Result<Vec<_>, _>>().map_err(run_err)?;
     if !args.json {
-        println!("mpc: solve time over a 200-solve receding-horizon trot (dt_mpc 0.03 s, data update included):");
+        outln!("mpc: solve time over a 200-solve receding-horizon trot (dt_mpc 0.03 s, data update included):");
         for r in &results {
-            println!(
+            outln!(
                 "  N = {:>2}{}: median {:.3} ms, p95 {:.3} ms, p99 {:.3} ms, max {:.3} ms ({} iterations median, {} solvers set up)",
                 r.horizon, if r.fixed_structure { " (fixed structure)" } else { "" }, r.median_ms, r.p95_ms, r.p99_ms, r.max_ms, r.median_iterations, r.setups
             );
@@ -161,10 +161,10 @@ fn control(args: &BenchArgs, model: &RobotModel) -> Result<ControlBench, CliErro
     let b = bench::bench_control(model, args.ticks).map_err(run_err)?;
     if !args.json {
         let t = |s: &bench::TimeStats| format!("median {:.1} µs, p95 {:.1}, p99 {:.1}, max {:.1}", s.median_us, s.p95_us, s.p99_us, s.max_us);
-        println!("control: {} ticks of a 1 m/s trot ({} with an MPC solve)", b.ticks, b.mpc_ticks);
-        println!("  tick excluding the MPC   {}", t(&b.tick_excluding_mpc));
-        println!("  tick with an MPC solve   {}", t(&b.tick_with_mpc));
-        println!("  physics step             {} ({:.0} steps/s trotting)", t(&b.sim_step), b.sim_steps_per_s_trotting);
+        outln!("control: {} ticks of a 1 m/s trot ({} with an MPC solve)", b.ticks, b.mpc_ticks);
+        outln!("  tick excluding the MPC   {}", t(&b.tick_excluding_mpc));
+        outln!("  tick with an MPC solve   {}", t(&b.tick_with_mpc));
+        outln!("  physics step             {} ({:.0} steps/s trotting)", t(&b.sim_step), b.sim_steps_per_s_trotting);
     }
     Ok(b)
 }
@@ -173,9 +173,9 @@ fn closed_loop(args: &BenchArgs, model: &RobotModel) -> Result<LoopBench, CliErr
     let b = bench::bench_loop(model, sim_config(args), args.duration, args.repeats, args.state).map_err(run_err)?;
     if !args.json {
         if let (Some(g), Some(r)) = (b.ground_truth_rtf, b.rtf_ratio) {
-            println!("loop on estimated state: real-time factor {:.1} against {:.1} on ground truth (medians, repeats interleaved): ratio {:.2}", b.rtf, g, r);
+            outln!("loop on estimated state: real-time factor {:.1} against {:.1} on ground truth (medians, repeats interleaved): ratio {:.2}", b.rtf, g, r);
         }
-        println!(
+        outln!(
             "loop ({} actuators): real-time factor {:.1} median over {} runs (min {:.1}, max {:.1}) of a {:.1} s trial, dt {} s, {} substeps × {} PGS iterations; trot at {:.3} m/s, CoT {:.4}, STB {:.4}{}; MPC {:.1} solves per simulated s, {:.3} ms each, {:.0} % of the wall time",
             b.actuators, b.rtf, b.repeats, b.rtf_min, b.rtf_max, b.sim_time, b.dt, b.substeps, b.pgs_iterations, b.mean_speed, b.cot, b.stb,
             if b.success { "" } else { " (fell)" },
@@ -191,7 +191,7 @@ fn estimator(args: &BenchArgs, model: &RobotModel) -> Result<EstimatorBench, Cli
     }
     let b = bench::bench_estimator(model, args.updates).map_err(run_err)?;
     if !args.json {
-        println!("estimator: update median {:.2} µs, p99 {:.2} µs, max {:.1} µs over {} updates of a 1 m/s trot's readings", b.median_us, b.p99_us, b.max_us, b.updates);
+        outln!("estimator: update median {:.2} µs, p99 {:.2} µs, max {:.1} µs over {} updates of a 1 m/s trot's readings", b.median_us, b.p99_us, b.max_us, b.updates);
     }
     Ok(b)
 }
@@ -199,7 +199,7 @@ fn estimator(args: &BenchArgs, model: &RobotModel) -> Result<EstimatorBench, Cli
 fn sweep(args: &BenchArgs, model: &RobotModel) -> Result<SweepBench, CliError> {
     let b = bench::bench_sweep(model, args.jobs).map_err(run_err)?;
     if !args.json {
-        println!(
+        outln!(
             "sweep: {} trials in {:.1} s on {} threads → {:.1} trials/min ({:.1} simulated s per s; {} fell)",
             b.trials, b.wall_time, b.jobs, b.trials_per_minute, b.sim_seconds_per_second, b.failures
         );
@@ -227,7 +227,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
 
 fn wake(args: &BenchArgs) -> serde_json::Value {
     let w = quadgait_robot::rt::wake_lateness(std::time::Duration::from_millis(3), args.ticks as u64, Some(80));
-    println!(
+    outln!(
         "wake: {} wake-ups 3 ms apart{}: lateness median {:.3} ms, p99 {:.3} ms, max {:.3} ms; {:.1} % over 1 ms",
         w.count,
         if w.fifo { " (SCHED_FIFO 80)" } else { " (SCHED_FIFO refused: normal scheduling)" },

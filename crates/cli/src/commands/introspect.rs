@@ -36,9 +36,9 @@ pub fn gaits(args: &GaitsArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&rows);
     }
-    println!("{:<3} {:<9} {:>5}  {:>5} {:>5} {:>5} {:>5}  {:>8}", "id", "gait", "β", "φ_FR", "φ_FL", "φ_RR", "φ_RL", "T [s]");
+    outln!("{:<3} {:<9} {:>5}  {:>5} {:>5} {:>5} {:>5}  {:>8}", "id", "gait", "β", "φ_FR", "φ_FL", "φ_RR", "φ_RL", "T [s]");
     for r in rows {
-        println!(
+        outln!(
             "{:<3} {:<9} {:>5.2}  {:>5.2} {:>5.2} {:>5.2} {:>5.2}  {:>8.3}",
             r.id, r.name, r.duty_factor, r.phase[0], r.phase[1], r.phase[2], r.phase[3], r.period
         );
@@ -64,7 +64,7 @@ pub fn fsm(args: &FsmArgs) -> Result<(), CliError> {
         return print_json(&serde_json::json!({ "actions": introspect::fsm_actions(args.from, args.to) }));
     }
     let labels = introspect::fsm_action_labels(args.from, args.to);
-    println!("{}", serde_json::to_string(&labels).map_err(|e| CliError::Run(e.to_string()))?);
+    outln!("{}", serde_json::to_string(&labels).map_err(|e| CliError::Run(e.to_string()))?);
     Ok(())
 }
 
@@ -113,15 +113,15 @@ pub fn schedule(args: &ScheduleArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&schedule);
     }
-    println!("S = stance, - = swing");
-    println!("{:>7}  {}  {:<9} {:>5}  action", "t [s]", schedule.legs.join(" "), "gait", "β");
+    outln!("S = stance, - = swing");
+    outln!("{:>7}  {}  {:<9} {:>5}  action", "t [s]", schedule.legs.join(" "), "gait", "β");
     for r in &schedule.rows {
         let marks: Vec<&str> = r.stance.iter().map(|&s| if s == 1 { "S " } else { "- " }).collect();
         let action = r
             .action
             .map(|[a, b]| format!("{}→{}", GaitId::from_index(a).map_or("?", GaitId::name), GaitId::from_index(b).map_or("?", GaitId::name)))
             .unwrap_or_default();
-        println!("{:>7.3}  {} {:<9} {:>5.3}  {}", r.t, marks.join(" "), r.gait, r.duty_factor, action);
+        outln!("{:>7.3}  {} {:<9} {:>5.3}  {}", r.t, marks.join(" "), r.gait, r.duty_factor, action);
     }
     Ok(())
 }

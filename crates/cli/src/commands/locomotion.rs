@@ -147,29 +147,29 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&outcome);
     }
-    println!("{} at {:.2} m/s on {} (seed {})", args.gait, args.speed, args.terrain, args.seed);
+    outln!("{} at {:.2} m/s on {} (seed {})", args.gait, args.speed, args.terrain, args.seed);
     match &outcome.fall_reason {
-        None => println!("success      yes"),
-        Some(reason) => println!("success      no: {reason}"),
+        None => outln!("success      yes"),
+        Some(reason) => outln!("success      no: {reason}"),
     }
-    println!("mean speed   {:.3} m/s over the {:.1} s window", outcome.mean_speed, args.duration);
-    println!("distance     {:.2} m in the window ({:.2} m in all)", outcome.distance, outcome.total_distance);
-    println!("time         {:.1} s simulated in {:.2} s: real-time factor {:.1}", outcome.sim_time, outcome.wall_time, outcome.rtf);
-    println!("MPC          {} solves, {} failed, {:.3} ms mean", outcome.mpc_solves, outcome.mpc_failures, outcome.mpc_mean_ms);
+    outln!("mean speed   {:.3} m/s over the {:.1} s window", outcome.mean_speed, args.duration);
+    outln!("distance     {:.2} m in the window ({:.2} m in all)", outcome.distance, outcome.total_distance);
+    outln!("time         {:.1} s simulated in {:.2} s: real-time factor {:.1}", outcome.sim_time, outcome.wall_time, outcome.rtf);
+    outln!("MPC          {} solves, {} failed, {:.3} ms mean", outcome.mpc_solves, outcome.mpc_failures, outcome.mpc_mean_ms);
     let m = &outcome.motors;
-    println!("actuators    {}; state {}", outcome.actuators, outcome.state);
+    outln!("actuators    {}; state {}", outcome.actuators, outcome.state);
     if let Some(e) = &outcome.estimation {
-        println!(
+        outln!(
             "estimation   velocity RMSE {:.3} m/s (max {:.3}), position drift {:.3} m ({:.2} % of the distance), height RMSE {:.1} mm, attitude RMSE {:.2}°, incline RMSE {:.2}°; gated: {} velocity, {} position, {} contacts vetoed",
             e.velocity_rmse, e.velocity_max, e.position_drift, e.position_drift_percent, 1e3 * e.height_rmse, e.attitude_rmse, e.incline_rmse, e.stats.velocity_rejected, e.stats.position_rejected, e.stats.contact_vetoed
         );
     }
-    println!("CoT          {:.3} mechanical (positive work), {:.3} electrical", outcome.cot, outcome.cot_electrical);
-    println!("energy       {:.0} J positive work, {:.0} J electrical: {:.0} J copper loss, {:.0} J friction", outcome.energy, m.electrical_energy, m.copper_energy, m.friction_energy);
+    outln!("CoT          {:.3} mechanical (positive work), {:.3} electrical", outcome.cot, outcome.cot_electrical);
+    outln!("energy       {:.0} J positive work, {:.0} J electrical: {:.0} J copper loss, {:.0} J friction", outcome.energy, m.electrical_energy, m.copper_energy, m.friction_energy);
     let peak = |j: usize| (0..4).map(|leg| m.joint_speed_peak.get(3 * leg + j).copied().unwrap_or(0.0)).fold(0.0, f64::max);
     let p99 = |j: usize| (0..4).map(|leg| m.joint_speed_p99.get(3 * leg + j).copied().unwrap_or(0.0)).fold(0.0, f64::max);
-    println!("joint speed  peak / p99 (rad/s): hip {:.1} / {:.1}, thigh {:.1} / {:.1}, knee {:.1} / {:.1} (limits 30.1, 30.1, 15.7)", peak(0), p99(0), peak(1), p99(1), peak(2), p99(2));
-    println!("envelope     {:.2} % of joint-ticks torque-limited", 100.0 * m.envelope_share);
+    outln!("joint speed  peak / p99 (rad/s): hip {:.1} / {:.1}, thigh {:.1} / {:.1}, knee {:.1} / {:.1} (limits 30.1, 30.1, 15.7)", peak(0), p99(0), peak(1), p99(1), peak(2), p99(2));
+    outln!("envelope     {:.2} % of joint-ticks torque-limited", 100.0 * m.envelope_share);
     Ok(())
 }
 
@@ -237,18 +237,18 @@ pub fn transition(args: &TransitionArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&outcome);
     }
-    println!("sequence     {} at {:.2} m/s", outcome.reached.join(" → "), args.speed);
+    outln!("sequence     {} at {:.2} m/s", outcome.reached.join(" → "), args.speed);
     match &outcome.fall_reason {
-        None if outcome.success => println!("success      yes"),
-        None => println!("success      no: the sequence was not completed"),
-        Some(reason) => println!("success      no: {reason}"),
+        None if outcome.success => outln!("success      yes"),
+        None => outln!("success      no: the sequence was not completed"),
+        Some(reason) => outln!("success      no: {reason}"),
     }
     for i in &outcome.intervals {
-        println!("  {:>6.2} – {:>6.2} s  {}", i.start, i.end, i.action);
+        outln!("  {:>6.2} – {:>6.2} s  {}", i.start, i.end, i.action);
     }
-    println!("mean speed   {:.3} m/s after the ramp; {:.1} s simulated in {:.2} s", outcome.mean_speed, outcome.sim_time, outcome.wall_time);
+    outln!("mean speed   {:.3} m/s after the ramp; {:.1} s simulated in {:.2} s", outcome.mean_speed, outcome.sim_time, outcome.wall_time);
     if let Some(path) = &args.plot {
-        println!("figure       {}", path.display());
+        outln!("figure       {}", path.display());
     }
     Ok(())
 }
@@ -303,13 +303,13 @@ pub fn matrix(args: &MatrixArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&cells);
     }
-    println!("{text}");
+    outln!("{text}");
     let required: Vec<_> = cells.iter().filter(|c| c.required).collect();
     let full = required.iter().filter(|c| c.successes == c.trials).count();
-    println!("actuators: {}; state: {}", args.actuators, args.state);
-    println!("required cells with every trial successful: {full} of {}", required.len());
+    outln!("actuators: {}; state: {}", args.actuators, args.state);
+    outln!("required cells with every trial successful: {full} of {}", required.len());
     for c in required.iter().filter(|c| c.successes < c.trials) {
-        println!("  {} {:.1} m/s on {}: {}/{} ({})", c.gait, c.speed, c.terrain, c.successes, c.trials, c.first_failure.as_deref().unwrap_or(""));
+        outln!("  {} {:.1} m/s on {}: {}/{} ({})", c.gait, c.speed, c.terrain, c.successes, c.trials, c.first_failure.as_deref().unwrap_or(""));
     }
     Ok(())
 }

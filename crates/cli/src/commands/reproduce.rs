@@ -60,6 +60,6 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&report);
     }
-    println!("{} of {} findings hold; report in {} ({:.0} s)", report.findings_holding, report.findings, report.report.display(), report.wall_time);
+    outln!("{} of {} findings hold; report in {} ({:.0} s)", report.findings_holding, report.findings, report.report.display(), report.wall_time);
     Ok(())
 }

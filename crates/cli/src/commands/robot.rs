@@ -339,7 +339,7 @@ pub fn drive(args: &DriveArgs) -> Result<(), CliError> {
     }
     let message = CommandMessage { forward: args.speed, lateral: args.lateral, yaw_rate: args.yaw_rate, gait: args.gait, action };
     let reply = quadgait_robot::socket::send(args.to, &message).map_err(CliError::Run)?;
-    println!("{reply}");
+    outln!("{reply}");
     let value: serde_json::Value = serde_json::from_str(&reply).map_err(|e| CliError::Run(format!("reply {reply}: {e}")))?;
     if value["ok"].as_bool() == Some(true) { Ok(()) } else { Err(CliError::Input(format!("refused: {}", value["error"].as_str().unwrap_or("?")))) }
 }

@@ -63,8 +63,8 @@ pub fn push(args: &PushArgs) -> Result<(), CliError> {
             return print_json(&outcome);
         }
         match &outcome.fall_reason {
-            None => println!("recovered from {impulse} N·s ({:?}): mean speed {:.3} m/s", trial.direction, outcome.mean_speed),
-            Some(reason) => println!("fell after {impulse} N·s ({:?}): {reason}", trial.direction),
+            None => outln!("recovered from {impulse} N·s ({:?}): mean speed {:.3} m/s", trial.direction, outcome.mean_speed),
+            Some(reason) => outln!("fell after {impulse} N·s ({:?}): {reason}", trial.direction),
         }
         return Ok(());
     }
@@ -73,7 +73,7 @@ pub fn push(args: &PushArgs) -> Result<(), CliError> {
         return print_json(&search);
     }
     let mass = model.total_mass();
-    println!(
+    outln!(
         "{} at {} m/s on {}, {:?} push 1 s into the steady gait: recovers from {:.1} N·s (Δv {:.2} m/s){}",
         args.gait,
         args.speed,

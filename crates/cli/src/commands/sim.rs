@@ -35,19 +35,19 @@ pub fn stand(args: &StandArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&report);
     }
-    println!("model        {} ({:.3} kg)", report.model, report.total_mass);
-    println!("terrain      {}", report.terrain);
-    println!("stood        {:.2} s under joint PD (Kp {}, Kd {}) at the home pose", report.duration, STAND_KP, STAND_KD);
-    println!("base height  {:.4} m above the ground", report.base_height);
-    println!("tilt         {:.3}° (largest after 1 s: {:.3}°), drift {:.4} m", report.tilt_deg, report.max_tilt_deg, report.drift);
+    outln!("model        {} ({:.3} kg)", report.model, report.total_mass);
+    outln!("terrain      {}", report.terrain);
+    outln!("stood        {:.2} s under joint PD (Kp {}, Kd {}) at the home pose", report.duration, STAND_KP, STAND_KD);
+    outln!("base height  {:.4} m above the ground", report.base_height);
+    outln!("tilt         {:.3}° (largest after 1 s: {:.3}°), drift {:.4} m", report.tilt_deg, report.max_tilt_deg, report.drift);
     let f = report.foot_forces;
-    println!("foot forces  FR {:.1}  FL {:.1}  RR {:.1}  RL {:.1} N", f[0], f[1], f[2], f[3]);
-    println!(
+    outln!("foot forces  FR {:.1}  FL {:.1}  RR {:.1}  RL {:.1} N", f[0], f[1], f[2], f[3]);
+    outln!(
         "sum / weight {:.4} (at rest on this ground: {:.4})",
         report.force_sum_over_weight, report.expected_force_ratio
     );
     if let Some(body) = &report.body_contact {
-        println!("warning      '{body}' touched the ground");
+        outln!("warning      '{body}' touched the ground");
     }
     Ok(())
 }

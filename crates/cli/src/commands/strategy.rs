@@ -128,9 +128,9 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
         return print_json(&result);
     }
     let speeds = if course.draws_speeds() { "speeds from [0.3, 2.7] m/s".to_string() } else { "the course's speed profile".to_string() };
-    println!("{} runs per method on {} with {} actuators on {} state, {speeds} (seed {}):", args.runs, course.name, args.actuators, args.state, args.seed);
+    outln!("{} runs per method on {} with {} actuators on {} state, {speeds} (seed {}):", args.runs, course.name, args.actuators, args.state, args.seed);
     let paper = if methods == Method::TABLE_I { paper_table(&course.terrain) } else { None };
-    print!("{}", table_markdown(&result.table, paper));
-    println!("written to {}", args.out.display());
+    out!("{}", table_markdown(&result.table, paper));
+    outln!("written to {}", args.out.display());
     Ok(())
 }

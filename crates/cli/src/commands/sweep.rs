@@ -79,7 +79,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     if args.json {
         print_json(&report)?;
     } else {
-        println!(
+        outln!(
             "{} of {} trials done ({} this run, {} before), {} failed, {:.1} s; results in {}",
             report.already_done + report.ran,
             report.total,
@@ -126,20 +126,20 @@ pub fn map(args: &MapArgs) -> Result<(), CliError> {
     let (map, cells) = maps_of_sweep(&args.sweep, args.energy).map_err(|e: MapsError| CliError::Input(e.to_string()))?;
     let text = quadgait_experiments::sweep_maps::map_json(&map, &args.sweep, args.energy).map_err(|e: MapsError| CliError::Input(e.to_string()))?;
     std::fs::write(&args.out, text).map_err(|e| CliError::Input(format!("--out: {}: {e}", args.out.display())))?;
-    println!("map of {} cells ({} energy) written to {}", cells.len(), args.energy, args.out.display());
+    outln!("map of {} cells ({} energy) written to {}", cells.len(), args.energy, args.out.display());
     for terrain in map.terrains() {
         for c in map.coefficients(terrain) {
             let row = map.row(terrain, c).map_err(|e| CliError::Run(e.to_string()))?;
             let names: Vec<&str> = row.iter().map(|g| g.name()).collect();
-            println!("  {terrain:<5} c = {c:.1}: {}", names.join(" "));
+            outln!("  {terrain:<5} c = {c:.1}: {}", names.join(" "));
         }
     }
-    println!("the paper's findings (SPEC §8) in this sweep:");
-    print!("{}", quadgait_experiments::findings::findings_markdown(&quadgait_experiments::findings::sweep_findings(&cells, &map)));
+    outln!("the paper's findings (SPEC §8) in this sweep:");
+    out!("{}", quadgait_experiments::findings::findings_markdown(&quadgait_experiments::findings::sweep_findings(&cells, &map)));
     if let Some(dir) = &args.plot {
         let written = quadgait_report::plot::sweep_figures(&cells, &map, dir).map_err(|e| CliError::Input(format!("--plot: {e}")))?;
         for p in written {
-            println!("figure       {}", p.display());
+            outln!("figure       {}", p.display());
         }
     }
     Ok(())
@@ -157,16 +157,16 @@ fn incline_map(args: &MapArgs) -> Result<(), CliError> {
     let build = &maps.blind;
     std::fs::write(&args.out, text).map_err(|e| CliError::Input(format!("--out: {}: {e}", args.out.display())))?;
     let map = &build.map;
-    println!("incline map of {} cells ({} energy, {} inclines × {} speeds with the midpoints) written to {}", build.cells.len(), args.energy, map.inclines().len(), map.speeds().len(), args.out.display());
+    outln!("incline map of {} cells ({} energy, {} inclines × {} speeds with the midpoints) written to {}", build.cells.len(), args.energy, map.inclines().len(), map.speeds().len(), args.out.display());
     let speeds: Vec<String> = map.speeds().iter().map(|v| v.to_string()).collect();
-    println!("  speeds (m/s): {}", speeds.join(" "));
+    outln!("  speeds (m/s): {}", speeds.join(" "));
     for &c in map.coefficients() {
         for &incline in map.inclines().iter().rev() {
             let row = map.row(c, incline).map_err(|e| CliError::Run(e.to_string()))?;
             let names: Vec<String> = row.iter().map(|x| format!("{}{}", x.gait.name(), if x.eligible { "" } else { "*" })).collect();
-            println!("  {incline:+5.1}° c = {c:.1}: {}", names.join(" "));
+            outln!("  {incline:+5.1}° c = {c:.1}: {}", names.join(" "));
         }
     }
-    println!("{} of {} cells × c have no eligible gait (starred: the fallback, the gait with the fewest trials that fell or missed the speed)", build.fallbacks.len(), map.inclines().len() * map.speeds().len() * map.coefficients().len());
+    outln!("{} of {} cells × c have no eligible gait (starred: the fallback, the gait with the fewest trials that fell or missed the speed)", build.fallbacks.len(), map.inclines().len() * map.speeds().len() * map.coefficients().len());
     Ok(())
 }

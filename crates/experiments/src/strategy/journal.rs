@@ -15,7 +15,8 @@ use crate::error::ExperimentError;
 use crate::jsonl::{read_jsonl, JsonlWriter};
 
 const FORMAT: &str = "quadgait-strategy-runs";
-const VERSION: u32 = 2;
+// 3: runs carry `late` (changes dropped before a corner); a journal of 2 lacks it and is replaced.
+const VERSION: u32 = 3;
 const KIND: &str = "quadgait strategy runs file";
 
 /// What the runs of one experiment depend on.

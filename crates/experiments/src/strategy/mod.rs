@@ -132,6 +132,10 @@ pub struct CourseOutcome {
     /// cell's gait differed (`SelectorCounts::kept`; 0 for the others).
     #[serde(default)]
     pub kept: u32,
+    /// Changes of gait quadgait's strategy with a preview dropped because a corner in view was too
+    /// near to finish them before it (`SelectorCounts::late`; 0 for the others).
+    #[serde(default)]
+    pub late: u32,
     /// Samples every 20 ms, for the figure (not serialised).
     #[serde(skip)]
     pub samples: Vec<CourseSample>,
@@ -168,6 +172,9 @@ pub struct TableRow {
     /// Gaits kept across a change of incline over all runs.
     #[serde(default)]
     pub kept: u32,
+    /// Changes dropped as too near a corner in view, over all runs.
+    #[serde(default)]
+    pub late: u32,
 }
 
 /// What a strategy experiment runs: every method on `course` at `runs` seeded speeds, on `jobs` threads.
@@ -225,6 +232,7 @@ pub fn table(methods: &[Method], outcomes: &[CourseOutcome]) -> Vec<TableRow> {
                 fallbacks: mine.iter().map(|o| o.fallbacks).sum(),
                 outside: mine.iter().map(|o| o.outside).sum(),
                 kept: mine.iter().map(|o| o.kept).sum(),
+                late: mine.iter().map(|o| o.late).sum(),
             }
         })
         .collect()

@@ -223,6 +223,7 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
         fallbacks: counts.fallback_entries,
         outside: counts.outside_entries,
         kept: counts.kept,
+        late: counts.late,
         samples,
     })
 }

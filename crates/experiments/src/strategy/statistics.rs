@@ -167,6 +167,7 @@ mod tests {
             fallbacks: 0,
             outside: 0,
             kept: 0,
+            late: 0,
             samples: Vec::new(),
         }
     }
