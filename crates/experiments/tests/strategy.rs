@@ -123,7 +123,7 @@ fn the_adaptive_strategy_follows_the_speed_profile_and_the_incline_with_one_swit
     let o = run_course(&model, &incline_maps(), &config).unwrap();
     assert!(o.success, "{:?}", o.fall_reason);
     assert_eq!(o.switches, 2, "up to trot-run, back to trot on the climb");
-    assert_eq!((o.fallbacks, o.outside, o.kept), (0, 0, 0), "trot-run is not eligible on the climb: not kept");
+    assert_eq!((o.selector.fallbacks, o.selector.outside, o.selector.kept), (0, 0, 0), "trot-run is not eligible on the climb: not kept");
     let gaits: Vec<GaitId> = o.samples.iter().map(|s| s.gait).collect();
     let first_fast = gaits.iter().position(|&g| g == GaitId::TrotRun).expect("trot-run was reached");
     assert!(o.samples[first_fast].command > 1.0 && o.samples[first_fast].x < 4.0, "trot-run once the command passed 1 m/s, on the level");
@@ -167,7 +167,7 @@ fn the_lookahead_strategy_switches_for_a_climb_it_sees_before_reaching_it() {
     let changes: Vec<(f64, GaitId)> = walked.iter().enumerate().filter(|(i, s)| *i == 0 || walked[i - 1].gait != s.gait).map(|(_, s)| (s.x, s.gait)).collect();
     assert_eq!(changes.iter().map(|c| c.1).collect::<Vec<_>>(), [GaitId::TrotRun, GaitId::Trot], "level ground ahead at the start, then the climb: {changes:?}");
     assert!((2.0..5.0).contains(&changes[1].0), "trot from x = {:.2} m: at least a metre before the corner at 6 m", changes[1].0);
-    assert_eq!(o.late, 0, "begun early enough: no change dropped as too near the corner");
+    assert_eq!(o.selector.late, 0, "begun early enough: no change dropped as too near the corner");
     // Blind, the same maps' blind layer insures against the climb from the start: trot all the way.
     let blind = run_course(&model, &maps, &CourseConfig { method: Method::Adaptive { c: 0.5 }, ..config.clone() }).unwrap();
     assert!(blind.success && blind.switches == 0 && blind.samples.iter().all(|s| s.gait == GaitId::Trot));

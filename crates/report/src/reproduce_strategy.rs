@@ -155,7 +155,7 @@ pub(crate) fn adaptive_section(stage: &InclineStage, paper_courses: &[StrategyRe
     for s in new_courses {
         let _ = writeln!(out, "### {} (`{}`)\n\n![{}](strategy/{}.png)\n\n{}", s.course.name, s.course.terrain, s.course.name, s.course.name, statistics_markdown(&s.statistics));
         let mean = |f: &dyn Fn(&TableRow) -> f64| s.table.iter().find(|r| r.method == ours).map_or(0.0, f);
-        let _ = writeln!(out, "{ours}: {:.1} gait switches and {:.2} s in transitions per run on average; {} fallback-cell entries, {} lookups beyond the map, {} gaits kept across a change of incline and {} changes dropped as too near a corner in view over all runs.\n", mean(&|r| r.switches), mean(&|r| r.transition_time), mean(&|r| f64::from(r.fallbacks)), mean(&|r| f64::from(r.outside)), mean(&|r| f64::from(r.kept)), mean(&|r| f64::from(r.late)));
+        let _ = writeln!(out, "{ours}: {:.1} gait switches and {:.2} s in transitions per run on average; {} fallback-cell entries, {} lookups beyond the map, {} gaits kept across a change of incline and {} changes dropped as too near a corner in view over all runs.\n", mean(&|r| r.switches), mean(&|r| r.transition_time), mean(&|r| f64::from(r.selector.fallbacks)), mean(&|r| f64::from(r.selector.outside)), mean(&|r| f64::from(r.selector.kept)), mean(&|r| f64::from(r.selector.late)));
     }
     let _ = writeln!(
         out,

@@ -171,7 +171,7 @@ mod tests {
     use super::*;
 
     fn row(method: Method, cot: f64, stb: f64, successes: usize) -> TableRow {
-        TableRow { method, cot, cot_electrical: 0.0, stb, successes, runs: 30, switches: 0.0, transition_time: 0.0, fallbacks: 0, outside: 0, kept: 0, late: 0 }
+        TableRow { method, cot, cot_electrical: 0.0, stb, successes, runs: 30, switches: 0.0, transition_time: 0.0, selector: Default::default() }
     }
 
     /// Table I as the paper has it in spirit: CoT rising and STB falling with c, c = 0.1 the cheapest,

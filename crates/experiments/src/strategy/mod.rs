@@ -122,23 +122,43 @@ pub struct CourseOutcome {
     /// Time spent in gait transitions (s).
     #[serde(default)]
     pub transition_time: f64,
-    /// Entries into map cells with no eligible gait (quadgait's strategy; 0 for the others).
-    #[serde(default)]
-    pub fallbacks: u32,
-    /// Lookups beyond the swept inclines or speeds (quadgait's strategy; 0 for the others).
-    #[serde(default)]
-    pub outside: u32,
-    /// Changes of incline on which quadgait's strategy kept its gait (still eligible) where the new
-    /// cell's gait differed (`SelectorCounts::kept`; 0 for the others).
-    #[serde(default)]
-    pub kept: u32,
-    /// Changes of gait quadgait's strategy with a preview dropped because a corner in view was too
-    /// near to finish them before it (`SelectorCounts::late`; 0 for the others).
-    #[serde(default)]
-    pub late: u32,
+    /// What quadgait's strategy's gait selector did on the run (0 for the other methods).
+    #[serde(flatten)]
+    pub selector: SelectorTally,
     /// Samples every 20 ms, for the figure (not serialised).
     #[serde(skip)]
     pub samples: Vec<CourseSample>,
+}
+
+/// What quadgait's strategy's gait selector did over a run, or summed over runs
+/// ([`SelectorCounts`](quadgait_gait_core::SelectorCounts); 0 for methods without one).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub struct SelectorTally {
+    /// Entries into map cells with no eligible gait.
+    #[serde(default)]
+    pub fallbacks: u32,
+    /// Lookups beyond the swept inclines or speeds.
+    #[serde(default)]
+    pub outside: u32,
+    /// Changes of incline on which the gait was kept (still eligible) where the new cell's gait differed.
+    #[serde(default)]
+    pub kept: u32,
+    /// Changes of gait dropped because a corner in view was too near to finish them before it
+    /// (the preview's strategy).
+    #[serde(default)]
+    pub late: u32,
+}
+
+impl From<quadgait_gait_core::SelectorCounts> for SelectorTally {
+    fn from(c: quadgait_gait_core::SelectorCounts) -> SelectorTally {
+        SelectorTally { fallbacks: c.fallback_entries, outside: c.outside_entries, kept: c.kept, late: c.late }
+    }
+}
+
+impl std::iter::Sum for SelectorTally {
+    fn sum<I: Iterator<Item = SelectorTally>>(runs: I) -> SelectorTally {
+        runs.fold(SelectorTally::default(), |a, b| SelectorTally { fallbacks: a.fallbacks + b.fallbacks, outside: a.outside + b.outside, kept: a.kept + b.kept, late: a.late + b.late })
+    }
 }
 
 /// One row of the comparison table.
@@ -163,18 +183,9 @@ pub struct TableRow {
     /// Mean time in gait transitions per run (s).
     #[serde(default)]
     pub transition_time: f64,
-    /// Fallback-cell entries over all runs.
-    #[serde(default)]
-    pub fallbacks: u32,
-    /// Lookups beyond the map over all runs.
-    #[serde(default)]
-    pub outside: u32,
-    /// Gaits kept across a change of incline over all runs.
-    #[serde(default)]
-    pub kept: u32,
-    /// Changes dropped as too near a corner in view, over all runs.
-    #[serde(default)]
-    pub late: u32,
+    /// What quadgait's strategy's gait selector did, summed over the runs.
+    #[serde(flatten)]
+    pub selector: SelectorTally,
 }
 
 /// What a strategy experiment runs: every method on `course` at `runs` seeded speeds, on `jobs` threads.
@@ -229,10 +240,7 @@ pub fn table(methods: &[Method], outcomes: &[CourseOutcome]) -> Vec<TableRow> {
                 runs: mine.len(),
                 switches: mine.iter().map(|o| o.switches as f64).sum::<f64>() / n,
                 transition_time: mine.iter().map(|o| o.transition_time).sum::<f64>() / n,
-                fallbacks: mine.iter().map(|o| o.fallbacks).sum(),
-                outside: mine.iter().map(|o| o.outside).sum(),
-                kept: mine.iter().map(|o| o.kept).sum(),
-                late: mine.iter().map(|o| o.late).sum(),
+                selector: mine.iter().map(|o| o.selector).sum(),
             }
         })
         .collect()

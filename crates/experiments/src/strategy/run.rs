@@ -220,10 +220,7 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
         mean_speed,
         reference_speed,
         transition_time,
-        fallbacks: counts.fallback_entries,
-        outside: counts.outside_entries,
-        kept: counts.kept,
-        late: counts.late,
+        selector: counts.into(),
         samples,
     })
 }

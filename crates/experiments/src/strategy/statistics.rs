@@ -164,10 +164,7 @@ mod tests {
             mean_speed: 1.0,
             reference_speed: 1.0,
             transition_time: 0.0,
-            fallbacks: 0,
-            outside: 0,
-            kept: 0,
-            late: 0,
+            selector: Default::default(),
             samples: Vec::new(),
         }
     }
