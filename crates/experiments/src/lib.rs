@@ -13,6 +13,7 @@ pub mod acceptance;
 mod error;
 pub mod findings;
 pub mod introspect;
+pub mod incline_sweeps;
 pub mod jsonl;
 pub mod robustness;
 pub mod strategy;

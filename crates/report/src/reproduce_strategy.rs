@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use quadgait_experiments::strategy::{Course, Method, StrategyMaps, StrategyPlan, StrategyResult, TableRow, TerrainSensing};
-use quadgait_experiments::sweep::{read_results, run_sweep, SweepConfig, SweepOptions, RESULTS_FILE};
+use quadgait_experiments::incline_sweeps::{run_incline_sweeps, InclineSweeps, InclineSweepsReport};
+use quadgait_experiments::sweep::{SweepConfig, SweepOptions};
 use quadgait_experiments::sweep_maps::{incline_map_json, incline_map_of_folders};
 use quadgait_gait_core::Ahead;
 use quadgait_metrics::InclineMapBuild;
@@ -36,49 +37,36 @@ pub(crate) struct InclineStage {
     pub preview: quadgait_gait_core::PreviewMaps,
     /// Per view, the cells × c where no gait was eligible.
     pub preview_fallbacks: Vec<(Ahead, Vec<quadgait_metrics::Fallback>)>,
-    /// Trials in the incline sweep.
-    pub trials: usize,
-    /// Its terrains.
+    /// The incline and crossing sweeps: trials configured and needed, their cost.
+    pub sweeps: InclineSweepsReport,
+    /// Their terrains.
     pub terrains: Vec<String>,
-    /// The incline sweep's cost: the sum of its trials' wall times (core-seconds).
-    pub core_seconds: f64,
-}
-
-/// Runs (or resumes) a sweep into `dir` (one of another configuration set aside first): its trial count and cost (core-seconds, the sum of its
-/// trials' wall times).
-fn sweep_stage(model: &RobotModel, sweep_config: &SweepConfig, dir: &Path, options: &SweepOptions) -> Result<(usize, f64), ReproduceError> {
-    set_aside_other_sweep(dir, sweep_config, "incline sweep")?;
-    let report = run_sweep(model, sweep_config, dir, options).map_err(|e| stage("incline sweep")(e.to_string()))?;
-    if report.interrupted || options.stop.load(Ordering::Relaxed) {
-        return Err(ReproduceError::Interrupted);
-    }
-    let rows = read_results(&dir.join(RESULTS_FILE)).map_err(|e| stage("incline sweep")(e.to_string()))?.rows;
-    Ok((report.total, rows.iter().map(|r| r.wall_time).sum()))
 }
 
 /// Runs (or resumes) the incline sweep into `out/sweep-inclines` and the crossing sweeps into
-/// `out/sweep-crossings/<speed>`, and builds quadgait's incline map from them and the paper's sweep in
-/// `paper_sweep` (at the incline sweep's speeds) into `out/map-inclines.json`.
+/// `out/sweep-crossings/<speed>`, as far as the map needs them
+/// ([`run_incline_sweeps`](quadgait_experiments::incline_sweeps::run_incline_sweeps); a folder of
+/// another configuration is set aside first), and builds quadgait's incline map from them and the
+/// paper's sweep in `paper_sweep` (at the incline sweep's speeds) into `out/map-inclines.json`.
 pub(crate) fn incline_stage(model: &RobotModel, config: &ReproduceConfig, paper_sweep: &Path, options: &SweepOptions) -> Result<InclineStage, ReproduceError> {
     let world = |c: SweepConfig| SweepConfig { actuators: config.actuators, state: config.state, ..c };
-    let sweep_config = world(if config.quick { SweepConfig::inclines_quick() } else { SweepConfig::inclines() });
-    let mut dirs = vec![paper_sweep.to_path_buf(), config.out.join("sweep-inclines")];
-    let (mut trials, mut core_seconds) = sweep_stage(model, &sweep_config, &dirs[1], options)?;
-    let mut terrains: Vec<String> = sweep_config.terrains.iter().map(|t| t.to_string()).collect();
-    for &speed in &sweep_config.speeds {
-        let crossing = world(SweepConfig::crossings(speed, config.quick));
-        let dir = config.out.join("sweep-crossings").join(format!("{speed}"));
-        let (n, cost) = sweep_stage(model, &crossing, &dir, options)?;
-        trials += n;
-        core_seconds += cost;
-        dirs.push(dir);
+    let uniform = world(if config.quick { SweepConfig::inclines_quick() } else { SweepConfig::inclines() });
+    let crossings: Vec<(SweepConfig, PathBuf)> = uniform.speeds.iter().map(|&speed| (world(SweepConfig::crossings(speed, config.quick)), config.out.join("sweep-crossings").join(format!("{speed}")))).collect();
+    let sweeps = InclineSweeps { paper: paper_sweep.to_path_buf(), uniform: (uniform, config.out.join("sweep-inclines")), crossings, energy: config.energy };
+    for (sweep, dir) in std::iter::once(&sweeps.uniform).chain(&sweeps.crossings) {
+        set_aside_other_sweep(dir, sweep, "incline sweep")?;
     }
+    let report = run_incline_sweeps(model, &sweeps, options).map_err(|e| stage("incline sweep")(e.to_string()))?;
+    if report.interrupted || options.stop.load(Ordering::Relaxed) {
+        return Err(ReproduceError::Interrupted);
+    }
+    let mut terrains: Vec<String> = sweeps.uniform.0.terrains.iter().map(|t| t.to_string()).collect();
     terrains.push(if config.quick { "level onto −12° and +12° (one sweep per speed, three speeds around it, the corner 1 s into the window)" } else { "level onto −12° and +12°, and the crest of a 12° ridge (+12° onto −12°) (one sweep per speed, three speeds around it, the corner 1 s into the window)" }.into());
-    let dirs: Vec<&Path> = dirs.iter().map(PathBuf::as_path).collect();
+    let dirs: Vec<&Path> = std::iter::once(paper_sweep).chain(report.folders.iter().map(PathBuf::as_path)).collect();
     let maps = incline_map_of_folders(dirs[0], &dirs[1..], config.energy).map_err(|e| stage("incline map")(e.to_string()))?;
     let text = incline_map_json(&maps, &dirs, config.energy).map_err(|e| stage("incline map")(e.to_string()))?;
     std::fs::write(config.out.join("map-inclines.json"), text).map_err(|e| stage("incline map")(e.to_string()))?;
-    Ok(InclineStage { build: maps.blind, preview: maps.preview.maps, preview_fallbacks: maps.preview.fallbacks, trials, terrains, core_seconds })
+    Ok(InclineStage { build: maps.blind, preview: maps.preview.maps, preview_fallbacks: maps.preview.fallbacks, sweeps: report, terrains })
 }
 
 /// An incline map for c = 0.5 as a Markdown table: a row per swept incline, a column per speed, the
@@ -132,11 +120,13 @@ pub(crate) fn adaptive_section(stage: &InclineStage, paper_courses: &[StrategyRe
     let b = &stage.build;
     let _ = writeln!(
         out,
-        "\"{ours}\" looks its gait up in a map indexed by the incline under the feet (signed along the heading: + uphill) and the commanded speed, built from the paper's sweep (0° and 12°) and incline sweeps of {} trials on {} (they cost {:.0} core-seconds, about {:.0} s on 2 cores). Between swept inclines the nearest answers (midway: the steeper); the map has a column at each swept speed, answering within 0.1 m/s of it (the range its crossing trials cover), and one at each midpoint between two, answering the speeds between, where a gait is eligible only if it is eligible at both neighbours (its J_e their mean); a gait is eligible in a cell only if every repetition there stayed up and held the commanded speed (within 10 % or 0.1 m/s) and every crossing from that incline at that speed did too (the gait walked there meets the corner: level ground onto ±12°, so a level cell answers for whatever comes next, and the crest from +12° onto −12°; the crossings at the speed and 0.1 m/s either side, within the swept speeds), and J_e is minimised over the eligible gaits; a cell with none falls back to the gait with the fewest trials that fell or missed the speed (starred below; {} of {} cells × c). A gait selector holds the row until the incline is 1.5° past the midpoint, the column until the speed is 0.05 m/s past it, and a gait for at least 1 s; a change of incline keeps the gait while it is eligible in the new cell (a switch on a terrain's corner is what no sweep trial measured), a change of speed takes the new cell's gait. Methods: fixed trot and trot-run (the gaits whose envelopes cover 0.3–2.7 m/s), Wang's method (c = 0.5, terrain-agnostic, chosen at the start), the paper's strategy (two-class map) and {ours}; every method runs on the same speeds and seeds.\n",
-        stage.trials,
+        "\"{ours}\" looks its gait up in a map indexed by the incline under the feet (signed along the heading: + uphill) and the commanded speed, built from the paper's sweep (0° and 12°) and incline sweeps on {} of which the map needed {} trials of {} configured (they cost {:.0} simulated seconds, {:.0} core-seconds, about {:.0} s on 2 cores): one repetition of each gait, incline and speed first, the others only where it stayed up and held the speed, the crossings only of gaits good on the ground they start from, and every trial left out of a column where no gait is eligible, since a gait with one bad trial in a cell is out of it and its other trials there can change only a fallback; the map is that of every trial. Between swept inclines the nearest answers (midway: the steeper); the map has a column at each swept speed, answering within 0.1 m/s of it (the range its crossing trials cover), and one at each midpoint between two, answering the speeds between, where a gait is eligible only if it is eligible at both neighbours (its J_e their mean); a gait is eligible in a cell only if every repetition there stayed up and held the commanded speed (within 10 % or 0.1 m/s) and every crossing from that incline at that speed did too (the gait walked there meets the corner: level ground onto ±12°, so a level cell answers for whatever comes next, and the crest from +12° onto −12°; the crossings at the speed and 0.1 m/s either side, within the swept speeds), and J_e is minimised over the eligible gaits; a cell with none falls back to the gait with the fewest trials that fell or missed the speed (starred below; {} of {} cells × c). A gait selector holds the row until the incline is 1.5° past the midpoint, the column until the speed is 0.05 m/s past it, and a gait for at least 1 s; a change of incline keeps the gait while it is eligible in the new cell (a switch on a terrain's corner is what no sweep trial measured), a change of speed takes the new cell's gait. Methods: fixed trot and trot-run (the gaits whose envelopes cover 0.3–2.7 m/s), Wang's method (c = 0.5, terrain-agnostic, chosen at the start), the paper's strategy (two-class map) and {ours}; every method runs on the same speeds and seeds.\n",
         stage.terrains.join(", "),
-        stage.core_seconds,
-        stage.core_seconds / 2.0,
+        stage.sweeps.needed,
+        stage.sweeps.configured,
+        stage.sweeps.sim_seconds,
+        stage.sweeps.core_seconds,
+        stage.sweeps.core_seconds / 2.0,
         b.fallbacks.len(),
         b.map.inclines().len() * b.map.speeds().len() * b.map.coefficients().len(),
     );

@@ -8,4 +8,4 @@ mod runner;
 
 pub use config::{crossing_terrain, terrain_class, terrain_crossing, terrain_incline, SweepConfig, SweepConfigError, TrialKey};
 pub use results::{read_results, ResultsError, SweepHeader, SweepRow, RESULTS_FILE};
-pub use runner::{run_sweep, run_sweep_trial, sweep_rows, SweepError, SweepOptions, SweepReport};
+pub use runner::{run_sweep, run_sweep_of, run_sweep_trial, sweep_rows, SweepError, SweepOptions, SweepReport};

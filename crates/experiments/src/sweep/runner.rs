@@ -144,6 +144,13 @@ fn sweep_row(key: &TrialKey, trial: impl FnOnce() -> Result<Option<TrialOutcome>
 
 /// Runs the sweep of `config` into folder `out` (results in `out/results.jsonl`).
 pub fn run_sweep(model: &RobotModel, config: &SweepConfig, out: &Path, options: &SweepOptions) -> Result<SweepReport, SweepError> {
+    run_sweep_of(model, config, out, options, &|_| true)
+}
+
+/// Runs the trials of `config` that `wanted` accepts into folder `out`, as [`run_sweep`] runs them all:
+/// the report counts only those, a trial already in the results file is not run again, and a results
+/// file of the same configuration is resumed only with [`SweepOptions::resume`].
+pub fn run_sweep_of(model: &RobotModel, config: &SweepConfig, out: &Path, options: &SweepOptions, wanted: &dyn Fn(&TrialKey) -> bool) -> Result<SweepReport, SweepError> {
     config.validate().map_err(|reason| SweepConfigError { file: "the sweep configuration".into(), reason })?;
     let started = Instant::now();
     std::fs::create_dir_all(out).map_err(|e| SweepError::Output { path: out.to_path_buf(), reason: format!("cannot create the folder: {e}") })?;
@@ -161,7 +168,8 @@ pub fn run_sweep(model: &RobotModel, config: &SweepConfig, out: &Path, options: 
     } else {
         (ResultsWriter::create(&path, &header)?, Vec::new())
     };
-    let all = config.trials();
+    let all: Vec<TrialKey> = config.trials().into_iter().filter(|k| wanted(k)).collect();
+    let done: Vec<SweepRow> = done.into_iter().filter(|r| all.iter().any(|k| r.key.same(k))).collect();
     let pending: Vec<TrialKey> = all.iter().filter(|k| !done.iter().any(|r| r.key.same(k))).cloned().collect();
     let mut failures = done.iter().filter(|r| !r.success).count();
 
