@@ -293,7 +293,7 @@ def strategy(
     or with ``incline_map`` (a dict from :func:`build_incline_map`, or the path of a
     ``map-inclines.json``) quadgait's strategies ``adaptive c=0.5`` (blind) and ``lookahead c=0.5``
     (the ground ahead previewed; it needs the map's ``ahead`` layers, which :func:`build_incline_map`
-    writes) against fixed trot and trot-run, Wang's method and the paper's strategy.
+    writes) against fixed trot, trot-run and bound, Wang's method and the paper's strategy.
 
     One row per method: ``successes``, ``runs`` and the Wilson interval of the success rate
     (``success_low``, ``success_high``); the means of ``cot``, ``stb`` and ``j_e`` with 95 % bootstrap

@@ -45,7 +45,7 @@ fn reproduce_quick_writes_every_figure_and_table_and_a_second_run_resumes() {
     }
     assert_eq!(theirs["source"]["fallbacks"], ours["source"]["fallbacks"]);
     let csv = std::fs::read_to_string(out.join("strategy/flat-slope.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 9, "a header, Table I's eight methods and quadgait's strategy");
+    assert_eq!(csv.lines().count(), 1 + 10, "a header, Table I's eight methods, fixed bound and quadgait's strategy");
     // Everything is kept: the second run only rewrites the report.
     let t0 = std::time::Instant::now();
     let second = quadgait(&["reproduce", "--quick", "--out", out.to_str().unwrap(), "--json"]);
@@ -155,8 +155,8 @@ fn reproduce_stops_on_sigint_and_sigterm_keeps_every_finished_trial_and_survives
     assert!(out.join("report.md").exists());
     for (file, kept) in [(&flat_slope, &after_term), (&up_down, &after_kill)] {
         let done = complete_lines(file);
-        // Table I's eight methods and quadgait's strategy, three runs each.
-        assert_eq!(done.len(), 1 + 9 * 3, "{}: every run once", file.display());
+        // Table I's eight methods, fixed bound and quadgait's strategy, three runs each.
+        assert_eq!(done.len(), 1 + 10 * 3, "{}: every run once", file.display());
         assert_eq!(&done[..kept.len()], &kept[..], "{}: finished runs kept, not redone", file.display());
     }
     let _ = std::fs::remove_dir_all(&out);

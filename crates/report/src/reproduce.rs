@@ -129,8 +129,9 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
 
     let runs = if config.quick { 3 } else { 30 };
     let mut strategies: Vec<StrategyResult> = Vec::new();
-    // The paper's courses: its Table I and quadgait's strategy, on the same runs.
-    let paper_methods: Vec<Method> = Method::TABLE_I.iter().copied().chain([ours]).collect();
+    // The paper's courses: its Table I, the fixed baselines it lacks (bound) and quadgait's strategy,
+    // on the same runs.
+    let paper_methods: Vec<Method> = Method::TABLE_I.iter().copied().chain(Method::FIXED_BASELINES.into_iter().filter(|m| !Method::TABLE_I.contains(m))).chain([ours]).collect();
     for terrain in COURSES {
         let course = Course::drawn(terrain).map_err(|e| stage("strategy")(e.to_string()))?;
         if stop.load(Ordering::Relaxed) {

@@ -32,7 +32,7 @@ pub struct StrategyArgs {
     #[arg(long)]
     incline_map: Option<PathBuf>,
     /// The methods, comma-separated (default: the paper's Table I; with --incline-map, the comparison
-    /// of "lookahead c=0.5" with fixed trot and trot-run, Wang's method, the paper's strategy and
+    /// of "lookahead c=0.5" with fixed trot, trot-run and bound, Wang's method, the paper's strategy and
     /// "adaptive c=0.5", lookahead left out for a map without its layers).
     #[arg(long, value_delimiter = ',')]
     methods: Vec<Method>,

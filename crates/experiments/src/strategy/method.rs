@@ -54,11 +54,12 @@ impl Method {
         Method::MultiGait { c: 0.9 },
     ];
 
-    /// The fixed gaits a course is compared against: those that cover the courses' whole speed range
-    /// (0.3–2.7 m/s), trot and the paper's trot-run. Walk (at most 0.9 m/s on flat ground), bound
-    /// (0.5–2.1) and run (from 1.1) cannot hold a course's drawn speeds (the acceptance matrix,
-    /// docs/locomotion_matrix.md); `--methods walk,…` runs them anyway.
-    pub const FIXED_BASELINES: [Method; 2] = [Method::Fixed(GaitId::Trot), Method::Fixed(GaitId::TrotRun)];
+    /// The fixed gaits a course is compared against: those that stay up at the courses' speeds
+    /// (0.3–2.7 m/s) on level ground and on every swept incline, trot, the paper's trot-run and bound
+    /// (the sweeps, docs/locomotion_matrix.md). Walk (it cannot hold more than about 1.9 m/s) and run
+    /// (it falls on −12° at every speed) fall on every course, more often than bound and with a higher
+    /// J_e (docs/strategy.md, "The other fixed gaits"); `--methods walk,run,…` runs them anyway.
+    pub const FIXED_BASELINES: [Method; 3] = [Method::Fixed(GaitId::Trot), Method::Fixed(GaitId::TrotRun), Method::Fixed(GaitId::Bound)];
 
     /// The comparison of quadgait's strategy with weight `c`: the fixed baselines
     /// ([`Method::FIXED_BASELINES`]), Wang's method as published (c = 0.5) and with the same c (when
@@ -189,7 +190,7 @@ mod tests {
     #[test]
     fn the_comparison_holds_the_fixed_baselines_and_both_wangs() {
         let names: Vec<String> = Method::comparison(0.3).iter().map(Method::to_string).collect();
-        assert_eq!(names, ["trot", "trot-run", "Wang's method", "Wang's method c=0.3", "multi-gait c=0.3", "adaptive c=0.3", "lookahead c=0.3"]);
-        assert_eq!(Method::comparison(0.5).len(), 6, "Wang's own c is the strategy's: one Wang");
+        assert_eq!(names, ["trot", "trot-run", "bound", "Wang's method", "Wang's method c=0.3", "multi-gait c=0.3", "adaptive c=0.3", "lookahead c=0.3"]);
+        assert_eq!(Method::comparison(0.5).len(), 7, "Wang's own c is the strategy's: one Wang");
     }
 }
