@@ -209,11 +209,46 @@ const UNFIT_TIME_SCALE: f64 = 0.5;
 /// over 1 ms late (the VM of 2026-12-17, above).
 const UNFIT_LATE_SHARE: f64 = 0.01;
 
-/// How late a sleeping `SCHED_FIFO` thread woke on the daemon's core just before a run, and the pace
-/// the run script chose from it (robot seconds per wall second).
+/// The share of the daemon's LowCmds (one per loop period) that unitree_mujoco's bridge must have taken
+/// for a run in real time to count as evidence about the daemon. Its bridge decodes every LowCmd in
+/// Python on the simulator's core: on 2026-12-22 (afternoon) this kind of VM woke threads on time
+/// (p99 0.1 ms) but ran its cores 1.8 times slower than that morning (`bench mpc` N = 10 median
+/// 1.20 ms against 0.66), and in real time the bridge took 62–66 % of the LowCmds of the stand-up and
+/// the daemon got LowState on 52 % of its periods; the stand-up damped on a rear calf past its stop
+/// 4 s in, 6 runs of 6, while at half real time the same run took 97 % and passed.
+const MIN_DELIVERY: f64 = 0.9;
+
+/// The daemon's mean MPC solve time (ms) above which the machine's cores count as too slow for the
+/// real-time pair. The walks at 333 Hz fault there with the LowCmds delivered: on the morning of
+/// 2026-12-22 the solves took 1.0–1.1 ms on average and every walk lasted in real time (docs/daemon.md),
+/// that afternoon 1.8–2.2 ms and trot 1.0 and walk 0.5 damped on a calf past its stop in 4 runs of 4.
+const MAX_MPC_MEAN_MS: f64 = 1.5;
+
+/// How a run is paced: as `bench wake` on the daemon's core finds the machine ([`UNFIT_LATE_SHARE`]),
+/// or at [`UNFIT_TIME_SCALE`] whatever it finds (the retry of a real-time run whose simulator did not
+/// keep up, [`MIN_DELIVERY`]).
+#[derive(Clone, Copy, PartialEq)]
+enum Pace {
+    ByWake,
+    Slow,
+}
+
+/// How late a sleeping `SCHED_FIFO` thread woke on the daemon's core just before a run, the pace the
+/// run script chose from it (robot seconds per wall second), and the share of the daemon's LowCmds
+/// the simulator took (`None` if either side wrote no count).
 struct Machine {
     wake: serde_json::Value,
     pace: f64,
+    delivery: Option<f64>,
+    mpc_mean_ms: Option<f64>,
+}
+
+/// A run's verdict, and whether it ran in real time on a machine that did not keep up (the simulator,
+/// [`MIN_DELIVERY`], or the cores, [`MAX_MPC_MEAN_MS`]): such a failure is retried at
+/// [`UNFIT_TIME_SCALE`].
+struct Attempt {
+    result: Result<(), String>,
+    lagged: bool,
 }
 
 impl Machine {
@@ -225,16 +260,19 @@ impl Machine {
 
     /// A verdict on a failed run: the failure itself where the machine held its timing, else an
     /// inconclusive run, said on stderr (the walk is no evidence either way on such a machine).
-    fn judge(&self, test: &str, failure: Result<(), String>) -> Result<(), String> {
-        match failure {
+    fn judge(&self, test: &str, failure: Result<(), String>) -> Attempt {
+        let lagged = self.holds_real_time() && (self.delivery.is_some_and(|d| d < MIN_DELIVERY) || self.mpc_mean_ms.is_some_and(|t| t > MAX_MPC_MEAN_MS));
+        let result = match failure {
             Err(why) if !self.holds_real_time() => {
                 // Straight to the process's stderr, past the test harness's capture: a CI log shows it.
                 use std::io::Write as _;
                 let _ = writeln!(std::io::stderr(), "INCONCLUSIVE {test}: the machine does not hold real time (bench wake on the daemon's core: {}), and the run failed: {why}", self.wake);
                 Ok(())
             }
+            Err(why) if lagged => Err(format!("{why} (in real time the simulator took {:.0} % of the LowCmds, the MPC solves took {:.2} ms on average)", 100.0 * self.delivery.unwrap_or(0.0), self.mpc_mean_ms.unwrap_or(0.0))),
             other => other,
-        }
+        };
+        Attempt { result, lagged }
     }
 }
 
@@ -242,7 +280,7 @@ impl Machine {
 /// SIGINT after `stop_after` seconds (it stops and lies down) and again when headless.py is done (all
 /// three in robot time). `bench wake` on the daemon's core first sets the pace: real time where at most
 /// [`UNFIT_LATE_SHARE`] of its wake-ups came over 1 ms late, else [`UNFIT_TIME_SCALE`].
-fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> Option<(serde_json::Value, serde_json::Value, String, PathBuf, Machine)> {
+fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64, pace: Pace) -> Option<(serde_json::Value, serde_json::Value, String, PathBuf, Machine)> {
     if !private_network(test) {
         return None;
     }
@@ -250,21 +288,24 @@ fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> 
     let dir = scratch(test);
     let script = format!(
         "export PYTHONPATH={tp}/unitree_sdk2_python\n{pin}\n$DAEMON_PIN $Q bench wake --ticks 1000 --json > wake.json 2> wake.err\n\
-         SCALE=$({py} -c \"import json; w = json.loads(open('wake.json').read().splitlines()[-1]); print(1.0 if w['late_over_1_ms'] <= {UNFIT_LATE_SHARE} else {UNFIT_TIME_SCALE})\")\necho $SCALE > scale.txt\n\
+         SCALE=$({py} -c \"import json; w = json.loads(open('wake.json').read().splitlines()[-1]); print(1.0 if w['late_over_1_ms'] <= {UNFIT_LATE_SHARE} and not {slow} else {UNFIT_TIME_SCALE})\")\necho $SCALE > scale.txt\n\
          $SIM_PIN {py} {tp}/unitree_mujoco/headless.py --duration {sim} --rate $SCALE --log truth.jsonl > headless.out 2> headless.err &\nHP=$!\nsleep 1\n\
          $DAEMON_PIN $Q daemon {args} --time-scale $SCALE --rest 60 --state-timeout {TIMEOUT} --summary summary.json > daemon.json 2> daemon.err &\nDP=$!\nsleep $({py} -c \"print({stop_after} / $SCALE)\")\nkill -INT $DP\nwait $HP\nkill -INT $DP\nwait $DP; echo \"daemon $?\" > daemon.code",
         tp = third_party.display(),
         py = python.display(),
         pin = pin_cores(&python),
+        slow = if pace == Pace::Slow { "True" } else { "False" },
     );
     let out = in_namespace(&script, &dir);
     let code = std::fs::read_to_string(dir.join("daemon.code")).unwrap_or_default();
     let detail = show(&out, &dir);
     assert!(dir.join("headless.out").exists(), "{detail}");
     let pace = std::fs::read_to_string(dir.join("scale.txt")).ok().and_then(|p| p.trim().parse().ok()).unwrap_or(1.0);
-    let machine = Machine { wake: json(&dir.join("wake.json")), pace };
+    let (headless, summary) = (json(&dir.join("headless.out")), json(&dir.join("summary.json")));
+    let delivery = headless["lowcmd_received"].as_f64().zip(summary["period"]["count"].as_f64()).filter(|(_, sent)| *sent > 0.0).map(|(got, sent)| got / sent);
+    let machine = Machine { wake: json(&dir.join("wake.json")), pace, delivery, mpc_mean_ms: summary["mpc_mean_ms"].as_f64() };
     eprintln!("{test}: robot seconds per wall second {pace} (bench wake on the daemon's core: {})", machine.wake);
-    Some((json(&dir.join("headless.out")), json(&dir.join("summary.json")), format!("{} | {detail}", code.trim()), dir, machine))
+    Some((headless, summary, format!("{} | {detail}", code.trim()), dir, machine))
 }
 
 /// Taken once more after a failed run, as the walks ([`walks_the_unitree_mujoco_go2_for_20_s`]): a CI
@@ -272,8 +313,8 @@ fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64) -> 
 /// p99 0.6 ms on the loaded machine).
 #[test]
 fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
-    once_more_after_a_failure("stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint", |attempt| {
-        let (headless, daemon, code, dir, machine) = against_unitree_mujoco(attempt, 22, "", 14.0)?;
+    once_more_after_a_failure("stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint", |attempt, pace| {
+        let (headless, daemon, code, dir, machine) = against_unitree_mujoco(attempt, 22, "", 14.0, pace)?;
         let _ = std::fs::remove_dir_all(&dir);
         Some(machine.judge(attempt, if !code.starts_with("daemon 0") {
             Err(code)
@@ -291,15 +332,16 @@ fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
 }
 
 /// Runs `run` under the name `test`; if it fails, once more under `<test>_again` (its own scratch
-/// folder), and panics if that fails too. `run` answers `None` when the test is skipped.
-fn once_more_after_a_failure(test: &str, run: impl Fn(&str) -> Option<Result<(), String>>) {
-    match run(test) {
-        None | Some(Ok(())) => {}
-        Some(Err(why)) => {
-            eprintln!("{test}: the first run failed; once more. It failed so: {why}");
-            if let Some(Err(why)) = run(&format!("{test}_again")) {
-                panic!("{test}: failed twice running; the second time: {why}");
-            }
+/// folder), and panics if that fails too. `run` answers `None` when the test is skipped. The second
+/// run is paced as the first unless the first ran in real time on a machine that did not keep up
+/// ([`Attempt::lagged`]): then it runs at [`UNFIT_TIME_SCALE`], and must pass there.
+fn once_more_after_a_failure(test: &str, run: impl Fn(&str, Pace) -> Option<Attempt>) {
+    let Some(first) = run(test, Pace::ByWake) else { return };
+    if let Err(why) = first.result {
+        let pace = if first.lagged { Pace::Slow } else { Pace::ByWake };
+        eprintln!("{test}: the first run failed; once more{}. It failed so: {why}", if first.lagged { " at half real time" } else { "" });
+        if let Some(Attempt { result: Err(why), .. }) = run(&format!("{test}_again"), pace) {
+            panic!("{test}: failed twice running; the second time: {why}");
         }
     }
 }
@@ -324,13 +366,13 @@ const UNITREE_WALK_RATE: &str = "333.33333";
 /// morning of 2026-12-17; where `bench wake` finds the machine slower to wake a thread than that
 /// ([`UNFIT_LATE_SHARE`]), a failed run is inconclusive ([`Machine::judge`]), not taken again.
 fn walks_the_unitree_mujoco_go2_for_20_s(test: &str, gait: &str, speed: f64) {
-    once_more_after_a_failure(test, |attempt| walk_once(attempt, gait, speed));
+    once_more_after_a_failure(test, |attempt, pace| walk_once(attempt, gait, speed, pace));
 }
 
 /// One run of [`walks_the_unitree_mujoco_go2_for_20_s`]: `None` if skipped, else what failed.
-fn walk_once(test: &str, gait: &str, speed: f64) -> Option<Result<(), String>> {
+fn walk_once(test: &str, gait: &str, speed: f64, pace: Pace) -> Option<Attempt> {
     let args = format!("--rate {UNITREE_WALK_RATE} --speed {speed} --gait {gait} --duration 20");
-    let (headless, daemon, code, dir, machine) = against_unitree_mujoco(test, 32, &args, 27.0)?;
+    let (headless, daemon, code, dir, machine) = against_unitree_mujoco(test, 32, &args, 27.0, pace)?;
     let check = || -> Result<(), String> {
         if !code.starts_with("daemon 0") {
             return Err(code.clone());
