@@ -20,11 +20,11 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 
-use quadgait_metrics::{tracks_speed, InclineTrial, MAP_COEFFICIENTS};
+use quadgait_metrics::{crossing_column, tracks_speed, InclineTrial, MAP_COEFFICIENTS};
 use quadgait_model::RobotModel;
 
 use crate::sweep::{read_results, run_sweep_of, terrain_crossing, terrain_incline, SweepConfig, SweepError, SweepOptions, SweepRow, TrialKey, RESULTS_FILE};
-use crate::sweep_maps::{incline_maps_of_trials, incline_trials, Energy};
+use crate::sweep_maps::{incline_maps_of_trials, incline_trials, on_grid, Energy};
 
 /// The sweeps of an incline map beside the paper's: the uniform incline sweep first (its speeds are
 /// the map's), then the crossing sweeps, each with its folder.
@@ -70,9 +70,9 @@ fn same(a: f64, b: f64) -> bool {
     (a - b).abs() < 1e-6
 }
 
-/// The swept speed (of `speeds`) a trial at `speed` counts for: the nearest.
+/// The swept speed (of `speeds`) a trial at `speed` counts for, as the map counts it.
 fn column(speeds: &[f64], speed: f64) -> f64 {
-    speeds.iter().copied().min_by(|a, b| (a - speed).abs().total_cmp(&(b - speed).abs())).unwrap_or(speed)
+    crossing_column(speeds, speed).unwrap_or(speed)
 }
 
 /// True if every uniform trial of `gait` at `incline` and `speed` among `rows` was good (and there is
@@ -127,8 +127,8 @@ fn wanted(sweeps: &InclineSweeps, stage: usize, paper: &[SweepRow], done: &Done)
 /// The incline-map trials of `paper` (at the uniform sweep's speeds, as
 /// [`incline_map_of_folders`](crate::sweep_maps::incline_map_of_folders) takes them) and of `done`.
 fn map_trials(sweeps: &InclineSweeps, paper: &[SweepRow], done: &Done) -> Result<Vec<InclineTrial>, String> {
-    let speeds = &sweeps.uniform.0.speeds;
-    let mut trials = incline_trials(&paper.iter().filter(|r| speeds.iter().any(|&v| same(v, r.key.speed))).cloned().collect::<Vec<_>>(), sweeps.energy)?;
+    let speeds = Some(sweeps.uniform.0.speeds.as_slice());
+    let mut trials = incline_trials(&paper.iter().filter(|r| on_grid(r, speeds)).cloned().collect::<Vec<_>>(), sweeps.energy)?;
     for rows in done {
         trials.extend(incline_trials(rows, sweeps.energy)?);
     }

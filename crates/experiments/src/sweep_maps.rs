@@ -89,7 +89,7 @@ pub fn incline_trials(rows: &[SweepRow], energy: Energy) -> Result<Vec<InclineTr
 
 /// Whether a sweep row enters an incline map over the swept `speeds`: a uniform trial at one of them,
 /// or any crossing trial (those are meant to lie off the grid; they count for the nearest speed).
-fn on_grid(row: &SweepRow, speeds: Option<&[f64]>) -> bool {
+pub(crate) fn on_grid(row: &SweepRow, speeds: Option<&[f64]>) -> bool {
     terrain_crossing(&row.key.terrain).is_some() || speeds.is_none_or(|grid| grid.iter().any(|v| (v - row.key.speed).abs() < 1e-6))
 }
 

@@ -163,6 +163,12 @@ fn counts_ahead(trials: &[InclineTrial], ahead: Ahead, from: f64, onto: f64) -> 
     !swept || kind(onto, from)
 }
 
+/// The swept speed (of `speeds`) whose cells a crossing trial at `speed` counts for: the nearest
+/// (`None` without swept speeds).
+pub fn crossing_column(speeds: &[f64], speed: f64) -> Option<f64> {
+    speeds.iter().copied().min_by(|a, b| (a - speed).abs().total_cmp(&(b - speed).abs()))
+}
+
 /// As [`incline_cells`], with only the crossings that count for the view `ahead` ([`build_incline_map_ahead`]).
 pub fn incline_cells_ahead(trials: &[InclineTrial], ahead: Ahead) -> Vec<InclineCell> {
     let mut cells: Vec<InclineCell> = Vec::new();
@@ -186,7 +192,7 @@ pub fn incline_cells_ahead(trials: &[InclineTrial], ahead: Ahead) -> Vec<Incline
             continue;
         }
         let bad = usize::from(t.failed || !tracks_speed(t.speed, t.mean_speed));
-        let Some(&speed) = speeds.iter().min_by(|a, b| (*a - t.speed).abs().total_cmp(&(*b - t.speed).abs())) else { continue };
+        let Some(speed) = crossing_column(&speeds, t.speed) else { continue };
         for c in cells.iter_mut().filter(|c| same(c.incline, from) && c.gait == t.gait && same(c.speed, speed)) {
             c.crossings += 1;
             c.crossing_failures += bad;

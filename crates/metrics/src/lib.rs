@@ -28,7 +28,7 @@ mod meter;
 mod motors;
 mod stats;
 
-pub use incline_maps::{build_incline_map, build_incline_map_ahead, build_preview_maps, incline_cells, incline_cells_ahead, PreviewBuild, tracks_speed, Fallback, InclineCell, InclineMapBuild, InclineTrial};
+pub use incline_maps::{build_incline_map, build_incline_map_ahead, build_preview_maps, crossing_column, incline_cells, incline_cells_ahead, PreviewBuild, tracks_speed, Fallback, InclineCell, InclineMapBuild, InclineTrial};
 pub use indices::{combined_index, euler_rates, stability_index, FAILED_COT, FAILED_ELECTRICAL_COT, FAILED_STB, STB_SPEED_FLOOR};
 pub use intervals::{bootstrap_mean, compare_paired, sign_test, wilson, Interval, IntervalError, PairedComparison};
 pub use map_building::{build_map, cell_means, CellMean, MapBuildError, TrialRecord, MAP_COEFFICIENTS};
