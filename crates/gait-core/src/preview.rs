@@ -63,8 +63,8 @@ impl PreviewMaps {
     /// The maps for views `unseen`, `same`, `rise` and `drop`; an error if their grids differ.
     pub fn new(unseen: InclineMap, same: InclineMap, rise: InclineMap, drop: InclineMap) -> Result<PreviewMaps, MapError> {
         let layers = [unseen, same, rise, drop];
-        let grid = |m: &InclineMap| (m.inclines() == layers[0].inclines(), m.coefficients() == layers[0].coefficients(), m.speeds() == layers[0].speeds());
-        if layers.iter().any(|m| grid(m) != (true, true, true)) {
+        let same_grid = |m: &InclineMap| m.inclines() == layers[0].inclines() && m.coefficients() == layers[0].coefficients() && m.speeds() == layers[0].speeds();
+        if !layers.iter().all(same_grid) {
             return Err(MapError::PreviewGridsDiffer);
         }
         Ok(PreviewMaps { layers })

@@ -16,7 +16,7 @@
 //! ([`PreviewConfig::lead`]); nearer, the gait walked is kept through the corner.
 
 use nalgebra::{UnitQuaternion, Vector3};
-use quadgait_gait_core::Ahead;
+use quadgait_gait_core::{Ahead, InclineMap};
 use quadgait_harness::{ScanConfig, TerrainScan, TerrainScanner};
 use quadgait_model::Terrain;
 
@@ -78,55 +78,66 @@ pub struct View {
     pub corner: Option<f64>,
 }
 
-/// The view of the ground ahead in `scan` for a robot on ground inclined by `under` deg (along the
-/// heading) walked in row `row` of the map's swept `inclines`, within `horizon` m, in windows of
-/// `window` m, a corner a change of more than `corner` deg onto another row (see the module).
-#[allow(clippy::too_many_arguments)]
-pub fn ahead_of_scan(scan: &TerrainScan, under: f64, inclines: &[f64], row: usize, horizon: f64, window: f64, corner: f64) -> View {
-    let nearest = |angle: f64| {
-        let mut best = 0;
-        for (i, &s) in inclines.iter().enumerate().skip(1) {
-            let (d, b) = ((s - angle).abs(), (inclines[best] - angle).abs());
-            if d < b - 1e-9 || ((d - b).abs() <= 1e-9 && s.abs() > inclines[best].abs()) {
-                best = i;
-            }
+/// The windows of a scan within a horizon: each window's middle (m) and incline (deg), and the first
+/// hidden sample's distance. Fitted once per scan; a view of them for any row is cheap.
+#[derive(Clone, Debug, Default)]
+struct Windows {
+    slopes: Vec<(f64, f64)>,
+    hidden: Option<f64>,
+}
+
+impl Windows {
+    /// Windows of `window` m over `scan` within `horizon` m: the full length, half a window apart, the
+    /// last one ending at the horizon (a short window's slope would be noisy); none if the horizon is
+    /// shorter than a window.
+    fn of(scan: &TerrainScan, horizon: f64, window: f64) -> Windows {
+        let first = scan.distances.first().copied().unwrap_or(0.0);
+        let hidden = scan.distances.iter().zip(&scan.heights).find(|(d, h)| **d <= horizon + 1e-9 && h.is_none()).map(|(d, _)| *d);
+        let mut starts: Vec<f64> = (0..).map(|k| first + 0.5 * window * f64::from(k)).take_while(|s| s + window < horizon - 1e-9).collect();
+        if horizon - window >= first - 1e-9 {
+            starts.push(horizon - window);
         }
-        best
-    };
-    let first = scan.distances.first().copied().unwrap_or(0.0);
-    let hidden = scan.distances.iter().zip(&scan.heights).find(|(d, h)| **d <= horizon + 1e-9 && h.is_none()).map(|(d, _)| *d);
-    let (mut rise, mut drop, mut near) = (false, hidden.is_some(), hidden);
-    // Windows of the full length, half a window apart, the last one ending at the horizon (a short
-    // window's slope would be noisy); none if the horizon is shorter than a window.
-    let mut starts: Vec<f64> = (0..).map(|k| first + 0.5 * window * f64::from(k)).take_while(|s| s + window < horizon - 1e-9).collect();
-    if horizon - window >= first - 1e-9 {
-        starts.push(horizon - window);
+        let slopes = starts.into_iter().filter_map(|from| window_incline(scan, from, from + window).map(|a| (from + 0.5 * window, a.to_degrees()))).collect();
+        Windows { slopes, hidden }
     }
-    for from in starts {
-        if let Some(angle) = window_incline(scan, from, from + window).map(f64::to_degrees) {
-            let (up, down) = (angle > under + corner && nearest(angle) > row, angle < under - corner && nearest(angle) < row);
+
+    /// The view for a robot on ground inclined by `under` deg walked in row `row` of `map`'s swept
+    /// inclines, a corner a change of more than `corner` deg onto another row.
+    fn view(&self, under: f64, map: &InclineMap, row: usize, corner: f64) -> View {
+        let (mut rise, mut drop, mut near) = (false, self.hidden.is_some(), self.hidden);
+        for &(middle, angle) in &self.slopes {
+            let other = map.nearest_incline_index(angle);
+            let (up, down) = (angle > under + corner && other > row, angle < under - corner && other < row);
             if up || down {
-                near = Some(near.map_or(from + 0.5 * window, |d: f64| d.min(from + 0.5 * window)));
+                near = Some(near.map_or(middle, |d: f64| d.min(middle)));
             }
             rise |= up;
             drop |= down;
         }
+        let ahead = match (rise, drop) {
+            (true, true) => Ahead::Unseen,
+            (true, false) => Ahead::Rise,
+            (false, true) => Ahead::Drop,
+            (false, false) => Ahead::Same,
+        };
+        View { ahead, corner: near }
     }
-    let ahead = match (rise, drop) {
-        (true, true) => Ahead::Unseen,
-        (true, false) => Ahead::Rise,
-        (false, true) => Ahead::Drop,
-        (false, false) => Ahead::Same,
-    };
-    View { ahead, corner: near }
 }
 
-/// A run's look ahead: the scanner, its last scan and horizon.
+/// The view of the ground ahead in `scan` for a robot on ground inclined by `under` deg (along the
+/// heading) walked in row `row` of `map`'s swept inclines, within `horizon` m, in windows of `window`
+/// m, a corner a change of more than `corner` deg onto another row (see the module).
+#[allow(clippy::too_many_arguments)]
+pub fn ahead_of_scan(scan: &TerrainScan, under: f64, map: &InclineMap, row: usize, horizon: f64, window: f64, corner: f64) -> View {
+    Windows::of(scan, horizon, window).view(under, map, row, corner)
+}
+
+/// A run's look ahead: the scanner, its last scan and that scan's windows.
 pub(crate) struct Lookahead {
     config: PreviewConfig,
     scanner: TerrainScanner,
     scan: TerrainScan,
-    horizon: f64,
+    windows: Windows,
     next: f64,
 }
 
@@ -134,7 +145,7 @@ impl Lookahead {
     /// The look ahead of a run with `seed` (the scanner's noise has its own stream).
     pub(crate) fn new(config: PreviewConfig, seed: u64) -> Result<Lookahead, ExperimentError> {
         let scanner = TerrainScanner::new(config.scan, seed).map_err(|e| ExperimentError::config("preview", e))?;
-        Ok(Lookahead { config, scanner, scan: TerrainScan::default(), horizon: 0.0, next: 0.0 })
+        Ok(Lookahead { config, scanner, scan: TerrainScan::default(), windows: Windows::default(), next: 0.0 })
     }
 
     /// Scans at time `t` (s), once per period (else keeps the last scan), for a base at `position`
@@ -144,15 +155,16 @@ impl Lookahead {
     pub(crate) fn scan(&mut self, terrain: &Terrain, position: &Vector3<f64>, orientation: &UnitQuaternion<f64>, t: f64, speed: f64, goal: f64) {
         if t >= self.next - 1e-9 {
             self.scanner.scan_from(terrain, position, orientation, &mut self.scan);
-            self.horizon = (self.config.time * speed).max(self.config.min_distance).min(goal).min(self.config.scan.range);
+            let horizon = (self.config.time * speed).max(self.config.min_distance).min(goal).min(self.config.scan.range);
+            self.windows = Windows::of(&self.scan, horizon, self.config.window);
             self.next = t + self.config.period;
         }
     }
 
     /// The view of the last scan for a robot on ground inclined by `under` deg, walked in row `row`
-    /// of the map's `inclines`.
-    pub(crate) fn view(&self, under: f64, inclines: &[f64], row: usize) -> View {
-        ahead_of_scan(&self.scan, under, inclines, row, self.horizon, self.config.window, self.config.corner)
+    /// of `map`'s swept inclines.
+    pub(crate) fn view(&self, under: f64, map: &InclineMap, row: usize) -> View {
+        self.windows.view(under, map, row, self.config.corner)
     }
 
     /// True if the corner in `view` is nearer than the lead (the distance the robot, walking forward
@@ -169,6 +181,11 @@ mod tests {
 
     const INCLINES: [f64; 5] = [-12.0, -6.0, 0.0, 6.0, 12.0];
 
+    /// A map on the swept inclines (its cells are not asked).
+    fn grid() -> InclineMap {
+        InclineMap::new(&INCLINES, &[0.5], &[1.0]).unwrap()
+    }
+
     /// The row the selector would hold on ground of `under` deg, with no hysteresis.
     fn row(under: f64) -> usize {
         INCLINES.iter().enumerate().min_by(|a, b| (a.1 - under).abs().total_cmp(&(b.1 - under).abs())).unwrap().0
@@ -180,7 +197,7 @@ mod tests {
         let mut scan = TerrainScan::default();
         let base = Vector3::new(x, 0.0, terrain.height(x, 0.0) + 0.3);
         scanner.scan_from(&terrain, &base, &UnitQuaternion::identity(), &mut scan);
-        ahead_of_scan(&scan, under, &INCLINES, row(under), horizon, 1.5, 4.5).ahead
+        ahead_of_scan(&scan, under, &grid(), row(under), horizon, 1.5, 4.5).ahead
     }
 
     #[test]
@@ -203,7 +220,7 @@ mod tests {
         let terrain = Terrain::parse("sections:0.5/0,30/10").unwrap();
         let mut scan = TerrainScan::default();
         TerrainScanner::new(ScanConfig { height_noise: 0.0, ..ScanConfig::default() }, 1).unwrap().scan_from(&terrain, &Vector3::new(5.0, 0.0, terrain.height(5.0, 0.0) + 0.3), &UnitQuaternion::identity(), &mut scan);
-        assert_eq!(ahead_of_scan(&scan, 10.0, &INCLINES, 3, 6.0, 1.5, 4.5).ahead, Ahead::Same);
+        assert_eq!(ahead_of_scan(&scan, 10.0, &grid(), 3, 6.0, 1.5, 4.5).ahead, Ahead::Same);
         // On a 12° climb: more climb is the same row; the crest (onto −12°) is a drop, and level
         // ground after the climb too.
         assert_eq!(view("sections:0.5/0,30/12", 5.0, 12.0, 6.0, 0.0, 1), Ahead::Same);
@@ -226,24 +243,24 @@ mod tests {
         let look = |speed: f64, goal: f64| {
             let mut l = Lookahead::new(PreviewConfig::default(), 1).unwrap();
             l.scan(&terrain, &base, &UnitQuaternion::identity(), 0.0, speed, goal);
-            l.view(0.0, &INCLINES, 2).ahead
+            l.view(0.0, &grid(), 2).ahead
         };
         assert_eq!([look(2.0, 20.0), look(1.0, 20.0), look(2.0, 4.0)], [Ahead::Rise, Ahead::Same, Ahead::Same]);
         let mut l = Lookahead::new(PreviewConfig::default(), 1).unwrap();
         l.scan(&terrain, &base, &UnitQuaternion::identity(), 0.0, 1.0, 20.0);
-        assert_eq!(l.view(0.0, &INCLINES, 2).ahead, Ahead::Same);
+        assert_eq!(l.view(0.0, &grid(), 2).ahead, Ahead::Same);
         l.scan(&terrain, &base, &UnitQuaternion::identity(), 0.05, 2.0, 20.0);
-        assert_eq!(l.view(0.0, &INCLINES, 2).ahead, Ahead::Same, "no new scan within the period");
+        assert_eq!(l.view(0.0, &grid(), 2).ahead, Ahead::Same, "no new scan within the period");
         l.scan(&terrain, &base, &UnitQuaternion::identity(), 0.1, 2.0, 20.0);
-        assert_eq!(l.view(0.0, &INCLINES, 2).ahead, Ahead::Rise);
+        assert_eq!(l.view(0.0, &grid(), 2).ahead, Ahead::Rise);
         // The corner at 4 m is placed by the middle of the first window that shows it (3.3–4.8 m, half
         // on the climb: 4.05 m), far enough for a change of gait at 2 m/s (1.5 s: 3 m), not at 3 m/s
         // (4.5 m).
-        let v = l.view(0.0, &INCLINES, 2);
+        let v = l.view(0.0, &grid(), 2);
         assert!((v.corner.unwrap() - 4.05).abs() < 1e-9, "{v:?}");
         assert!(!l.too_near(&v, 2.0) && l.too_near(&v, 3.0));
-        assert_eq!(l.view(12.0, &INCLINES, 4).corner.map(|d| d < 1.1), Some(true), "from +12°, the level ground is a drop from the first window");
+        assert_eq!(l.view(12.0, &grid(), 4).corner.map(|d| d < 1.1), Some(true), "from +12°, the level ground is a drop from the first window");
         // The same scan seen from 12° ground: the level ground ahead is lower, a drop.
-        assert_eq!(l.view(12.0, &INCLINES, 4).ahead, Ahead::Drop, "from +12°, level ground ahead is lower");
+        assert_eq!(l.view(12.0, &grid(), 4).ahead, Ahead::Drop, "from +12°, level ground ahead is lower");
     }
 }

@@ -116,8 +116,8 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
                         // made before the corner (the row rarely moves in the update that asks), at the
                         // speed the robot is walking (it ramps to the command).
                         let held = selector.incline_index().unwrap_or_else(|| layers.blind().nearest_incline_index(deg));
-                        let near = look.too_near(&look.view(deg, layers.blind().inclines(), held), moving);
-                        selector.update_previewed(layers, &|row| look.view(deg, layers.blind().inclines(), row).ahead, near, t, deg, speed)
+                        let near = look.too_near(&look.view(deg, layers.blind(), held), moving);
+                        selector.update_previewed(layers, &|row| look.view(deg, layers.blind(), row).ahead, near, t, deg, speed)
                     }
                 };
                 Ok(step.map_err(err)?.gait)
