@@ -329,7 +329,10 @@ fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
 /// twice the wall time per robot period; a daemon that faults there too fails the test.
 fn once_more_after_a_failure(test: &str, run: impl Fn(&str, Pace) -> Option<Result<(), String>>) {
     let Some(Err(why)) = run(test, Pace::ByWake) else { return };
-    eprintln!("{test}: the first run failed; once more at half real time. It failed so: {why}");
+    // Straight to the process's stderr, past the test harness's capture: a CI log shows every failed
+    // real-time run, also when the run at half real time passes.
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr(), "{test}: the first run failed; once more at half real time. It failed so: {why}");
     if let Some(Err(why)) = run(&format!("{test}_again"), Pace::Slow) {
         panic!("{test}: failed twice running; the second time, at half real time: {why}");
     }
