@@ -3,6 +3,9 @@
 //! comparison of J_e with the strategy (run i of both on the same speed and seed): the share of runs
 //! the strategy wins, the interval of the mean difference, an exact sign test and whether the
 //! difference is significant (the interval excludes zero).
+//!
+//! Each bootstrap draws from a stream of its own, keyed by the run's seed and the method's name (or
+//! the pair's names), so that a method's intervals do not change with the other methods of a table.
 
 use quadgait_metrics::{bootstrap_mean, combined_index, compare_paired, wilson, Interval, IntervalError, PairedComparison};
 use serde::{Deserialize, Serialize};
@@ -11,6 +14,13 @@ use super::{CourseOutcome, Method};
 
 /// Bootstrap resamples per interval.
 pub const RESAMPLES: usize = 2000;
+
+/// The bootstrap seed of the intervals named `key` in a comparison seeded by `seed`: `seed` mixed
+/// with the FNV-1a hash of `key` (stable across platforms and builds).
+fn stream(seed: u64, key: &str) -> u64 {
+    let hash = key.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3));
+    seed ^ hash
+}
 
 /// A mean over runs and its 95 % interval.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -99,9 +109,9 @@ fn j_e(method: Method, outcomes: &[CourseOutcome], c: f64) -> Vec<(u64, f64)> {
 /// no runs or the runs of two methods do not pair up by seed.
 pub fn comparison_statistics(methods: &[Method], strategy: Option<Method>, outcomes: &[CourseOutcome], c: f64, seed: u64) -> Result<ComparisonStatistics, IntervalError> {
     let mut stats = Vec::with_capacity(methods.len());
-    for (k, &method) in methods.iter().enumerate() {
+    for &method in methods {
         let runs = runs_of(method, outcomes);
-        let s = seed.wrapping_add(1000 * k as u64);
+        let s = stream(seed, &method.to_string());
         let values = |f: &dyn Fn(&CourseOutcome) -> f64| runs.iter().map(|o| f(o)).collect::<Vec<f64>>();
         let successes = runs.iter().filter(|o| o.success).count();
         let rate = successes as f64 / runs.len().max(1) as f64;
@@ -112,21 +122,21 @@ pub fn comparison_statistics(methods: &[Method], strategy: Option<Method>, outco
             successes,
             success: Estimate { mean: rate, low: interval.low, high: interval.high },
             cot: Estimate::of(bootstrap_mean(&values(&|o| o.cot), RESAMPLES, s)?),
-            stb: Estimate::of(bootstrap_mean(&values(&|o| o.stb), RESAMPLES, s + 1)?),
-            j_e: Estimate::of(bootstrap_mean(&values(&|o| combined_index(c, o.stb, o.cot)), RESAMPLES, s + 2)?),
+            stb: Estimate::of(bootstrap_mean(&values(&|o| o.stb), RESAMPLES, s.wrapping_add(1))?),
+            j_e: Estimate::of(bootstrap_mean(&values(&|o| combined_index(c, o.stb, o.cot)), RESAMPLES, s.wrapping_add(2))?),
         });
     }
     let mut baselines = Vec::new();
     if let Some(strategy) = strategy {
         let mine = j_e(strategy, outcomes, c);
-        for (k, &baseline) in methods.iter().enumerate().filter(|(_, m)| **m != strategy) {
+        for &baseline in methods.iter().filter(|m| **m != strategy) {
             let theirs = j_e(baseline, outcomes, c);
             if mine.len() != theirs.len() || mine.iter().zip(&theirs).any(|(a, b)| a.0 != b.0) {
                 return Err(IntervalError::Unpaired(mine.len(), theirs.len()));
             }
             let a: Vec<f64> = mine.iter().map(|x| x.1).collect();
             let b: Vec<f64> = theirs.iter().map(|x| x.1).collect();
-            let p: PairedComparison = compare_paired(&a, &b, RESAMPLES, seed.wrapping_add(77 + k as u64))?;
+            let p: PairedComparison = compare_paired(&a, &b, RESAMPLES, stream(seed, &format!("{strategy} against {baseline}")))?;
             baselines.push(BaselineComparison {
                 baseline,
                 runs: p.runs,
@@ -204,5 +214,27 @@ mod tests {
         assert!(!c.significant && c.sign_test_p == 1.0);
         outcomes.retain(|o| !(o.method == b && o.seed == 4));
         assert!(comparison_statistics(&[b, a], Some(a), &outcomes, 0.5, 1).is_err());
+    }
+
+    #[test]
+    fn a_methods_intervals_do_not_depend_on_the_other_methods_of_the_table() {
+        // Three methods with spread in every run; a and its comparison with c come out the same in a
+        // table of two and of three methods, in any order, and change with the seed.
+        let (a, b, c) = (Method::Lookahead { c: 0.5 }, Method::Fixed(GaitId::Bound), Method::Fixed(GaitId::Trot));
+        let mut outcomes = Vec::new();
+        for seed in 0..12u64 {
+            let x = seed as f64;
+            outcomes.push(outcome(a, seed, 0.4 + 0.03 * (x * 1.7).sin(), 0.2 + 0.02 * (x * 0.9).cos(), true));
+            outcomes.push(outcome(b, seed, 0.8 + 0.05 * (x * 1.3).sin(), 0.6, seed % 5 != 0));
+            outcomes.push(outcome(c, seed, 0.6 + 0.04 * (x * 2.1).cos(), 0.3 + 0.01 * x, true));
+        }
+        let of = |methods: &[Method], seed: u64| comparison_statistics(methods, Some(a), &outcomes, 0.5, seed).unwrap();
+        let (two, three) = (of(&[c, a], 0), of(&[b, c, a], 0));
+        let stats = |s: &ComparisonStatistics| s.methods.iter().find(|m| m.method == a).cloned().unwrap();
+        let against_c = |s: &ComparisonStatistics| s.baselines.iter().find(|x| x.baseline == c).cloned().unwrap();
+        assert_eq!(stats(&two), stats(&three));
+        assert_eq!(against_c(&two), against_c(&three));
+        assert!(stats(&two).j_e.low < stats(&two).j_e.mean && stats(&two).j_e.high > stats(&two).j_e.mean);
+        assert_ne!(stats(&of(&[c, a], 1)).j_e, stats(&two).j_e, "another seed, another resampling");
     }
 }
