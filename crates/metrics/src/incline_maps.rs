@@ -119,10 +119,15 @@ pub struct Fallback {
     pub c: f64,
     /// The fallback gait.
     pub gait: GaitId,
-    /// Its repetitions that stayed up and tracked, of its repetitions.
+    /// Its uniform repetitions that stayed up and tracked, of its repetitions.
     pub good: usize,
-    /// Its repetitions.
+    /// Its uniform repetitions.
     pub trials: usize,
+    /// Its crossing trials counted for the cell (from its incline onto another).
+    pub crossings: usize,
+    /// Its trials, uniform and crossing, that fell or missed the speed: what ranked it first, and
+    /// why a fallback whose uniform repetitions were all good is one.
+    pub bad: usize,
 }
 
 /// An incline map with what it was built from.
@@ -256,7 +261,7 @@ pub fn build_incline_map_ahead(trials: &[InclineTrial], coefficients: &[f64], ah
             columns.push(column);
         }
         for &c in coefficients {
-            let evidence = |x: &InclineCell| Evidence { gait: x.gait, eligible: x.eligible(), j: combined_index(c, x.stb, x.cot), bad: x.bad(), good: x.good(), trials: x.trials };
+            let evidence = |x: &InclineCell| Evidence { gait: x.gait, eligible: x.eligible(), j: combined_index(c, x.stb, x.cot), bad: x.bad(), good: x.good(), trials: x.trials, crossings: x.crossings };
             let mut row = Vec::with_capacity(map_speeds.len());
             for (k, column) in columns.iter().enumerate() {
                 if k > 0 {
@@ -325,12 +330,13 @@ struct Evidence {
     bad: usize,
     good: usize,
     trials: usize,
+    crossings: usize,
 }
 
 impl Evidence {
     /// The evidence of two swept speeds together: eligible only if eligible at both, J_e their mean.
     fn and(self, other: &Evidence) -> Evidence {
-        Evidence { gait: self.gait, eligible: self.eligible && other.eligible, j: 0.5 * (self.j + other.j), bad: self.bad + other.bad, good: self.good + other.good, trials: self.trials + other.trials }
+        Evidence { gait: self.gait, eligible: self.eligible && other.eligible, j: 0.5 * (self.j + other.j), bad: self.bad + other.bad, good: self.good + other.good, trials: self.trials + other.trials, crossings: self.crossings + other.crossings }
     }
 }
 
@@ -344,7 +350,7 @@ fn choose(column: &[Evidence], candidates: GaitSet, incline: f64, speed: f64, c:
         None => {
             let pool: Vec<&Evidence> = column.iter().filter(|x| candidates.is_empty() || candidates.contains(x.gait)).collect();
             let x = pool.iter().fold(pool[0], |b, x| if x.bad < b.bad || (x.bad == b.bad && x.j < b.j) { x } else { b });
-            fallbacks.push(Fallback { incline, speed, c, gait: x.gait, good: x.good, trials: x.trials });
+            fallbacks.push(Fallback { incline, speed, c, gait: x.gait, good: x.good, trials: x.trials, crossings: x.crossings, bad: x.bad });
             MapCell::fallback(x.gait)
         }
     }
@@ -400,7 +406,19 @@ mod tests {
         let s = build.map.lookup(0.9, -15.0, 2.5).unwrap();
         assert_eq!((s.gait, s.eligible, s.eligible_gaits), (Bound, false, GaitSet::EMPTY));
         assert_eq!(build.fallbacks.len(), 2, "one per c");
-        assert_eq!(build.fallbacks[0], Fallback { incline: -15.0, speed: 2.5, c: 0.1, gait: Bound, good: 2, trials: 3 });
+        assert_eq!(build.fallbacks[0], Fallback { incline: -15.0, speed: 2.5, c: 0.1, gait: Bound, good: 2, trials: 3, crossings: 0, bad: 1 });
+        // A climb where every uniform repetition was good and every gait fell crossing its crest:
+        // bound (one fall of two crossings) against trot (two of two); the record says so.
+        let crest = |gait, failed: bool| InclineTrial { failed, crossing: Some(12.0), ..trial(-12.0, gait, 2.5, 0.5, 0.4) };
+        let mut trials = Vec::new();
+        for incline in [-12.0, 12.0] {
+            for gait in [Trot, Bound] {
+                trials.extend((0..3).map(|_| trial(incline, gait, 2.5, if gait == Trot { 0.3 } else { 0.6 }, 0.3)));
+            }
+        }
+        trials.extend([crest(Trot, true), crest(Trot, true), crest(Bound, true), crest(Bound, false)]);
+        let build = build_incline_map(&trials, &[0.5]).unwrap();
+        assert_eq!(build.fallbacks, [Fallback { incline: 12.0, speed: 2.5, c: 0.5, gait: Bound, good: 3, trials: 3, crossings: 2, bad: 1 }]);
     }
 
     #[test]
