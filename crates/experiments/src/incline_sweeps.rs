@@ -284,6 +284,6 @@ mod tests {
         assert_eq!(second[0].len(), 315 - 2, "the two other repetitions of the fallen cell left out");
         // With every paper trial good, every crossing runs at stage 3.
         let third = wanted(&sweeps, 3, &paper, &done).unwrap();
-        assert_eq!(third[1..].iter().map(Vec::len).sum::<usize>(), 315);
+        assert_eq!(third[1..].iter().map(Vec::len).sum::<usize>(), 3 * 45 + 4 * 135, "three repetitions from 1.5 m/s");
     }
 }

@@ -8,6 +8,11 @@ use serde::{Deserialize, Serialize};
 /// The most trials one sweep may hold (the paper's sweep has 650; a million runs for days).
 pub const MAX_TRIALS: usize = 1_000_000;
 
+/// The slowest swept speed (m/s) whose crossing trials are repeated three times
+/// ([`SweepConfig::crossings`]): from there on every gait falls at some corner trial, so a cell's
+/// fallback is chosen on the counts of bad trials, and one trial per speed is too few to count.
+pub const CROSSING_REPEATED_FROM: f64 = 1.5;
+
 /// A sweep's grid and trial settings.
 ///
 /// ```toml
@@ -186,8 +191,8 @@ impl SweepConfig {
     /// −12° and onto +12°, and over the crest of a 12° ridge (+12° onto −12°), the corner about 1 s
     /// into its window ([`crossing_terrain`]), at three speeds: `speed` and 0.1 m/s either side, within
     /// the swept speeds (at the slowest and fastest swept speed, that speed and 0.05 and 0.1 m/s inward:
-    /// no trial beyond the speeds the map answers for). With the quick variant's settings when `quick`,
-    /// and no crest.
+    /// no trial beyond the speeds the map answers for), each once below [`CROSSING_REPEATED_FROM`] and
+    /// three times from it. With the quick variant's settings when `quick`: no crest, each once.
     ///
     /// Uniform inclines hide the corners where the courses' falls happen, and those falls come and go
     /// with the speed and the corner's place in the stride (trot-run over the crest failed at 1.16 and
@@ -195,8 +200,14 @@ impl SweepConfig {
     /// corner at three places. The up-down course's falls are all just past its crest, a corner no
     /// level-onto-incline trial has. The ±6° corners of earlier sweeps are left out: in 140 of them
     /// (2026-12-17) no gait failed one at a speed where it passed the ±12° corner of the same sign.
-    /// Each speed needs its own terrains, hence a sweep per speed (7 × 45 = 315 trials over
+    /// Each speed needs its own terrains, hence a sweep per speed (3 × 45 + 4 × 135 = 675 trials over
     /// [`SweepConfig::inclines`]' speeds).
+    ///
+    /// From 1.5 m/s one trial per speed left each fallback cell's gait (the gait with the fewest bad
+    /// trials where none is eligible) to a coin toss: in 36 more crest trials per gait at 1.8–2.7 m/s
+    /// (2026-12-22) bound passed 21, trot 15, trot-run 0, and at 2.3 m/s bound 0 of 4 where its one
+    /// sweep trial had passed. Three repetitions there cost about 2400 simulated seconds (12 % of
+    /// `reproduce`) and moved the downhill-first course from 27 to 29 of 30 runs (docs/strategy.md).
     pub fn crossings(speed: f64, quick: bool) -> SweepConfig {
         let base = if quick { SweepConfig::inclines_quick() } else { SweepConfig::inclines() };
         let (lo, hi) = (base.speeds[0], base.speeds[base.speeds.len() - 1]);
@@ -212,7 +223,8 @@ impl SweepConfig {
         if !quick {
             terrains.push(crossing_terrain(speed, 12.0, -12.0));
         }
-        SweepConfig { speeds: around.into_iter().map(twentieth).collect(), terrains, repetitions: 1, ..base }
+        let repetitions = if !quick && speed >= CROSSING_REPEATED_FROM - 1e-9 { 3 } else { 1 };
+        SweepConfig { speeds: around.into_iter().map(twentieth).collect(), terrains, repetitions, ..base }
     }
 
     /// Reads and checks a TOML file.
@@ -414,7 +426,9 @@ mod tests {
         assert_eq!((crest.to_string(), terrain_crossing(&crest)), ("sections:4.1/12,40/-12".to_string(), Some((12.0, -12.0))));
         assert_eq!(terrain_crossing(&TerrainSpec::FLAT_SLOPE), None);
         assert_eq!(terrain_crossing(&"sections:3/0,40/0".parse().unwrap()), None);
-        assert_eq!(SweepConfig::crossings(1.5, false).trials().len(), 45, "5 gaits × 3 speeds × (±12° + the crest)");
+        assert_eq!(SweepConfig::crossings(1.1, false).trials().len(), 45, "5 gaits × 3 speeds × (±12° + the crest)");
+        assert_eq!(SweepConfig::crossings(1.5, false).trials().len(), 135, "three repetitions from 1.5 m/s");
+        assert_eq!(SweepConfig::crossings(1.5, true).repetitions, 1, "quick: once");
         assert_eq!(SweepConfig::crossings(1.3, true).trials().len(), 24, "quick: 4 gaits, ±12° only, no crest");
         assert_eq!(SweepConfig::crossings(1.5, false).speeds, [1.4, 1.5, 1.6]);
         assert_eq!(SweepConfig::crossings(0.3, false).speeds, [0.3, 0.35, 0.4], "never below the slowest swept speed");
