@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use quadgait_experiments::strategy::{Course, Method, StrategyMaps, StrategyPlan, StrategyResult, TableRow, TerrainSensing};
 use quadgait_experiments::incline_sweeps::{run_incline_sweeps, InclineSweeps, InclineSweepsReport};
-use quadgait_experiments::sweep::{SweepConfig, SweepOptions, CROSSING_REPEATED_FROM};
+use quadgait_experiments::sweep::{SweepConfig, SweepOptions, CROSSING_REPEATED_FROM, CROSSING_REPETITIONS};
 use quadgait_experiments::sweep_maps::{incline_map_json, incline_map_of_folders};
 use quadgait_gait_core::Ahead;
 use quadgait_metrics::InclineMapBuild;
@@ -64,7 +64,7 @@ pub(crate) fn incline_stage(model: &RobotModel, config: &ReproduceConfig, paper_
     terrains.push(if config.quick {
         "level onto −12° and +12° (one sweep per speed, three speeds around it, the corner 1 s into the window)".into()
     } else {
-        format!("level onto −12° and +12°, and the crest of a 12° ridge (+12° onto −12°) (one sweep per speed, three speeds around it, each once below {CROSSING_REPEATED_FROM} m/s and three times from it, the corner 1 s into the window)")
+        format!("level onto −12° and +12°, and the crest of a 12° ridge (+12° onto −12°) (one sweep per speed, three speeds around it, each once below {CROSSING_REPEATED_FROM} m/s and {CROSSING_REPETITIONS} times from it, the corner 1 s into the window)")
     });
     let dirs: Vec<&Path> = std::iter::once(paper_sweep).chain(report.folders.iter().map(PathBuf::as_path)).collect();
     let maps = incline_map_of_folders(dirs[0], &dirs[1..], config.energy).map_err(|e| stage("incline map")(e.to_string()))?;

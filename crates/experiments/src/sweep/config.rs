@@ -8,10 +8,13 @@ use serde::{Deserialize, Serialize};
 /// The most trials one sweep may hold (the paper's sweep has 650; a million runs for days).
 pub const MAX_TRIALS: usize = 1_000_000;
 
-/// The slowest swept speed (m/s) whose crossing trials are repeated three times
+/// The slowest swept speed (m/s) whose crossing trials are repeated [`CROSSING_REPETITIONS`] times
 /// ([`SweepConfig::crossings`]): from there on every gait falls at some corner trial, so a cell's
 /// fallback is chosen on the counts of bad trials, and one trial per speed is too few to count.
 pub const CROSSING_REPEATED_FROM: f64 = 1.5;
+
+/// How often each crossing trial runs from [`CROSSING_REPEATED_FROM`] on (once below it).
+pub const CROSSING_REPETITIONS: u32 = 3;
 
 /// A sweep's grid and trial settings.
 ///
@@ -192,7 +195,7 @@ impl SweepConfig {
     /// into its window ([`crossing_terrain`]), at three speeds: `speed` and 0.1 m/s either side, within
     /// the swept speeds (at the slowest and fastest swept speed, that speed and 0.05 and 0.1 m/s inward:
     /// no trial beyond the speeds the map answers for), each once below [`CROSSING_REPEATED_FROM`] and
-    /// three times from it. With the quick variant's settings when `quick`: no crest, each once.
+    /// [`CROSSING_REPETITIONS`] times from it. With the quick variant's settings when `quick`: no crest, each once.
     ///
     /// Uniform inclines hide the corners where the courses' falls happen, and those falls come and go
     /// with the speed and the corner's place in the stride (trot-run over the crest failed at 1.16 and
@@ -223,7 +226,7 @@ impl SweepConfig {
         if !quick {
             terrains.push(crossing_terrain(speed, 12.0, -12.0));
         }
-        let repetitions = if !quick && speed >= CROSSING_REPEATED_FROM - 1e-9 { 3 } else { 1 };
+        let repetitions = if !quick && speed >= CROSSING_REPEATED_FROM - 1e-9 { CROSSING_REPETITIONS } else { 1 };
         SweepConfig { speeds: around.into_iter().map(twentieth).collect(), terrains, repetitions, ..base }
     }
 

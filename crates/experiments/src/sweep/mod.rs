@@ -6,6 +6,6 @@ mod config;
 mod results;
 mod runner;
 
-pub use config::{crossing_terrain, terrain_class, CROSSING_REPEATED_FROM, terrain_crossing, terrain_incline, SweepConfig, SweepConfigError, TrialKey};
+pub use config::{crossing_terrain, terrain_class, terrain_crossing, terrain_incline, SweepConfig, SweepConfigError, TrialKey, CROSSING_REPEATED_FROM, CROSSING_REPETITIONS};
 pub use results::{read_results, ResultsError, SweepHeader, SweepRow, RESULTS_FILE};
 pub use runner::{run_sweep, run_sweep_of, run_sweep_trial, sweep_rows, SweepError, SweepOptions, SweepReport};
