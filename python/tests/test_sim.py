@@ -19,7 +19,8 @@ def test_names_and_the_state_layout():
     np.testing.assert_allclose(s["q"], sim.home_pose)
     # Spawned standing: the feet are on the ground.
     assert np.all(np.abs(s["foot_position"][:, 2] - 0.022) < 1e-3)
-    assert 14.0 < sim.mass < 17.0
+    # The Go2 of models/go2 (as `quadgait stand`'s total_mass).
+    assert sim.mass == pytest.approx(16.087, abs=1e-6)
 
 
 def pd(sim, target, kp=100.0, kd=2.0):

@@ -2,6 +2,10 @@
 
 use std::path::PathBuf;
 
+#[path = "skip.rs"]
+pub mod skip;
+use skip::{skip, Cause};
+
 /// The reference data folder `../shared` next to the checkout (the official Go2 files, the paper), or
 /// `None` with a message saying the test is skipped. Override with `QUADGAIT_SHARED`.
 pub fn shared_dir(test: &str) -> Option<PathBuf> {
@@ -11,7 +15,7 @@ pub fn shared_dir(test: &str) -> Option<PathBuf> {
     if dir.join("go2").is_dir() {
         Some(dir)
     } else {
-        eprintln!("skipped {test}: reference folder {} is absent (set QUADGAIT_SHARED to point at it)", dir.display());
+        skip(test, &format!("reference folder {} is absent (set QUADGAIT_SHARED to point at it)", dir.display()), Cause::MissingDependency);
         None
     }
 }

@@ -1,14 +1,33 @@
 //! `quadgait daemon` over DDS (RustDDS), each test inside a private network namespace of its own
-//! (`unshare -n`, loopback with multicast; no packet reaches the machine's interfaces): against
-//! `quadgait sim-serve` (lock-step: trot 1 m/s for 20 s, no fall, bit-identical; wall clock: LowState
-//! loss → damping and a non-zero exit; commands from `quadgait drive`, out-of-range ones refused) and
-//! against Unitree's own simulator, unitree_mujoco (`headless.py`): stand up, balance, lie down on
-//! SIGINT, no fall; trot at 0.5 m/s for 20 s at the commanded speed, the simulator and the daemon on
-//! a core each. Skipped, with a message, where `unshare -n` is not permitted or Unitree's SDK and the
-//! Python with mujoco and cyclonedds are absent.
+//! (`unshare -n`, loopback with multicast; no packet reaches the machine's interfaces).
+//!
+//! Against `quadgait sim-serve`: a lock-step trot at 1 m/s for 20 s (no fall, the distance, two runs
+//! bit-identical); LowState loss → damping and a non-zero exit (wall clock); commands from `quadgait
+//! drive` walk and stop the daemon, out-of-range ones are refused, and its `--record` MCAP holds
+//! every channel at its rate.
+//!
+//! Against Unitree's own simulator, unitree_mujoco (`headless.py`, MuJoCo), in lock-step, so that the
+//! machine's timing is out of the verdict: stand up and lie down on SIGINT; trot 0.5 and 1.0 m/s and
+//! walk 0.5 m/s for 20 s, each with no fall, no fault, the true mean speed within 10 % of the command
+//! and the estimated distance within 10 % of the true one. One real-time run (stand, trot 0.5 m/s,
+//! the simulator and the daemon on a core each) checks the loop itself: LowCmds delivered, period and
+//! jitter percentiles. It is skipped, with the measurement, where `quadgait bench wake` finds that the
+//! machine does not wake a thread on time; never passed.
+//!
+//! Where `unshare -n`, Unitree's SDK or the Python with mujoco and cyclonedds are absent, a test is
+//! skipped (a failure under `CI=true`: `.ci/run` installs them; `tests/support/skip.rs`).
+//!
+//! To see the unitree_mujoco tests fail on a broken daemon: `QUADGAIT_TEST_DAEMON_ARGS` adds daemon
+//! arguments to their runs (e.g. `--foot-force-trust 1000,2000`: unitree_mujoco reports no foot
+//! forces, so no contact is trusted; `--body-height 0.25`), and `QUADGAIT_TEST_SPEED_FACTOR` scales
+//! the speed the daemon is told (the test still judges the speed it means).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+#[path = "../../../tests/support/skip.rs"]
+mod skip;
+use skip::{Cause, skip};
 
 const QUADGAIT: &str = env!("CARGO_BIN_EXE_quadgait");
 
@@ -19,20 +38,20 @@ fn workspace() -> PathBuf {
 fn private_network(test: &str) -> bool {
     let ok = Command::new("unshare").args(["-n", "true"]).output().map(|o| o.status.success()).unwrap_or(false);
     if !ok {
-        eprintln!("skipped {test}: `unshare -n` is not permitted here (DDS runs only inside a private network namespace)");
+        skip(test, "`unshare -n` is not permitted here (DDS runs only inside a private network namespace)", Cause::MissingDependency);
     }
     ok
 }
 
 /// The LowState timeout of the runs that test something else than its loss (ms): RustDDS on a loaded
-/// 2-core VM pauses the stream for 50–70 ms now and then (docs/daemon.md), which the default 50 ms
-/// would take for a lost robot.
+/// 2-core machine pauses the stream for 50–70 ms now and then (docs/daemon.md), which the default
+/// 50 ms would take for a lost robot.
 const TIMEOUT: u32 = 200;
 
 /// The LowState timeout of the loss test (ms): above the stream's pauses on a loaded machine.
 const LOSS_TIMEOUT: u32 = 150;
 
-/// The tests here run one at a time: each is a real-time run (or two) on a 2-core machine.
+/// The tests here run one at a time: each is a simulation (or two) beside the daemon on a 2-core machine.
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// Runs `script` (bash) in a new network namespace with multicast on its loopback; its output.
@@ -41,7 +60,9 @@ fn in_namespace(script: &str, dir: &Path) -> std::process::Output {
     let full = format!("set -u\nip link set lo up\nip link set lo multicast on\nip route add 224.0.0.0/4 dev lo\nQ={QUADGAIT}\ncd {}\n{script}", dir.display());
     let path = dir.join("run.sh");
     std::fs::write(&path, full).unwrap();
-    Command::new("timeout").args(["300", "unshare", "-n", "bash"]).arg(&path).output().expect("unshare runs")
+    // headless.py in lock-step runs at about a fifth of real time on a 2-core machine (its bridge's own
+    // publishing thread and Python's DDS take most of a core): a 20 s walk takes 2.5–3 min of wall time.
+    Command::new("timeout").args(["900", "unshare", "-n", "bash"]).arg(&path).output().expect("unshare runs")
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -66,6 +87,15 @@ fn show(out: &std::process::Output, dir: &Path) -> String {
     s
 }
 
+/// `actual` within `share` of `expected` (both positive), else why not.
+fn within(what: &str, actual: f64, expected: f64, share: f64) -> Result<(), String> {
+    if (actual - expected).abs() <= share * expected.abs() {
+        Ok(())
+    } else {
+        Err(format!("{what} {actual:.3}, expected {expected:.3} within {:.0} %", 100.0 * share))
+    }
+}
+
 #[test]
 fn trots_at_1_m_s_against_sim_serve_bit_identically_in_lock_step() {
     if !private_network("trots_at_1_m_s_against_sim_serve_bit_identically_in_lock_step") {
@@ -85,15 +115,16 @@ fn trots_at_1_m_s_against_sim_serve_bit_identically_in_lock_step() {
     };
     let (daemon, served, log) = run(1);
     assert_eq!(daemon["phase"], "done");
+    assert_eq!(daemon["fault"], false);
     assert_eq!(served["fell"], false, "{served}");
     assert_eq!(served["crc_rejected"], 0);
     let distance = served["distance_x"].as_f64().unwrap();
-    assert!((18.0..=22.0).contains(&distance), "walked {distance:.2} m in 20 s at 1 m/s");
+    within("walked (m) in 20 s at 1 m/s", distance, 20.0, 0.1).unwrap();
+    within("estimated distance (m)", daemon["distance"].as_f64().unwrap(), distance, 0.1).unwrap();
     let (_, _, again) = run(2);
     assert!(log == again, "two lock-step runs over DDS give the same true states, bit for bit");
     let _ = std::fs::remove_dir_all(&dir);
 }
-
 #[test]
 fn lost_low_state_over_dds_means_damping_and_a_fault_exit() {
     if !private_network("lost_low_state_over_dds_means_damping_and_a_fault_exit") {
@@ -124,6 +155,44 @@ fn lost_low_state_over_dds_means_damping_and_a_fault_exit() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The robot's channels of a daemon's MCAP recording at 100 Hz, and `/loop` every period.
+const RECORDED_CHANNELS: [(&str, f64); 7] = [("/tf", 100.0), ("/joint_states", 100.0), ("/base", 100.0), ("/estimate", 100.0), ("/gait", 100.0), ("/mpc", 100.0), ("/loop", 500.0)];
+
+/// Reads a daemon's MCAP recording back: every channel of [`RECORDED_CHANNELS`] with about the messages
+/// its rate gives over the recording's span (5 %), and `/joint_states` decoding to the Go2's twelve
+/// joints and their positions; the `/loop` count.
+fn check_daemon_recording(path: &Path) -> u64 {
+    use std::collections::BTreeMap;
+    let bytes = std::fs::read(path).unwrap();
+    assert!(mcap::Summary::read(&bytes).unwrap().is_some(), "{}: no summary section", path.display());
+    let mut per_topic: BTreeMap<String, (u64, u64, u64)> = BTreeMap::new();
+    let mut joints = None;
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let e = per_topic.entry(m.channel.topic.clone()).or_insert((0, u64::MAX, 0));
+        e.0 += 1;
+        e.1 = e.1.min(m.log_time);
+        e.2 = e.2.max(m.log_time);
+        if m.channel.topic == "/joint_states" && joints.is_none() {
+            joints = Some(serde_json::from_slice::<serde_json::Value>(&m.data).unwrap());
+        }
+    }
+    for (topic, rate) in RECORDED_CHANNELS {
+        let &(count, first, last) = per_topic.get(topic).unwrap_or_else(|| panic!("{}: no {topic} channel; it has {per_topic:?}", path.display()));
+        let span = (last - first) as f64 * 1e-9;
+        assert!(span > 5.0, "{topic}: {count} messages over {span:.2} s");
+        within(&format!("{topic} messages"), count as f64, span * rate, 0.05).unwrap();
+    }
+    let joints = joints.unwrap();
+    let names: Vec<&str> = joints["name"].as_array().unwrap().iter().map(|n| n.as_str().unwrap()).collect();
+    assert_eq!(names, ["FR_hip", "FR_thigh", "FR_calf", "FL_hip", "FL_thigh", "FL_calf", "RR_hip", "RR_thigh", "RR_calf", "RL_hip", "RL_thigh", "RL_calf"]);
+    let positions: Vec<f64> = joints["position"].as_array().unwrap().iter().map(|q| q.as_f64().unwrap()).collect();
+    assert_eq!(positions.len(), 12);
+    // The Go2 at rest: a calf folded (about −2.7 rad lying, −1.5 standing), never zero.
+    assert!(positions[2] < -1.0 && positions.iter().all(|q| q.abs() < 3.0), "{joints}");
+    per_topic["/loop"].0
+}
+
 #[test]
 fn drive_commands_walk_and_stop_the_daemon_and_out_of_range_ones_are_refused() {
     if !private_network("drive_commands_walk_and_stop_the_daemon_and_out_of_range_ones_are_refused") {
@@ -144,27 +213,31 @@ fn drive_commands_walk_and_stop_the_daemon_and_out_of_range_ones_are_refused() {
     assert_eq!(read("daemon.code").trim(), "daemon 0", "{}", show(&out, &dir));
     let daemon = json(&dir.join("daemon.json"));
     assert_eq!(daemon["phase"], "done");
+    // About 6 s of walking between `--walk` and `--stop` (wall clock: the commands' own latency aside).
+    let walk_time = daemon["walk_time"].as_f64().unwrap();
+    within("walk time (s) between --walk and --stop", walk_time, 6.0, 0.15).unwrap();
     let walked = daemon["distance"].as_f64().unwrap();
-    assert!(walked > 2.0, "walked {walked:.2} m after `drive --walk --speed 0.6`");
-    assert_eq!(json(&dir.join("serve.json"))["fell"], false);
-    assert!(daemon["record"]["written"].as_u64().unwrap() > 1000 && daemon["record"]["dropped"] == 0, "{daemon}");
-    let mcap = std::fs::read(dir.join("run.mcap")).unwrap();
-    assert_eq!(&mcap[..8], b"\x89MCAP0\r\n", "an MCAP file");
+    within("estimated distance (m) at 0.6 m/s", walked, 0.6 * walk_time, 0.15).unwrap();
+    let served = json(&dir.join("serve.json"));
+    assert_eq!(served["fell"], false);
+    within("estimated distance (m) against sim-serve's true one", walked, served["distance_x"].as_f64().unwrap(), 0.1).unwrap();
+    assert_eq!(daemon["record"]["dropped"], 0, "{daemon}");
+    let periods = check_daemon_recording(&dir.join("run.mcap"));
+    assert_eq!(daemon["record"]["written"].as_u64(), Some(periods), "every period the summary counts is in the file");
     let _ = std::fs::remove_dir_all(&dir);
 }
-
-/// Unitree's SDK and simulator, and a Python that runs them, or `None` with a message.
+/// Unitree's SDK and simulator, and a Python that runs them, or `None` (skipped: a failure on CI).
 fn unitree(test: &str) -> Option<(PathBuf, PathBuf)> {
     let shared = std::env::var_os("QUADGAIT_SHARED").map(PathBuf::from).unwrap_or_else(|| workspace().join("../shared"));
     let third_party = shared.join("third_party");
     if !third_party.join("unitree_mujoco/headless.py").is_file() {
-        eprintln!("skipped {test}: unitree_mujoco is absent ({} not found; set QUADGAIT_SHARED)", third_party.display());
+        skip(test, &format!("unitree_mujoco is absent ({} not found; set QUADGAIT_SHARED)", third_party.display()), Cause::MissingDependency);
         return None;
     }
     let python = std::env::var_os("QUADGAIT_UNITREE_PYTHON").map(PathBuf::from).unwrap_or_else(|| workspace().join("target/unitree-env/bin/python"));
     let ok = Command::new(&python).args(["-c", "import cyclonedds, mujoco, numpy"]).output().map(|o| o.status.success()).unwrap_or(false);
     if !ok {
-        eprintln!("skipped {test}: {} cannot import cyclonedds, mujoco and numpy (.ci/run installs them; set QUADGAIT_UNITREE_PYTHON)", python.display());
+        skip(test, &format!("{} cannot import cyclonedds, mujoco and numpy (.ci/run installs them; set QUADGAIT_UNITREE_PYTHON)", python.display()), Cause::MissingDependency);
         return None;
     }
     Some((third_party, python))
@@ -172,12 +245,9 @@ fn unitree(test: &str) -> Option<(PathBuf, PathBuf)> {
 
 /// Bash that sets `SIM_PIN` and `DAEMON_PIN` to `taskset` prefixes giving the simulator (unitree_mujoco
 /// or `sim-serve`) the first core this process may use and the daemon the last (both empty on one
-/// core); `python` finds the cores. Sharing a 2-core
-/// machine, the daemon's threads and the bridge's Python threads preempt each other and the bridge's
-/// physics stalls in bursts, holding the last torques (most faults came right after one): of 10
-/// interleaved trot runs sharing the cores 7 ended in a control fault (a joint at its limit), of 16
-/// with a core each none (docs/daemon.md). A Go2's motor drivers likewise run on processors of
-/// their own.
+/// core); `python` finds the cores. Sharing a 2-core machine in real time, the daemon's threads and
+/// the bridge's Python threads preempt each other and the bridge's physics stalls in bursts, holding
+/// the last torques (docs/daemon.md). A Go2's motor drivers likewise run on processors of their own.
 fn pin_cores(python: &Path) -> String {
     format!(
         "read FIRST LAST < <({} -c 'import os; c = sorted(os.sched_getaffinity(0)); print(*(c[0], c[-1]) if len(c) > 1 else (\"\", \"\"))' || echo)\n\
@@ -186,234 +256,231 @@ fn pin_cores(python: &Path) -> String {
     )
 }
 
-/// The pace of the runs against unitree_mujoco on a machine that does not wake a thread on time
-/// ([`UNFIT_LATE_SHARE`]): robot seconds per wall second (headless.py `--rate`, the daemon's
-/// `--time-scale`); where it does, they run in real time. On 2026-12-17 this kind of VM woke a sleeping
-/// `SCHED_FIFO` thread over 1 ms late in 3.5 % of 3 ms periods (up to 4.3 ms, the hypervisor's), its
-/// cores ran 2.3 times slower than on 2026-12-15 (`bench mpc`: N = 10 median 0.79 ms against 0.34),
-/// headless.py alone took 67 % of a core and with the daemon's LowCmds all of it (LowState came at
-/// 57 % of its rate), and every walk in real time faulted within 1–6 s of walking (CI: 6 of 6; by
-/// hand, trot 1.0: 0 of 9 at 333 or 200 Hz). At half real time LowState comes at its full rate and
-/// the robot-time lateness halves, but on that machine the walks still faulted (trot 1.0 lasted 1 of
-/// 4, trot 0.5 2 of 2, walk 0.5 0 of 2); hence [`Machine::judge`]. On 2026-12-22 a VM as slow in its
-/// cores but waking on time (p99 0.05–0.12 ms) walked every run in real time (trot 1.0 3 of 3, trot
-/// 0.5 1 of 1, walk 0.5 2 of 2; docs/daemon.md): the lateness is what faults the walks, so a machine
-/// that wakes on time is held to real time, the daemon's real job.
-const UNFIT_TIME_SCALE: f64 = 0.5;
-
-/// The share of a sleeping thread's wake-ups more than 1 ms late (`quadgait bench wake` on the
-/// daemon's core, 3 s before each run) above which the machine does not hold the real-time pair,
-/// and a failed run is reported as inconclusive instead of failing the test. 1 ms of wall time is
-/// half a ms of robot time at [`UNFIT_TIME_SCALE`]; the walks were tuned where the daemon's own
-/// loop jitter had a p99 of 0.03–0.07 ms (issue 19), and they fault where 3.5 % of wake-ups come
-/// over 1 ms late (the VM of 2026-12-17, above).
-const UNFIT_LATE_SHARE: f64 = 0.01;
-
-/// How a run is paced: as `bench wake` on the daemon's core finds the machine ([`UNFIT_LATE_SHARE`]),
-/// or at [`UNFIT_TIME_SCALE`] whatever it finds (the retry of a failed real-time run,
-/// [`once_more_after_a_failure`]).
-#[derive(Clone, Copy, PartialEq)]
-enum Pace {
-    ByWake,
-    Slow,
+/// The extra daemon arguments and the factor on the speed the daemon is told, for seeing these tests
+/// fail on a broken daemon (the module's documentation).
+fn breakage() -> (String, f64) {
+    let args = std::env::var("QUADGAIT_TEST_DAEMON_ARGS").unwrap_or_default();
+    let factor = std::env::var("QUADGAIT_TEST_SPEED_FACTOR").ok().map(|f| f.parse::<f64>().expect("QUADGAIT_TEST_SPEED_FACTOR: a number")).unwrap_or(1.0);
+    (args, factor)
 }
 
-/// How late a sleeping `SCHED_FIFO` thread woke on the daemon's core just before a run, the pace the
-/// run script chose from it (robot seconds per wall second), and the share of the daemon's LowCmds
-/// the simulator took (`None` if either side wrote no count).
-struct Machine {
-    wake: serde_json::Value,
-    pace: f64,
-    delivery: Option<f64>,
-    mpc_mean_ms: Option<f64>,
+/// What a run against unitree_mujoco gave: headless.py's summary, the daemon's, its exit, the true
+/// base states (50 Hz: `t`, `pos`, `quat`, `vel`) and what to show on a failure.
+struct UnitreeRun {
+    headless: serde_json::Value,
+    daemon: serde_json::Value,
+    code: String,
+    truth: Vec<serde_json::Value>,
+    detail: String,
 }
 
-impl Machine {
-    /// Whether the run was held to real time: the script found the machine waking on time
-    /// ([`UNFIT_LATE_SHARE`]; a pace it did not write counts as real time, so such a failure fails).
-    fn holds_real_time(&self) -> bool {
-        self.pace >= 1.0
+impl UnitreeRun {
+    /// The true base height at the first logged time at or after `t` (s of simulation).
+    fn height_at(&self, t: f64) -> Option<f64> {
+        self.truth.iter().find(|s| s["t"].as_f64().unwrap_or(0.0) >= t).and_then(|s| s["pos"][2].as_f64())
     }
 
-    /// A verdict on a failed run: the failure itself where the machine held its timing (with how much
-    /// of the daemon's LowCmds the simulator took and how long its MPC solves took, the two accounts of
-    /// a machine that did not keep up), else an inconclusive run, said on stderr (the walk is no
-    /// evidence either way on such a machine).
-    fn judge(&self, test: &str, failure: Result<(), String>) -> Result<(), String> {
-        match failure {
-            Err(why) if !self.holds_real_time() => {
-                // Straight to the process's stderr, past the test harness's capture: a CI log shows it.
-                use std::io::Write as _;
-                let _ = writeln!(std::io::stderr(), "INCONCLUSIVE {test}: the machine does not hold real time (bench wake on the daemon's core: {}), and the run failed: {why}", self.wake);
-                Ok(())
-            }
-            Err(why) => Err(format!(
-                "{why} (at {} robot s per wall s the simulator took {} of the LowCmds, the MPC solves took {} on average)",
-                self.pace,
-                self.delivery.map_or("?".into(), |d| format!("{:.0} %", 100.0 * d)),
-                self.mpc_mean_ms.map_or("?".into(), |t| format!("{t:.2} ms")),
-            )),
-            ok => ok,
+    /// The daemon exited on its own with 0, in its last phase, and the simulator saw no fall.
+    fn ended_well(&self) -> Result<(), String> {
+        if !self.code.starts_with("daemon 0") {
+            return Err(format!("the daemon's exit: {}", self.code));
         }
+        if self.daemon["fault"] != false || self.daemon["phase"] != "done" {
+            return Err(format!("the daemon ended in {} ({})", self.daemon["phase"], self.daemon["exit"]));
+        }
+        if self.headless["fell"] != false {
+            return Err(format!("fell at {} s", self.headless["first_fall_time"]));
+        }
+        Ok(())
     }
 }
 
-/// The daemon against unitree_mujoco: headless.py for `sim` seconds; the daemon with `args`, sent
-/// SIGINT after `stop_after` seconds (it stops and lies down) and again when headless.py is done (all
-/// three in robot time). `bench wake` on the daemon's core first sets the pace: real time where at most
-/// [`UNFIT_LATE_SHARE`] of its wake-ups came over 1 ms late, else [`UNFIT_TIME_SCALE`].
-fn against_unitree_mujoco(test: &str, sim: u32, args: &str, stop_after: f64, pace: Pace) -> Option<(serde_json::Value, serde_json::Value, String, PathBuf, Machine)> {
+/// The daemon (`daemon_args`, plus [`breakage`]'s) against headless.py (`sim_args`) in a private
+/// network namespace; `script` (bash, after both are started as `$HP` and `$DP`) waits for and ends them.
+fn against_unitree_mujoco(test: &str, sim_args: &str, daemon_args: &str, script: &str, pin: bool) -> Option<UnitreeRun> {
     if !private_network(test) {
         return None;
     }
     let (third_party, python) = unitree(test)?;
     let dir = scratch(test);
-    let script = format!(
-        "export PYTHONPATH={tp}/unitree_sdk2_python\n{pin}\n$DAEMON_PIN $Q bench wake --ticks 1000 --json > wake.json 2> wake.err\n\
-         SCALE=$({py} -c \"import json; w = json.loads(open('wake.json').read().splitlines()[-1]); print(1.0 if w['late_over_1_ms'] <= {UNFIT_LATE_SHARE} and not {slow} else {UNFIT_TIME_SCALE})\")\necho $SCALE > scale.txt\n\
-         $SIM_PIN {py} {tp}/unitree_mujoco/headless.py --duration {sim} --rate $SCALE --log truth.jsonl > headless.out 2> headless.err &\nHP=$!\nsleep 1\n\
-         $DAEMON_PIN $Q daemon {args} --time-scale $SCALE --rest 60 --state-timeout {TIMEOUT} --summary summary.json > daemon.json 2> daemon.err &\nDP=$!\nsleep $({py} -c \"print({stop_after} / $SCALE)\")\nkill -INT $DP\nwait $HP\nkill -INT $DP\nwait $DP; echo \"daemon $?\" > daemon.code",
+    let (extra, _) = breakage();
+    let pins = if pin { pin_cores(&python) } else { "SIM_PIN=; DAEMON_PIN=".to_string() };
+    let full = format!(
+        "export PYTHONPATH={tp}/unitree_sdk2_python\n{pins}\n\
+         $SIM_PIN {py} {tp}/unitree_mujoco/headless.py {sim_args} --log truth.jsonl > headless.out 2> headless.err &\nHP=$!\nsleep 1\n\
+         $DAEMON_PIN $Q daemon {daemon_args} {extra} --state-timeout {TIMEOUT} --summary summary.json > daemon.json 2> daemon.err &\nDP=$!\n{script}",
         tp = third_party.display(),
         py = python.display(),
-        pin = pin_cores(&python),
-        slow = if pace == Pace::Slow { "True" } else { "False" },
     );
-    let out = in_namespace(&script, &dir);
-    let code = std::fs::read_to_string(dir.join("daemon.code")).unwrap_or_default();
+    let out = in_namespace(&full, &dir);
     let detail = show(&out, &dir);
-    assert!(dir.join("headless.out").exists(), "{detail}");
-    let pace = std::fs::read_to_string(dir.join("scale.txt")).ok().and_then(|p| p.trim().parse().ok()).unwrap_or(1.0);
-    let (headless, summary) = (json(&dir.join("headless.out")), json(&dir.join("summary.json")));
-    let delivery = headless["lowcmd_received"].as_f64().zip(summary["period"]["count"].as_f64()).filter(|(_, sent)| *sent > 0.0).map(|(got, sent)| got / sent);
-    let machine = Machine { wake: json(&dir.join("wake.json")), pace, delivery, mpc_mean_ms: summary["mpc_mean_ms"].as_f64() };
-    eprintln!("{test}: robot seconds per wall second {pace} (bench wake on the daemon's core: {})", machine.wake);
-    Some((headless, summary, format!("{} | {detail}", code.trim()), dir, machine))
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap_or_else(|e| panic!("{test}: {f}: {e}\n{detail}"));
+    let run = UnitreeRun {
+        headless: json(&dir.join("headless.out")),
+        daemon: json(&dir.join("summary.json")),
+        code: read("daemon.code").trim().to_string(),
+        truth: read("truth.jsonl").lines().map(|l| serde_json::from_str(l).unwrap()).collect(),
+        detail: detail.clone(),
+    };
+    let _ = std::fs::remove_dir_all(&dir);
+    Some(run)
 }
 
-/// Taken once more after a failed run, as the walks ([`walks_the_unitree_mujoco_go2_for_20_s`]): a CI
-/// run of 2026-12-17 had the daemon damp during the stand-up (a rear calf past its stop, loop jitter
-/// p99 0.6 ms on the loaded machine).
-#[test]
-fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint() {
-    once_more_after_a_failure("stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint", |attempt, pace| {
-        let (headless, daemon, code, dir, machine) = against_unitree_mujoco(attempt, 22, "", 14.0, pace)?;
-        let _ = std::fs::remove_dir_all(&dir);
-        Some(machine.judge(attempt, if !code.starts_with("daemon 0") {
-            Err(code)
-        } else if headless["fell"] != false {
-            Err(format!("fell: {headless}"))
-        } else if daemon["phase"] != "done" {
-            Err(format!("phase: {daemon}"))
-        } else if headless["lowcmd_received"].as_u64().unwrap_or(0) <= 8000 {
-            Err(format!("too few LowCmds: {headless}"))
-        } else {
-            eprintln!("unitree_mujoco: loop period {} ms, jitter {} ms, overruns {}", daemon["period"], daemon["jitter"], daemon["overruns"]);
-            Ok(())
-        }))
+/// The bash that ends a lock-step run: the daemon ends by itself (`--duration`), or, once the simulation
+/// has reached `sigint_at` seconds (the state log's last line; it is written in blocks of about a
+/// second), it is told to stop and lie down; headless.py then ends after `--idle` seconds without a
+/// command.
+fn lockstep_ending(sigint_at: Option<f64>) -> String {
+    let stop = sigint_at.map_or(String::new(), |t| {
+        format!(
+            "while kill -0 $DP 2> /dev/null; do\n\
+             T=$(tail -n 1 truth.jsonl 2> /dev/null | sed -n 's/^{{\"t\": \\([0-9.]*\\).*/\\1/p')\n\
+             if [ -n \"$T\" ] && awk -v t=\"$T\" 'BEGIN {{ exit !(t >= {t}) }}'; then kill -INT $DP; break; fi\n\
+             sleep 0.2\n\
+             done\n"
+        )
     });
+    format!("{stop}wait $DP; echo \"daemon $?\" > daemon.code\nwait $HP")
 }
 
-/// Runs `run` under the name `test`; if it fails, once more under `<test>_again` (its own scratch
-/// folder) at [`UNFIT_TIME_SCALE`], and panics if that fails too. `run` answers `None` when the test
-/// is skipped.
-///
-/// Why the second run is at half real time: on this 2-core VM unitree_mujoco's Python bridge and the
-/// daemon share the machine, and whether a real-time run is evidence about the daemon depends on how
-/// fast the cores are that hour. On 2026-12-22 (afternoon; `bench mpc` N = 10 median 1.20 ms against
-/// 0.66 that morning, wake-ups on time) the bridge took 62–66 % of the stand-up's LowCmds and the
-/// stand-up damped 6 runs of 6 in real time, and the walks at 333 Hz damped 4 of 4 with the daemon's
-/// MPC solves at 1.8–2.2 ms on average (1.0–1.1 ms in the morning, when every walk lasted); at half
-/// real time every one of those runs passed (97 % of the LowCmds taken). Thresholds on those two
-/// accounts (90 % delivered, 1.5 ms) did not separate the machines: the CI run of ef3ffb5 failed trot
-/// 1.0 twice in real time at 1.49 ms and 89 %, one side of each. Half real time gives both processes
-/// twice the wall time per robot period; a daemon that faults there too fails the test.
-fn once_more_after_a_failure(test: &str, run: impl Fn(&str, Pace) -> Option<Result<(), String>>) {
-    let Some(Err(why)) = run(test, Pace::ByWake) else { return };
-    // Straight to the process's stderr, past the test harness's capture: a CI log shows every failed
-    // real-time run, also when the run at half real time passes.
-    use std::io::Write as _;
-    let _ = writeln!(std::io::stderr(), "{test}: the first run failed; once more at half real time. It failed so: {why}");
-    if let Some(Err(why)) = run(&format!("{test}_again"), Pace::Slow) {
-        panic!("{test}: failed twice running; the second time, at half real time: {why}");
+/// headless.py in lock-step: the robot's time is the simulator's, stepped when the daemon's answer to
+/// the last LowState comes; 60 s of simulation at most, ended 3 s (wall) after the daemon's last command.
+const LOCKSTEP_SIM: &str = "--lockstep --duration 60 --idle 3";
+
+/// The base height of the Go2 standing under the daemon's default body height at rest (m, unitree_mujoco's
+/// account of the trunk), and that after the lie-down; measured in lock-step.
+const STANDING_HEIGHT: f64 = 0.325;
+const LYING_HEIGHT: f64 = 0.245;
+
+/// When the stand-up test sends SIGINT (s of simulation).
+const SIGINT_AT: f64 = 9.0;
+
+#[test]
+fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint_in_lock_step() {
+    let test = "stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint_in_lock_step";
+    let Some(run) = against_unitree_mujoco(test, LOCKSTEP_SIM, "--lockstep", &lockstep_ending(Some(SIGINT_AT)), false) else { return };
+    run.ended_well().unwrap_or_else(|why| panic!("{why}\n{}", run.detail));
+    // Standing 4 s after the first command, and still at the SIGINT; lying at the end.
+    let stop_t = run.truth.last().unwrap()["t"].as_f64().unwrap();
+    assert!(stop_t > 8.0, "the run lasted {stop_t:.1} s of simulation\n{}", run.detail);
+    for t in [5.0, 7.0] {
+        let z = run.height_at(t).unwrap();
+        assert!((z - STANDING_HEIGHT).abs() < 0.02, "base at {z:.3} m at t = {t} s; standing is {STANDING_HEIGHT} m\n{}", run.detail);
+    }
+    let end = run.truth.last().unwrap()["pos"][2].as_f64().unwrap();
+    assert!((end - LYING_HEIGHT).abs() < 0.02, "base at {end:.3} m after the lie-down; lying is {LYING_HEIGHT} m\n{}", run.detail);
+    eprintln!("unitree_mujoco, lock-step: standing at {:.3} m (t = 5 s), {:.3} m (t = 7 s), lying at {end:.3} m", run.height_at(5.0).unwrap(), run.height_at(7.0).unwrap());
+}
+
+/// A 20 s walk of `gait` at `speed` against unitree_mujoco in lock-step at the daemon's defaults: no
+/// fall, no fault, it stops and lies down, the true mean speed while walking within 10 % of the
+/// command and the estimated distance within 10 % of the true one.
+fn walks_the_unitree_mujoco_go2_for_20_s_in_lock_step(test: &str, gait: &str, speed: f64) {
+    let told = speed * breakage().1;
+    let args = format!("--lockstep --speed {told} --gait {gait} --duration 20");
+    let Some(run) = against_unitree_mujoco(test, LOCKSTEP_SIM, &args, &lockstep_ending(None), false) else { return };
+    let verdict = || -> Result<String, String> {
+        run.ended_well()?;
+        let walk_time = run.daemon["walk_time"].as_f64().ok_or("no walk_time in the daemon's summary")?;
+        within("walking time (s)", walk_time, 20.0, 0.02)?;
+        // unitree_mujoco's own account of the base: the stand-up and the stop move it by centimetres.
+        let walked = run.headless["distance_x"].as_f64().ok_or("no distance_x from headless.py")?;
+        within("true mean speed (m/s)", walked / walk_time, speed, 0.1)?;
+        let estimated = run.daemon["distance"].as_f64().ok_or("no distance in the daemon's summary")?;
+        within("estimated distance (m)", estimated, walked, 0.1)?;
+        Ok(format!("{gait} {speed} m/s: walked {walked:.2} m (estimated {estimated:.2} m) in {walk_time:.2} s"))
+    };
+    match verdict() {
+        Ok(line) => eprintln!("unitree_mujoco, lock-step: {line}"),
+        Err(why) => panic!("{test}: {why}\n{}", run.detail),
     }
 }
 
-/// The loop rate against unitree_mujoco's walking tests (Hz). Its bridge decodes every LowCmd in
-/// Python (~0.5 ms each, from its CPU share with and without the daemon): at 500 Hz the process takes
-/// 83–93 % of a core on a 2-core machine, its physics stalls and catches up with the torques held (a
-/// quarter to half of the LowStates repeat), and no trot lasted; at 333 Hz it takes 68 %
-/// (docs/daemon.md).
-const UNITREE_WALK_RATE: &str = "333.33333";
-
-/// A 20 s walk of `gait` at `speed` against unitree_mujoco, with the simulator and the daemon on a
-/// core each ([`pin_cores`]), at the daemon's defaults: no fall, it stops and lies down, the true mean
-/// speed within 15 % of the command and the estimated distance within 10 % of the true one.
-///
-/// A run that fails any of these is taken once more at half real time ([`once_more_after_a_failure`]),
-/// and the test fails if the second does too. On this 2-core VM a walk lasts its 20 s in 5 of 6 to
-/// 12 of 13 runs (the tests' comments; one fault in each of the two CI runs of 2026-12-17, a
-/// different test each time: trot 0.5 a hip past its range 17.3 s in, trot 1.0 a rear calf past its
-/// stop 1.7 s in): unitree_mujoco and the daemon share the machine in real time. One retry makes a
-/// test with a 1-in-6 fault rate fail 1 in 36 runs, and a daemon that faults every time still fails
-/// it. Those rates were measured on the machine of the
-/// morning of 2026-12-17; where `bench wake` finds the machine slower to wake a thread than that
-/// ([`UNFIT_LATE_SHARE`]), a failed run is inconclusive ([`Machine::judge`]), not taken again.
-fn walks_the_unitree_mujoco_go2_for_20_s(test: &str, gait: &str, speed: f64) {
-    once_more_after_a_failure(test, |attempt, pace| walk_once(attempt, gait, speed, pace));
+#[test]
+fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_lock_step() {
+    walks_the_unitree_mujoco_go2_for_20_s_in_lock_step("trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_lock_step", "trot", 0.5);
 }
 
-/// One run of [`walks_the_unitree_mujoco_go2_for_20_s`]: `None` if skipped, else what failed.
-fn walk_once(test: &str, gait: &str, speed: f64, pace: Pace) -> Option<Result<(), String>> {
-    let args = format!("--rate {UNITREE_WALK_RATE} --speed {speed} --gait {gait} --duration 20");
-    let (headless, daemon, code, dir, machine) = against_unitree_mujoco(test, 32, &args, 27.0, pace)?;
-    let check = || -> Result<(), String> {
-        if !code.starts_with("daemon 0") {
-            return Err(code.clone());
-        }
-        if headless["fell"] != false {
-            return Err(format!("fell: {headless}"));
-        }
-        if daemon["phase"] != "done" {
-            return Err(format!("phase: {daemon}"));
-        }
-        // unitree_mujoco's own account of the base: the stand-up and the stop move it by centimetres.
-        let walked = headless["distance_x"].as_f64().ok_or("no distance_x from headless.py")?;
-        if (walked / 20.0 - speed).abs() > 0.15 * speed {
-            return Err(format!("true mean speed {:.2} m/s for {speed} m/s", walked / 20.0));
-        }
-        let estimated = daemon["distance"].as_f64().ok_or("no distance in the daemon's summary")?;
-        if (estimated - walked).abs() > 0.1 * walked {
-            return Err(format!("estimated {estimated:.2} m, walked {walked:.2} m"));
-        }
-        eprintln!("unitree_mujoco {gait} {speed} m/s: walked {walked:.2} m (estimated {estimated:.2} m) in 20 s");
-        Ok(())
-    };
-    let result = machine.judge(test, check());
+#[test]
+fn trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s_in_lock_step() {
+    walks_the_unitree_mujoco_go2_for_20_s_in_lock_step("trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s_in_lock_step", "trot", 1.0);
+}
+
+/// The walk starts as a trot for its first second (the pilot's rule, docs/daemon.md).
+#[test]
+fn walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_lock_step() {
+    walks_the_unitree_mujoco_go2_for_20_s_in_lock_step("walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_lock_step", "walk", 0.5);
+}
+
+/// The share of a sleeping `SCHED_FIFO` thread's wake-ups more than 1 ms late (`quadgait bench wake` on
+/// the daemon's core, just before the run) above which the machine does not hold the real-time pair
+/// and the real-time test is skipped with that measurement: a walk faults where 3.5 % of wake-ups come
+/// over 1 ms late (docs/daemon.md), and 1 ms is a third of the loop's period here.
+const UNFIT_LATE_SHARE: f64 = 0.01;
+
+/// The loop rate of the real-time run (Hz): unitree_mujoco's bridge decodes every LowCmd in Python
+/// (about 0.5 ms each); at 500 Hz it takes most of a core and its physics stalls, at 333 Hz about
+/// two thirds (docs/daemon.md).
+const REAL_TIME_RATE: f64 = 333.33333;
+
+/// What the real-time run must show of the loop: the share of the daemon's LowCmds the simulator
+/// took, the loop period's 99th percentile over the nominal period and the jitter's 99th percentile
+/// (ms), and the share of periods that overran.
+const MIN_DELIVERED: f64 = 0.95;
+const MAX_PERIOD_P99_OVER_MS: f64 = 1.0;
+const MAX_JITTER_P99_MS: f64 = 1.0;
+const MAX_OVERRUN_SHARE: f64 = 0.01;
+
+/// The daemon against unitree_mujoco in real time, a core each: it stands, trots 0.5 m/s for 10 s,
+/// stops and lies down with no fall and no fault, and its loop holds the bounds above. Skipped, with
+/// the measurement, where `bench wake` finds the machine waking threads late ([`UNFIT_LATE_SHARE`]).
+#[test]
+fn holds_its_loop_in_real_time_against_unitree_mujoco_trotting_0_5_m_s() {
+    let test = "holds_its_loop_in_real_time_against_unitree_mujoco_trotting_0_5_m_s";
+    if !private_network(test) {
+        return;
+    }
+    let Some((_, python)) = unitree(test) else { return };
+    let dir = scratch("wake");
+    let out = in_namespace(&format!("{}\n$DAEMON_PIN $Q bench wake --ticks 1000 --json > wake.json", pin_cores(&python)), &dir);
+    let wake = std::fs::read_to_string(dir.join("wake.json")).unwrap_or_else(|e| panic!("bench wake: {e}: {}", show(&out, &dir)));
+    let wake: serde_json::Value = serde_json::from_str(wake.lines().last().unwrap()).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
-    Some(result)
-}
-
-/// With the daemon's defaults (docs/daemon.md, "Speeds against unitree_mujoco") 5 of 5 runs lasted
-/// the 20 s (10.27–10.30 m by unitree_mujoco's account); before the pilot held the COM over the feet
-/// while standing, 9 of 10 (one fault 0.4 s into walking, after the first step's sideways lurch).
-#[test]
-fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s() {
-    walks_the_unitree_mujoco_go2_for_20_s("trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s", "trot", 0.5);
-}
-
-/// The body carried at 0.34 m from the start (the height of the speed asked for): 12 of 13 runs lasted
-/// (19.96–20.05 m); the fault came 16.3 s in with fresh states, a rear calf past its extension stop
-/// (at this speed the stance knees ride their stops).
-#[test]
-fn trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s() {
-    walks_the_unitree_mujoco_go2_for_20_s("trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s", "trot", 1.0);
-}
-
-/// The walk starts as a trot for its first second (the pilot's rule): with the daemon's defaults 5 of
-/// 6 runs lasted (9.89–10.00 m; the fault 14.8 s in, after a burst of stale LowStates), and 10 of 10
-/// before the COM was held over the feet while standing; started as a walk from standing, 5 of 9,
-/// every one with a rear knee at its stop 0.3–0.7 s into walking.
-#[test]
-fn walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_walk() {
-    walks_the_unitree_mujoco_go2_for_20_s("walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_walk", "walk", 0.5);
+    let late = wake["late_over_1_ms"].as_f64().unwrap();
+    if late > UNFIT_LATE_SHARE {
+        skip(test, &format!("the machine does not wake a thread on time: {:.1} % of bench wake's wake-ups on the daemon's core came over 1 ms late (at most {:.0} % to hold real time): {wake}", 100.0 * late, 100.0 * UNFIT_LATE_SHARE), Cause::Machine);
+        return;
+    }
+    let told = 0.5 * breakage().1;
+    let args = format!("--rate {REAL_TIME_RATE} --speed {told} --gait trot --duration 10 --rest 60");
+    // headless.py for 24 s of real time (stand-up, 10 s of trot, the stop and lie-down); the daemon
+    // holds the crouch until then, and a SIGINT ends it.
+    let ending = "wait $HP\nkill -INT $DP\nwait $DP; echo \"daemon $?\" > daemon.code";
+    let Some(run) = against_unitree_mujoco(test, "--duration 24", &args, ending, true) else { return };
+    let verdict = || -> Result<String, String> {
+        run.ended_well()?;
+        let d = &run.daemon;
+        let sent = d["period"]["count"].as_f64().ok_or("no period count")?;
+        let delivered = run.headless["lowcmd_received"].as_f64().ok_or("no lowcmd_received")? / sent;
+        if delivered < MIN_DELIVERED {
+            return Err(format!("the simulator took {:.1} % of the LowCmds (at least {:.0} %)", 100.0 * delivered, 100.0 * MIN_DELIVERED));
+        }
+        let nominal = 1e3 / REAL_TIME_RATE;
+        let (p99, jitter) = (d["period"]["p99"].as_f64().unwrap(), d["jitter"]["p99"].as_f64().unwrap());
+        if p99 > nominal + MAX_PERIOD_P99_OVER_MS || jitter > MAX_JITTER_P99_MS {
+            return Err(format!("loop period p99 {p99:.3} ms (nominal {nominal:.3}), jitter p99 {jitter:.3} ms"));
+        }
+        let overruns = d["overruns"].as_f64().unwrap() / sent;
+        if overruns > MAX_OVERRUN_SHARE {
+            return Err(format!("{:.2} % of the periods overran", 100.0 * overruns));
+        }
+        let walked = run.headless["distance_x"].as_f64().ok_or("no distance_x")?;
+        let walk_time = d["walk_time"].as_f64().ok_or("no walk_time")?;
+        within("true mean speed (m/s)", walked / walk_time, 0.5, 0.1)?;
+        Ok(format!("delivered {:.1} %, period p99 {p99:.3} ms, jitter p99 {jitter:.3} ms, overruns {}, {walked:.2} m in {walk_time:.2} s; bench wake {wake}", 100.0 * delivered, d["overruns"]))
+    };
+    match verdict() {
+        Ok(line) => eprintln!("unitree_mujoco, real time: {line}"),
+        Err(why) => panic!("{test}: {why} (bench wake on the daemon's core: {wake})\n{}", run.detail),
+    }
 }

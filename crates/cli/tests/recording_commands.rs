@@ -58,7 +58,9 @@ fn run_and_transition_record_and_refuse_to_overwrite() {
     let printed: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let (counts, summary) = topic_counts(&file);
     assert_eq!(summary.unwrap()["distance"], printed["distance"]);
-    assert!(counts["/tf"] > 100);
+    // The robot's transforms at 100 Hz over the simulated time, and the last tick's.
+    let tf_expected = printed["sim_time"].as_f64().unwrap() * 100.0;
+    assert!((counts["/tf"] as f64 - tf_expected).abs() <= 2.0, "{} /tf messages over {} s", counts["/tf"], printed["sim_time"]);
 
     let again = quadgait(&["run", "--duration", "1", "--record", file.to_str().unwrap()]);
     assert_eq!(again.status.code(), Some(2));
@@ -106,7 +108,8 @@ fn sigint_leaves_a_complete_recording() {
     assert!(err.contains("interrupted at t =") && err.contains("long.mcap"), "{err}");
     let (counts, summary) = topic_counts(&file);
     let summary = summary.expect("the summary of the run so far");
-    assert!(counts["/tf"] > 10 && summary["sim_time"].as_f64().unwrap() < 600.0);
+    let sim_time = summary["sim_time"].as_f64().unwrap();
+    assert!(sim_time < 600.0 && (counts["/tf"] as f64 - sim_time * 100.0).abs() <= 2.0, "{} /tf messages over {sim_time} s", counts["/tf"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -97,7 +97,7 @@ fn bench_sweep_json_reports_the_throughput_of_the_quick_sweep() {
     assert_eq!((v["trials"].as_u64(), v["jobs"].as_u64()), (Some(24), Some(2)), "{v}");
     let (wall, per_minute) = (v["wall_time"].as_f64().unwrap(), v["trials_per_minute"].as_f64().unwrap());
     assert!(wall > 0.0 && (per_minute - 24.0 * 60.0 / wall).abs() < 1e-6 * per_minute, "{v}");
-    assert!(v["failures"].as_u64().unwrap() < 24, "most quick-sweep trials succeed: {v}");
+    assert!(v["failures"].as_u64().unwrap() <= 12, "most quick-sweep trials succeed: {v}");
 }
 
 #[test]

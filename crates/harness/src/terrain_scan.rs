@@ -105,7 +105,21 @@ impl TerrainScanner {
 
     /// The ground ahead of a base at `position` with `orientation` on `terrain`, into `scan`.
     pub fn scan_from(&mut self, terrain: &Terrain, position: &Vector3<f64>, orientation: &UnitQuaternion<f64>, scan: &mut TerrainScan) {
-        let sensor = position + orientation * Vector3::from(self.config.mount);
+        self.scan_seen_from(terrain, (position, orientation), None, scan);
+    }
+
+    /// The ground ahead of a base whose true pose is `truth` (where the rays start and which way they
+    /// point), as the robot places it from its own pose `own` (the estimator's position and attitude):
+    /// each ray's hit, measured in the sensor's frame, is put into the world from the sensor's pose
+    /// that `own` gives. An attitude error so tilts the profile (a pitch error δ adds δ to every slope
+    /// seen), a height error shifts it; the distances along the heading are the rays', the sensor's
+    /// own. `None`: the robot knows its true pose (the heights are the terrain's).
+    pub fn scan_seen_from(&mut self, terrain: &Terrain, truth: (&Vector3<f64>, &UnitQuaternion<f64>), own: Option<(&Vector3<f64>, &UnitQuaternion<f64>)>, scan: &mut TerrainScan) {
+        let (position, orientation) = truth;
+        let mount = Vector3::from(self.config.mount);
+        let sensor = position + orientation * mount;
+        // The map from a point in the world to where the robot places it: through the sensor's frame.
+        let placed = own.map(|(p, q)| (p + q * mount, q * orientation.inverse()));
         let yaw = orientation.euler_angles().2;
         let (dir_x, dir_y) = (yaw.cos(), yaw.sin());
         let (x0, y0) = (position.x, position.y);
@@ -114,9 +128,14 @@ impl TerrainScanner {
         for d in self.config.distances() {
             let (x, y) = (x0 + d * dir_x, y0 + d * dir_y);
             let ground = terrain.height(x, y);
-            let visible = line_of_sight(terrain, &sensor, &Vector3::new(x, y, ground), 0.5 * self.config.spacing);
+            let hit = Vector3::new(x, y, ground);
+            let visible = line_of_sight(terrain, &sensor, &hit, 0.5 * self.config.spacing);
+            let seen = match &placed {
+                None => ground,
+                Some((own_sensor, rotation)) => (own_sensor + rotation * (hit - sensor)).z,
+            };
             scan.distances.push(d);
-            scan.heights.push(visible.then(|| ground + self.config.height_noise * self.rng.normal()));
+            scan.heights.push(visible.then(|| seen + self.config.height_noise * self.rng.normal()));
         }
     }
 }
@@ -186,5 +205,34 @@ mod tests {
         assert_eq!(a, scan("flat", &standing(0.0, 0.3, 0.0), config));
         assert!(TerrainScanner::new(ScanConfig { spacing: 0.0, ..ScanConfig::default() }, 1).unwrap_err().contains("scan.spacing"));
         assert!(TerrainScanner::new(ScanConfig { range: 0.1, ..ScanConfig::default() }, 1).unwrap_err().contains("scan.range"));
+    }
+
+    #[test]
+    fn a_scan_placed_by_an_estimated_pose_carries_its_errors() {
+        let terrain = Terrain::parse("sections:3/0,10/12").unwrap();
+        let truth = standing(0.0, 0.3, 0.0);
+        let seen = |own: &RobotState| {
+            let mut out = TerrainScan::default();
+            TerrainScanner::new(exact(), 1).unwrap().scan_seen_from(&terrain, (&truth.base_position, &truth.base_orientation), Some((&own.base_position, &own.base_orientation)), &mut out);
+            out
+        };
+        let slope = |s: &TerrainScan, from: f64, to: f64| {
+            let at = |d: f64| s.heights[s.distances.iter().position(|&x| (x - d).abs() < 1e-9).unwrap()].unwrap();
+            ((at(to) - at(from)) / (to - from)).atan().to_degrees()
+        };
+        // The true pose as its own: the terrain's heights, as the plain scan.
+        let mut plain = TerrainScan::default();
+        TerrainScanner::new(exact(), 1).unwrap().scan(&terrain, &truth, &mut plain);
+        assert_eq!(seen(&truth), plain);
+        // An estimate 0.05 m too high and 0.4 m ahead: every height 0.05 m up, the slopes unchanged.
+        let shifted = seen(&standing(0.4, 0.35, 0.0));
+        for (a, b) in shifted.heights.iter().zip(&plain.heights) {
+            assert!((a.unwrap() - b.unwrap() - 0.05).abs() < 1e-12);
+        }
+        // An estimated pitch 2° nose-down of the truth: the level ground seen falling by 2°, the climb
+        // as 10° (the view from the sensor's frame, rotated by the attitude error).
+        let tilted = seen(&standing(0.0, 0.3, 2f64.to_radians()));
+        assert!((slope(&tilted, 0.5, 2.5) + 2.0).abs() < 0.01, "{}", slope(&tilted, 0.5, 2.5));
+        assert!((slope(&tilted, 4.0, 7.0) - 10.0).abs() < 0.05, "{}", slope(&tilted, 4.0, 7.0));
     }
 }

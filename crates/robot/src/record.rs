@@ -58,6 +58,9 @@ enum Sink {
 }
 
 struct McapSink {
+    /// The context the channels log into: kept for the sink's life, since a dropped context closes
+    /// its channels (they would log nothing, and the file would hold a header and a footer only).
+    _context: Arc<Context>,
     writer: foxglove::McapWriterHandle<BufWriter<File>>,
     tf: foxglove::Channel<FrameTransforms>,
     joints: Arc<RawChannel>,
@@ -95,6 +98,7 @@ impl McapSink {
             mpc: raw("/mpc", "quadgait.Mpc")?,
             timing: raw("/loop", "quadgait.LoopTiming")?,
             writer,
+            _context: ctx,
             poses: vec![Isometry3::identity(); model.bodies.len()],
             base_link: model.bodies[0].name.clone(),
             model: model.clone(),

@@ -20,7 +20,9 @@ fn trots_at_1_m_s_for_20_s_and_is_bit_identical_in_lock_step() {
     let v = local::mean_speed(&served.log, WALK_STARTS + 3.0, WALK_STARTS + 20.0);
     eprintln!("trot 1.0 m/s: true mean speed {v:.3} m/s, {:.1} m; loop {:?}", served.distance_x, daemon.period);
     assert!((v - 1.0).abs() <= 0.1, "true mean speed {v:.3} m/s for a 1.0 m/s command");
-    assert!(served.distance_x > 17.0, "walked {:.1} m", served.distance_x);
+    assert!((daemon.walk_time - 20.0).abs() < 0.01, "walked for {:.3} s", daemon.walk_time);
+    // The estimate's distance against the truth (the stand-up and the stop move the base by centimetres).
+    assert!((daemon.distance - served.distance_x).abs() < 0.05 * served.distance_x, "estimated {:.2} m, walked {:.2} m", daemon.distance, served.distance_x);
     assert_eq!(served.crc_rejected, 0);
     // The same run again: the same physics, bit for bit.
     let (_, again) = local::run(local::scripted(GaitId::Trot, 1.0, 20.0), ServeConfig::default());

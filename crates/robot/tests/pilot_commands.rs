@@ -31,11 +31,14 @@ fn the_remote_starts_steers_and_stops_the_robot() {
     // Start, the left stick a third forward (of 0 … 2.7 m/s): 0.9 m/s.
     let go = WirelessRemote { ly: 1.0 / 3.0, ..idle }.with(Key::Start);
     drive(&mut pilot, &mut server, &mut mpc, 0.1, go);
-    drive(&mut pilot, &mut server, &mut mpc, 5.0, WirelessRemote { ly: 1.0 / 3.0, ..idle });
+    drive(&mut pilot, &mut server, &mut mpc, 4.0, WirelessRemote { ly: 1.0 / 3.0, ..idle });
+    let x = server.truth().base_position.x;
+    drive(&mut pilot, &mut server, &mut mpc, 1.0, WirelessRemote { ly: 1.0 / 3.0, ..idle });
     assert_eq!(pilot.phase(), Phase::Walk);
     assert!((pilot.motion().forward - 0.9).abs() < 1e-6, "{:?}", pilot.motion());
-    let v = server.truth().base_linear_velocity.x;
-    assert!((v - 0.9).abs() < 0.25, "walking at {v:.2} m/s");
+    // The true mean speed over the last second (the ramp to 0.9 m/s takes 1.8 s).
+    let v = server.truth().base_position.x - x;
+    assert!((v - 0.9).abs() < 0.09, "walking at {v:.2} m/s");
     // Y: run … is not asked for here; X: walk.
     drive(&mut pilot, &mut server, &mut mpc, 0.1, WirelessRemote { ly: 1.0 / 3.0, ..idle }.with(Key::X));
     assert_eq!(pilot.motion().gait, Some(GaitId::Walk));

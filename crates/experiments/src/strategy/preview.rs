@@ -148,13 +148,14 @@ impl Lookahead {
         Ok(Lookahead { config, scanner, scan: TerrainScan::default(), windows: Windows::default(), next: 0.0 })
     }
 
-    /// Scans at time `t` (s), once per period (else keeps the last scan), for a base at `position`
-    /// with `orientation` on `terrain`, commanded `speed` m/s, `goal` m from the end of its path. The
-    /// ground beyond the goal is not walked, so the horizon ends there: within a window of the goal
-    /// only a hidden sample changes the view.
-    pub(crate) fn scan(&mut self, terrain: &Terrain, position: &Vector3<f64>, orientation: &UnitQuaternion<f64>, t: f64, speed: f64, goal: f64) {
+    /// Scans at time `t` (s), once per period (else keeps the last scan), for a base at the true pose
+    /// `truth` (position, orientation) on `terrain` that places what it sees by its own pose `own`
+    /// (the estimator's; `None`: the true one), commanded `speed` m/s, `goal` m from the end of its
+    /// path by its own account. The ground beyond the goal is not walked, so the horizon ends there:
+    /// within a window of the goal only a hidden sample changes the view.
+    pub(crate) fn scan(&mut self, terrain: &Terrain, truth: (&Vector3<f64>, &UnitQuaternion<f64>), own: Option<(&Vector3<f64>, &UnitQuaternion<f64>)>, t: f64, speed: f64, goal: f64) {
         if t >= self.next - 1e-9 {
-            self.scanner.scan_from(terrain, position, orientation, &mut self.scan);
+            self.scanner.scan_seen_from(terrain, truth, own, &mut self.scan);
             let horizon = (self.config.time * speed).max(self.config.min_distance).min(goal).min(self.config.scan.range);
             self.windows = Windows::of(&self.scan, horizon, self.config.window);
             self.next = t + self.config.period;
@@ -242,16 +243,16 @@ mod tests {
         let base = Vector3::new(0.0, 0.0, 0.3);
         let look = |speed: f64, goal: f64| {
             let mut l = Lookahead::new(PreviewConfig::default(), 1).unwrap();
-            l.scan(&terrain, &base, &UnitQuaternion::identity(), 0.0, speed, goal);
+            l.scan(&terrain, (&base, &UnitQuaternion::identity()), None, 0.0, speed, goal);
             l.view(0.0, &grid(), 2).ahead
         };
         assert_eq!([look(2.0, 20.0), look(1.0, 20.0), look(2.0, 4.0)], [Ahead::Rise, Ahead::Same, Ahead::Same]);
         let mut l = Lookahead::new(PreviewConfig::default(), 1).unwrap();
-        l.scan(&terrain, &base, &UnitQuaternion::identity(), 0.0, 1.0, 20.0);
+        l.scan(&terrain, (&base, &UnitQuaternion::identity()), None, 0.0, 1.0, 20.0);
         assert_eq!(l.view(0.0, &grid(), 2).ahead, Ahead::Same);
-        l.scan(&terrain, &base, &UnitQuaternion::identity(), 0.05, 2.0, 20.0);
+        l.scan(&terrain, (&base, &UnitQuaternion::identity()), None, 0.05, 2.0, 20.0);
         assert_eq!(l.view(0.0, &grid(), 2).ahead, Ahead::Same, "no new scan within the period");
-        l.scan(&terrain, &base, &UnitQuaternion::identity(), 0.1, 2.0, 20.0);
+        l.scan(&terrain, (&base, &UnitQuaternion::identity()), None, 0.1, 2.0, 20.0);
         assert_eq!(l.view(0.0, &grid(), 2).ahead, Ahead::Rise);
         // The corner at 4 m is placed by the middle of the first window that shows it (3.3–4.8 m, half
         // on the climb: 4.05 m), far enough for a change of gait at 2 m/s (1.5 s: 3 m), not at 3 m/s

@@ -3,7 +3,7 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 use quadgait_gait_core::{GaitId, GaitSelector, InclineMap, PreviewMaps, TerrainClass};
-use quadgait_harness::{GroundEstimator, TrialConfig, TrialRun};
+use quadgait_harness::{GroundEstimator, StateSource, TrialConfig, TrialRun};
 use quadgait_metrics::tracks_speed;
 use quadgait_model::{GroundPlane, RobotModel, Terrain};
 
@@ -92,8 +92,9 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
     }
     let method = config.method;
     let start_speed = course.speed_at(0.0, config.speed);
-    let start_incline = terrain.slope_angle(0.0, 0.0);
-    let start_class = TerrainClass::of_incline(start_incline);
+    // The robot's own view of where it is: the estimator's pose on estimated state (with its drift),
+    // the truth on ground-truth state.
+    let estimated = config.state == StateSource::Estimated;
     // quadgait's strategies pick through a selector from the incline map (blind) or the maps of the
     // views of the ground ahead (lookahead); the others look up directly.
     let selector = |c: f64| GaitSelector::new(maps.selector, c).map_err(|e| ExperimentError::config("selector", e.to_string()));
@@ -102,7 +103,9 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
         Method::Lookahead { c } => Some((selector(c)?, Chooser::Preview(maps.preview_maps(method)?, Box::new(Lookahead::new(PreviewConfig::default(), config.seed)?)))),
         _ => None,
     };
-    let mut pick = |t: f64, class: TerrainClass, incline: f64, speed: f64, pose: (&Vector3<f64>, &UnitQuaternion<f64>), moving: f64| -> Result<GaitId, ExperimentError> {
+    // `pose`: the true base pose (where the scanner's rays start); `own`: the robot's own (`None`: the
+    // true one), which places what the scan sees and measures the distance left to the goal.
+    let mut pick = |t: f64, class: TerrainClass, incline: f64, speed: f64, pose: (&Vector3<f64>, &UnitQuaternion<f64>), own: Option<(&Vector3<f64>, &UnitQuaternion<f64>)>, moving: f64| -> Result<GaitId, ExperimentError> {
         match &mut adaptive {
             Some((selector, chooser)) => {
                 let (deg, c) = (incline.to_degrees(), selector.c());
@@ -110,7 +113,7 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
                 let step = match chooser {
                     Chooser::Blind(map) => selector.update(map, t, deg, speed),
                     Chooser::Preview(layers, look) => {
-                        look.scan(&terrain, pose.0, pose.1, t, speed, end - pose.0.x);
+                        look.scan(&terrain, pose, own, t, speed, end - own.unwrap_or(pose).0.x);
                         let look: &Lookahead = look;
                         // The view from the row the selector holds decides whether a change can still be
                         // made before the corner (the row rarely moves in the update that asks), at the
@@ -125,15 +128,30 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
             None => maps.select(method, class, speed),
         }
     };
-    // The first view ahead is taken from the nominal stand pose at the start (0.3 m over x = 0).
-    let start_pose = (Vector3::new(0.0, 0.0, terrain.height(0.0, 0.0) + 0.3), UnitQuaternion::identity());
-    let first_gait = pick(0.0, start_class, start_incline, start_speed, (&start_pose.0, &start_pose.1), 0.0)?;
-    let mut trial = TrialConfig::new(first_gait, start_speed, course.terrain).with_actuators(config.actuators).with_state(config.state);
+    // The robot spawned standing; its gait, taken at the stand's end, chosen from its view of the start.
+    let mut trial = TrialConfig::new(GaitId::Trot, start_speed, course.terrain).with_actuators(config.actuators).with_state(config.state);
     trial.seed = config.seed;
     trial.settle_time = 0.0;
+    let mut run = TrialRun::new(model, trial.clone())?;
+    let (first_gait, start_class) = if estimated {
+        // The estimator's ground under the feet and its pose (at the start, the spawn pose).
+        let own = *run.measured();
+        let start_incline = run.ground_estimate().map_or(0.0, |g| g.incline_along(own.roll_pitch_yaw().2));
+        let start_class = TerrainClass::of_incline(start_incline);
+        let truth = *run.sim.state();
+        (pick(0.0, start_class, start_incline, start_speed, (&truth.base_position, &truth.base_orientation), Some((&own.base_position, &own.base_orientation)), 0.0)?, start_class)
+    } else {
+        // The true ground at x = 0, the first view from the nominal stand pose (0.3 m over x = 0).
+        let start_incline = terrain.slope_angle(0.0, 0.0);
+        let start_class = TerrainClass::of_incline(start_incline);
+        let start_pose = (Vector3::new(0.0, 0.0, terrain.height(0.0, 0.0) + 0.3), UnitQuaternion::identity());
+        (pick(0.0, start_class, start_incline, start_speed, (&start_pose.0, &start_pose.1), None, 0.0)?, start_class)
+    };
+    trial.gait = first_gait;
+    run.config.gait = first_gait;
     let timeout = trial.window_start() + 2.0 * nominal_time(&course.speeds, end, config.speed) + 5.0;
     trial.duration = timeout;
-    let mut run = TrialRun::new(model, trial.clone())?;
+    run.config.duration = timeout;
     let mut requested: GaitId = first_gait;
     let mut switches = 0usize;
     let mut sensor = GroundSensor::new(&run, start_class);
@@ -170,7 +188,9 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
             }
             TerrainSensing::StanceFeet => sensor.update(&run, dt),
         };
-        let want_command = course.speed_at(s.base_position.x, config.speed);
+        // The speed profile by the distance the robot's own state says it walked.
+        let own_x = if estimated { run.measured().base_position.x } else { s.base_position.x };
+        let want_command = course.speed_at(own_x, config.speed);
         if want_command != command {
             run.set_forward_speed(want_command);
             command = want_command;
@@ -181,7 +201,8 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
             let measured = run.measured();
             let yaw = measured.roll_pitch_yaw().2;
             let moving = measured.base_linear_velocity.x * yaw.cos() + measured.base_linear_velocity.y * yaw.sin();
-            let want = pick(s.time, class, incline, command, (&s.base_position, &s.base_orientation), moving)?;
+            let own = estimated.then_some((&measured.base_position, &measured.base_orientation));
+            let want = pick(s.time, class, incline, command, (&s.base_position, &s.base_orientation), own, moving)?;
             if want != requested {
                 run.controller.request_gait(want).map_err(quadgait_harness::TrialError::from)?;
                 requested = want;

@@ -4,6 +4,10 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+#[path = "../../../../tests/support/skip.rs"]
+pub mod skip;
+use skip::{skip, Cause};
+
 /// The workspace root.
 pub fn workspace() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -16,7 +20,7 @@ pub fn third_party(test: &str) -> Option<PathBuf> {
     if dir.join("unitree_sdk2_python").is_dir() {
         Some(dir)
     } else {
-        eprintln!("skipped {test}: Unitree's SDK is absent ({} not found; set QUADGAIT_SHARED)", dir.display());
+        skip(test, &format!("Unitree's SDK is absent ({} not found; set QUADGAIT_SHARED)", dir.display()), Cause::MissingDependency);
         None
     }
 }
@@ -29,7 +33,7 @@ pub fn unitree_python(test: &str) -> Option<PathBuf> {
     if ok {
         Some(python)
     } else {
-        eprintln!("skipped {test}: {} cannot import cyclonedds, mujoco and numpy (.ci/run installs them; set QUADGAIT_UNITREE_PYTHON)", python.display());
+        skip(test, &format!("{} cannot import cyclonedds, mujoco and numpy (.ci/run installs them; set QUADGAIT_UNITREE_PYTHON)", python.display()), Cause::MissingDependency);
         None
     }
 }
