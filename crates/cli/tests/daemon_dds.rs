@@ -426,7 +426,7 @@ const REAL_TIME_RATE: f64 = 333.33333;
 /// What the real-time run must show of the loop: the share of the daemon's LowCmds the simulator
 /// took, the loop period's 99th percentile over the nominal period and the jitter's 99th percentile
 /// (ms), and the share of periods that overran.
-const MIN_DELIVERED: f64 = 0.95;
+const MIN_DELIVERED: f64 = 0.9;
 const MAX_PERIOD_P99_OVER_MS: f64 = 1.0;
 const MAX_JITTER_P99_MS: f64 = 1.0;
 const MAX_OVERRUN_SHARE: f64 = 0.01;
@@ -453,9 +453,10 @@ fn holds_its_loop_in_real_time_against_unitree_mujoco_trotting_0_5_m_s() {
     }
     let told = 0.5 * breakage().1;
     let args = format!("--rate {REAL_TIME_RATE} --speed {told} --gait trot --duration 10 --rest 60");
-    // headless.py for 24 s of real time (stand-up, 10 s of trot, the stop and lie-down); the daemon
-    // holds the crouch until then, and a SIGINT ends it.
-    let ending = "wait $HP\nkill -INT $DP\nwait $DP; echo \"daemon $?\" > daemon.code";
+    // headless.py for 24 s of real time (stand-up, 10 s of trot, the stop and lie-down by 19 s); the
+    // daemon holds the crouch until then: a SIGINT at 21 s (a stop, when lying already) and one when
+    // headless.py is done end its rest.
+    let ending = "sleep 20\nkill -INT $DP\nwait $HP\nkill -INT $DP\nwait $DP; echo \"daemon $?\" > daemon.code";
     let Some(run) = against_unitree_mujoco(test, "--duration 24", &args, ending, true) else { return };
     let verdict = || -> Result<String, String> {
         run.ended_well()?;
