@@ -344,8 +344,14 @@ fn lockstep_ending(sigint_at: Option<f64>) -> String {
 }
 
 /// headless.py in lock-step: the robot's time is the simulator's, stepped when the daemon's answer to
-/// the last LowState comes; 60 s of simulation at most, ended 3 s (wall) after the daemon's last command.
-const LOCKSTEP_SIM: &str = "--lockstep --duration 60 --idle 3";
+/// the last LowState comes; 60 s of simulation at most, ended 5 s (wall) after the daemon's last command.
+const LOCKSTEP_SIM: &str = "--lockstep --duration 60 --idle 5";
+
+/// The daemon in lock-step with headless.py: its bridge fills one LowState from two threads and now
+/// and then publishes a copy that mixes two moments (seen in this test: a quaternion that was not a
+/// unit one, ending the run in a fault before the stand-up), so the daemon takes a tick's reading
+/// once two copies agree.
+const LOCKSTEP_DAEMON: &str = "--lockstep --confirm-readings";
 
 /// The base height of the Go2 standing under the daemon's default body height at rest (m, unitree_mujoco's
 /// account of the trunk), and that after the lie-down; measured in lock-step.
@@ -358,7 +364,7 @@ const SIGINT_AT: f64 = 9.0;
 #[test]
 fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint_in_lock_step() {
     let test = "stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint_in_lock_step";
-    let Some(run) = against_unitree_mujoco(test, LOCKSTEP_SIM, "--lockstep", &lockstep_ending(Some(SIGINT_AT)), false) else { return };
+    let Some(run) = against_unitree_mujoco(test, LOCKSTEP_SIM, LOCKSTEP_DAEMON, &lockstep_ending(Some(SIGINT_AT)), false) else { return };
     run.ended_well().unwrap_or_else(|why| panic!("{why}\n{}", run.detail));
     // Standing 4 s after the first command, and still at the SIGINT; lying at the end.
     let stop_t = run.truth.last().unwrap()["t"].as_f64().unwrap();
@@ -377,7 +383,7 @@ fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint_in_lock_step() {
 /// command and the estimated distance within 10 % of the true one.
 fn walks_the_unitree_mujoco_go2_for_20_s_in_lock_step(test: &str, gait: &str, speed: f64) {
     let told = speed * breakage().1;
-    let args = format!("--lockstep --speed {told} --gait {gait} --duration 20");
+    let args = format!("{LOCKSTEP_DAEMON} --speed {told} --gait {gait} --duration 20");
     let Some(run) = against_unitree_mujoco(test, LOCKSTEP_SIM, &args, &lockstep_ending(None), false) else { return };
     let verdict = || -> Result<String, String> {
         run.ended_well()?;

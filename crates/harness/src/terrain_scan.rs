@@ -220,19 +220,25 @@ mod tests {
             let at = |d: f64| s.heights[s.distances.iter().position(|&x| (x - d).abs() < 1e-9).unwrap()].unwrap();
             ((at(to) - at(from)) / (to - from)).atan().to_degrees()
         };
-        // The true pose as its own: the terrain's heights, as the plain scan.
+        // The true pose as its own: the terrain's heights, as the plain scan (to rounding: the hits go
+        // through the sensor's frame and back).
         let mut plain = TerrainScan::default();
         TerrainScanner::new(exact(), 1).unwrap().scan(&terrain, &truth, &mut plain);
-        assert_eq!(seen(&truth), plain);
+        let same = seen(&truth);
+        assert_eq!(same.distances, plain.distances);
+        for (a, b) in same.heights.iter().zip(&plain.heights) {
+            assert!((a.unwrap() - b.unwrap()).abs() < 1e-12);
+        }
         // An estimate 0.05 m too high and 0.4 m ahead: every height 0.05 m up, the slopes unchanged.
         let shifted = seen(&standing(0.4, 0.35, 0.0));
         for (a, b) in shifted.heights.iter().zip(&plain.heights) {
             assert!((a.unwrap() - b.unwrap() - 0.05).abs() < 1e-12);
         }
-        // An estimated pitch 2° nose-down of the truth: the level ground seen falling by 2°, the climb
-        // as 10° (the view from the sensor's frame, rotated by the attitude error).
+        // An estimated pitch 2° nose-down of the truth: the level ground seen falling by 2°, the 12°
+        // climb at atan(tan 12° cos 2° − sin 2°) = 10.07° over the rays' distances.
         let tilted = seen(&standing(0.0, 0.3, 2f64.to_radians()));
         assert!((slope(&tilted, 0.5, 2.5) + 2.0).abs() < 0.01, "{}", slope(&tilted, 0.5, 2.5));
-        assert!((slope(&tilted, 4.0, 7.0) - 10.0).abs() < 0.05, "{}", slope(&tilted, 4.0, 7.0));
+        let expected = (12f64.to_radians().tan() * 2f64.to_radians().cos() - 2f64.to_radians().sin()).atan().to_degrees();
+        assert!((slope(&tilted, 4.0, 7.0) - expected).abs() < 1e-9, "{} against {expected}", slope(&tilted, 4.0, 7.0));
     }
 }

@@ -20,7 +20,7 @@ use crate::mpc_thread::ThreadedMpc;
 use crate::msg::{LowCmd, LowState};
 use crate::pilot::{Phase, Pilot, PilotConfig, PilotTelemetry};
 use crate::rt::{now_ns, request_real_time, Histogram, RealTimeGrant, RobotClock};
-use crate::samples::SampleClock;
+use crate::samples::{Confirmation, SampleClock};
 use crate::strategy::MapStrategy;
 use crate::transport::RobotLink;
 
@@ -32,6 +32,10 @@ pub struct DaemonConfig {
     /// Lock-step: each period waits for the LowState that answers the last LowCmd (against
     /// `sim-serve --lockstep`: bit-identical runs); the estimator gets the nominal period.
     pub lockstep: bool,
+    /// Lock-step: take a LowState only once two copies of its tick agree ([`crate::samples`]'s
+    /// `Confirmation`), for a server that can publish a torn copy (unitree_mujoco's `headless.py`).
+    /// Against a server that sends each tick once (`sim-serve`) every period then waits for a resend.
+    pub confirm_readings: bool,
     /// Ask for `SCHED_FIFO` at this priority (and locked memory); `None`: normal scheduling.
     pub real_time_priority: Option<i32>,
     /// How long to wait for the first LowState.
@@ -70,7 +74,7 @@ pub enum PeriodEvent {
 impl DaemonConfig {
     /// The defaults around `pilot`.
     pub fn new(pilot: PilotConfig) -> DaemonConfig {
-        DaemonConfig { pilot, lockstep: false, real_time_priority: Some(80), wait_for_state: Duration::from_secs(10), listen: None, damping_hold: 0.5, state_period: 0.002, clock: RobotClock::REAL_TIME, record: None, period_hook: None }
+        DaemonConfig { pilot, lockstep: false, confirm_readings: false, real_time_priority: Some(80), wait_for_state: Duration::from_secs(10), listen: None, damping_hold: 0.5, state_period: 0.002, clock: RobotClock::REAL_TIME, record: None, period_hook: None }
     }
 }
 
@@ -196,8 +200,12 @@ pub struct Daemon {
 /// Lock-step: the server's silence (ns) after which LowState counts as lost (its answers may be slow).
 const LOCKSTEP_TIMEOUT_NS: u64 = 2_000_000_000;
 
-/// Lock-step: a command is sent again when its answer has not come within this (ns).
-const LOCKSTEP_RESEND_NS: u64 = 5_000_000;
+/// Lock-step: a command is sent again when its answer has not come within this (ns). The LowCmd
+/// writer is reliable, so a resend is for a lost answer; sent every 5 ms against headless.py (whose
+/// Python takes about 10 ms a step), the resends queued up in its reader as stale commands (more
+/// than half of the steps had one), and its steps slowed to seconds once the daemon waited for two
+/// copies of each reading.
+const LOCKSTEP_RESEND_NS: u64 = 50_000_000;
 
 /// Periods between two updates of the status line's p99.
 const STATUS_P99_EVERY: u64 = 250;
@@ -294,6 +302,7 @@ impl Daemon {
         let (mut status_in, status) = triple_buffer(&LoopStatus::default());
         let loop_stop = stop.clone();
         let lockstep = config.lockstep;
+        let confirm = config.lockstep && config.confirm_readings;
         let period = config.pilot.period;
         let hold = config.damping_hold;
         let timeout_ns = (config.pilot.state_timeout * 1e9) as u64;
@@ -327,6 +336,7 @@ impl Daemon {
                     current = first;
                 }
                 arrivals.start(&current.state, current.at_ns);
+                let mut confirmation = Confirmation::default();
                 let mut finished_at: Option<f64> = None;
                 let (mut walk_time, mut walk_distance) = (0.0, 0.0);
                 loop {
@@ -336,10 +346,19 @@ impl Daemon {
                         let waiting = now_ns();
                         let mut resent = waiting;
                         loop {
-                            state_out.update();
-                            let s = state_out.peek_output_buffer();
-                            if Some(s.state.tick) != last_tick {
-                                break;
+                            if confirm {
+                                while let Ok(next) = samples_ring.pop() {
+                                    confirmation.offer(&next.state, next.at_ns, last_tick);
+                                }
+                                if confirmation.confirmed(last_tick).is_some() {
+                                    break;
+                                }
+                            } else {
+                                state_out.update();
+                                let s = state_out.peek_output_buffer();
+                                if Some(s.state.tick) != last_tick {
+                                    break;
+                                }
                             }
                             // Lock-step counts the server's silence, not its speed: a busy machine may
                             // answer late, a server that is gone does not answer at all.
@@ -374,7 +393,16 @@ impl Daemon {
                     // The samples that came since the last period: all but the newest to the estimator
                     // alone, the newest to this period; none: the last one again, not re-estimated.
                     let mut sample: Option<f64> = None;
-                    while let Ok(next) = samples_ring.pop() {
+                    if confirm {
+                        // The confirmed reading (the wait above took every copy from the ring).
+                        if let Some((state, at_ns)) = confirmation.confirmed(last_tick)
+                            && let Some(interval) = arrivals.accept(state, at_ns)
+                        {
+                            current = Stamped { at_ns, state: *state };
+                            sample = Some(interval);
+                        }
+                    }
+                    while !confirm && let Ok(next) = samples_ring.pop() {
                         // A repeat of the reading before (lock-step: the same tick) is integrated once.
                         let Some(interval) = arrivals.accept(&next.state, next.at_ns) else { continue };
                         if let Some(earlier) = sample {

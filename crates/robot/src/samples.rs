@@ -59,6 +59,62 @@ fn same_reading(a: &LowState, b: &LowState) -> bool {
     motors && bits(&i.quaternion, &j.quaternion) && bits(&i.accelerometer, &j.accelerometer) && bits(&i.gyroscope, &j.gyroscope)
 }
 
+/// In lock-step, the newest tick's reading once two copies of it agree (the joints and the IMU, bit
+/// for bit), for a server that may publish a torn copy: unitree_mujoco's bridge fills one shared
+/// LowState from two threads (its own timer and the lock-step loop), and a copy serialised while the
+/// other thread fills it mixes two moments (seen: a quaternion that was not a unit one, joint speeds
+/// that jumped for one period). Copies of a tick other than the first that agree are repeats.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Confirmation {
+    tick: Option<u32>,
+    /// The distinct readings of `tick` so far, their arrival, and how many copies of each came.
+    candidates: [Option<(LowState, u64, u8)>; CANDIDATES],
+    confirmed: Option<usize>,
+}
+
+/// The distinct readings of one tick kept (a torn copy is rare: two in a row would be rarer still).
+const CANDIDATES: usize = 4;
+
+impl Confirmation {
+    /// Takes a copy of a LowState that arrived at `at_ns`; copies of ticks up to `last` (the tick
+    /// already used) are ignored.
+    pub(crate) fn offer(&mut self, state: &LowState, at_ns: u64, last: Option<u32>) {
+        if last.is_some_and(|t| state.tick <= t) || self.tick.is_some_and(|t| state.tick < t) {
+            return;
+        }
+        if self.tick != Some(state.tick) {
+            *self = Confirmation { tick: Some(state.tick), ..Confirmation::default() };
+        }
+        if self.confirmed.is_some() {
+            return;
+        }
+        for (i, slot) in self.candidates.iter_mut().enumerate() {
+            match slot {
+                Some((reading, _, copies)) if same_reading(reading, state) => {
+                    *copies += 1;
+                    self.confirmed = Some(i);
+                    return;
+                }
+                Some(_) => {}
+                None => {
+                    *slot = Some((*state, at_ns, 1));
+                    return;
+                }
+            }
+        }
+    }
+
+    /// The confirmed reading of a tick after `last` and when its first copy arrived, if there is one.
+    pub(crate) fn confirmed(&self, last: Option<u32>) -> Option<(&LowState, u64)> {
+        let tick = self.tick?;
+        if last.is_some_and(|t| tick <= t) {
+            return None;
+        }
+        let (state, at_ns, _) = self.candidates[self.confirmed?].as_ref()?;
+        Some((state, *at_ns))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,5 +157,24 @@ mod tests {
         clock.start(&reading(0.0, 2), 0);
         assert_eq!(clock.accept(&reading(0.0, 2), MS), None, "the server repeats while it waits");
         assert_eq!(clock.accept(&reading(0.0, 4), 30 * MS), Some(0.002), "a robot at rest still steps");
+    }
+
+    #[test]
+    fn in_lock_step_a_tick_is_taken_once_two_copies_agree_and_a_torn_copy_is_passed_over() {
+        let mut c = Confirmation::default();
+        c.offer(&reading(-1.0, 4), 10, Some(2));
+        assert!(c.confirmed(Some(2)).is_none(), "one copy is not yet a reading");
+        // A torn copy of the same tick (another calf angle), then the first one again.
+        c.offer(&reading(-1.3, 4), 11, Some(2));
+        assert!(c.confirmed(Some(2)).is_none());
+        c.offer(&reading(-1.0, 4), 12, Some(2));
+        let (state, at) = c.confirmed(Some(2)).unwrap();
+        assert_eq!((state.motor_state[2].q, state.tick, at), (-1.0, 4, 10));
+        // Older ticks, and the tick once used, are ignored; the next tick starts afresh.
+        c.offer(&reading(-2.0, 2), 13, Some(2));
+        assert!(c.confirmed(Some(4)).is_none(), "tick 4 was used");
+        c.offer(&reading(-0.9, 6), 14, Some(4));
+        c.offer(&reading(-0.9, 6), 15, Some(4));
+        assert_eq!(c.confirmed(Some(4)).unwrap().0.motor_state[2].q, -0.9);
     }
 }

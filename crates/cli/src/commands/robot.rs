@@ -70,9 +70,14 @@ pub struct DaemonArgs {
     /// The JSON-lines command socket (`quadgait drive`), on 127.0.0.1 only.
     #[arg(long)]
     listen: Option<SocketAddr>,
-    /// Lock-step with `sim-serve --lockstep`: each period waits for the answer to the last command.
+    /// Lock-step with `sim-serve --lockstep` (or unitree_mujoco's `headless.py --lockstep`): each
+    /// period waits for the answer to the last command.
     #[arg(long)]
     lockstep: bool,
+    /// With --lockstep: take a LowState only once two copies of its tick agree, for a simulator that
+    /// can publish a torn copy (unitree_mujoco's headless.py fills one LowState from two threads).
+    #[arg(long, requires = "lockstep")]
+    confirm_readings: bool,
     /// Do not ask for SCHED_FIFO and locked memory.
     #[arg(long)]
     no_realtime: bool,
@@ -170,6 +175,7 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
     };
     let mut config = DaemonConfig::new(pilot);
     config.lockstep = args.lockstep;
+    config.confirm_readings = args.confirm_readings;
     config.real_time_priority = (!args.no_realtime).then_some(80);
     config.clock = quadgait_robot::rt::RobotClock::scaled(args.time_scale).ok_or_else(|| input(format!("--time-scale: {} is not in (0, 1]", args.time_scale)))?;
     if args.lockstep && args.time_scale != 1.0 {
