@@ -287,7 +287,8 @@ def strategy(
     """A strategy comparison on ``course``, ``runs`` runs per method on the same seeded speeds and seeds.
 
     ``course``: ``flat-slope``, ``continuous-slope``, ``up-down`` (the paper's), ``speed-profile``,
-    ``downhill-first``, ``friction-change``, a terrain with an end (``sections:4/0,6/-10``) or a course
+    ``downhill-first``, ``friction-change``, ``random:SEED`` (a course drawn from the seed), a terrain
+    with an end (``sections:4/0,6/-10``) or a course
     file (``.toml``; docs/strategy.md). ``methods``: names such as ``"trot"``, ``"wang"``,
     ``"multi-gait c=0.5"``, ``"adaptive c=0.5"``, ``"lookahead c=0.5"``; by default the paper's Table I,
     or with ``incline_map`` (a dict from :func:`build_incline_map`, or the path of a

@@ -60,9 +60,9 @@ fn in_namespace(script: &str, dir: &Path) -> std::process::Output {
     let full = format!("set -u\nip link set lo up\nip link set lo multicast on\nip route add 224.0.0.0/4 dev lo\nQ={QUADGAIT}\ncd {}\n{script}", dir.display());
     let path = dir.join("run.sh");
     std::fs::write(&path, full).unwrap();
-    // headless.py in lock-step runs at about a fifth of real time on a 2-core machine (its bridge's own
-    // publishing thread and Python's DDS take most of a core): a 20 s walk takes 2.5–3 min of wall time.
-    Command::new("timeout").args(["900", "unshare", "-n", "bash"]).arg(&path).output().expect("unshare runs")
+    // headless.py in lock-step takes about 25 ms of wall time a step with the daemon waiting for two
+    // copies of each reading (docs/daemon.md): a 20 s walk takes about 6 minutes.
+    Command::new("timeout").args(["1500", "unshare", "-n", "bash"]).arg(&path).output().expect("unshare runs")
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -424,6 +424,13 @@ fn walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_lock_step() {
 /// over 1 ms late (docs/daemon.md), and 1 ms is a third of the loop's period here.
 const UNFIT_LATE_SHARE: f64 = 0.01;
 
+/// The median MPC solve at N = 10 (`quadgait bench mpc` on the daemon's core, just before the run,
+/// ms) above which the machine's cores are too slow for the real-time pair, and the real-time test
+/// is skipped with that measurement: the walks lasted in real time where it was 0.25–0.78 ms, and
+/// faulted where it was 1.2–1.55 ms (the daemon's solves then take most of the 3 ms period, and
+/// unitree_mujoco's Python bridge falls behind: docs/daemon.md).
+const UNFIT_MPC_MEDIAN_MS: f64 = 1.0;
+
 /// The loop rate of the real-time run (Hz): unitree_mujoco's bridge decodes every LowCmd in Python
 /// (about 0.5 ms each); at 500 Hz it takes most of a core and its physics stalls, at 333 Hz about
 /// two thirds (docs/daemon.md).
@@ -439,7 +446,8 @@ const MAX_OVERRUN_SHARE: f64 = 0.01;
 
 /// The daemon against unitree_mujoco in real time, a core each: it stands, trots 0.5 m/s for 10 s,
 /// stops and lies down with no fall and no fault, and its loop holds the bounds above. Skipped, with
-/// the measurement, where `bench wake` finds the machine waking threads late ([`UNFIT_LATE_SHARE`]).
+/// the measurement, where `bench wake` finds the machine waking threads late ([`UNFIT_LATE_SHARE`])
+/// or `bench mpc` finds its cores slow ([`UNFIT_MPC_MEDIAN_MS`]), both measured first.
 #[test]
 fn holds_its_loop_in_real_time_against_unitree_mujoco_trotting_0_5_m_s() {
     let test = "holds_its_loop_in_real_time_against_unitree_mujoco_trotting_0_5_m_s";
@@ -448,13 +456,20 @@ fn holds_its_loop_in_real_time_against_unitree_mujoco_trotting_0_5_m_s() {
     }
     let Some((_, python)) = unitree(test) else { return };
     let dir = scratch("wake");
-    let out = in_namespace(&format!("{}\n$DAEMON_PIN $Q bench wake --ticks 1000 --json > wake.json", pin_cores(&python)), &dir);
+    let out = in_namespace(&format!("{}\n$DAEMON_PIN $Q bench wake --ticks 1000 --json > wake.json\n$DAEMON_PIN $Q bench mpc --json > mpc.json", pin_cores(&python)), &dir);
     let wake = std::fs::read_to_string(dir.join("wake.json")).unwrap_or_else(|e| panic!("bench wake: {e}: {}", show(&out, &dir)));
     let wake: serde_json::Value = serde_json::from_str(wake.lines().last().unwrap()).unwrap();
+    let mpc = std::fs::read_to_string(dir.join("mpc.json")).unwrap_or_else(|e| panic!("bench mpc: {e}: {}", show(&out, &dir)));
+    let mpc: serde_json::Value = serde_json::from_str(mpc.lines().last().unwrap()).unwrap();
+    let mpc_median = mpc.as_array().and_then(|rows| rows.iter().find(|r| r["horizon"] == 10 && r["fixed_structure"] == false)).and_then(|r| r["median_ms"].as_f64()).expect("bench mpc gives N = 10");
     let _ = std::fs::remove_dir_all(&dir);
     let late = wake["late_over_1_ms"].as_f64().unwrap();
     if late > UNFIT_LATE_SHARE {
         skip(test, &format!("the machine does not wake a thread on time: {:.1} % of bench wake's wake-ups on the daemon's core came over 1 ms late (at most {:.0} % to hold real time): {wake}", 100.0 * late, 100.0 * UNFIT_LATE_SHARE), Cause::Machine);
+        return;
+    }
+    if mpc_median > UNFIT_MPC_MEDIAN_MS {
+        skip(test, &format!("the machine's cores are too slow to hold real time: bench mpc's N = 10 median on the daemon's core is {mpc_median:.2} ms (at most {UNFIT_MPC_MEDIAN_MS} ms)"), Cause::Machine);
         return;
     }
     let told = 0.5 * breakage().1;

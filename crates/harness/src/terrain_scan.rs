@@ -11,8 +11,10 @@
 //! beyond a convex corner is hidden at the Go2's height (the sensor is about 0.25 m above the ground);
 //! it shows as a gap.
 //!
-//! What it leaves out: the pose comes from the simulator (an elevation map on perfect odometry), the
-//! robot's own legs never block a ray, and the terrain is sampled on the line of the heading only.
+//! The rays start from the true pose; [`TerrainScanner::scan_seen_from`] places their hits by the
+//! robot's own (estimated) pose, as an elevation map built on the robot's odometry would. What it
+//! leaves out: the robot's own legs never block a ray, and the terrain is sampled on the line of the
+//! heading only.
 
 use nalgebra::{UnitQuaternion, Vector3};
 use quadgait_model::{RobotState, Terrain};

@@ -24,8 +24,9 @@ pub struct StrategyArgs {
     #[arg(long)]
     sweep: Option<PathBuf>,
     /// The course: flat-slope, continuous-slope, up-down (the paper's), speed-profile, downhill-first,
-    /// friction-change, any terrain spec with a course end, or a course file (`.toml`: sections and a
-    /// speed profile; docs/strategy.md).
+    /// friction-change, random:SEED (a course drawn from the seed: level ground, then 2–5 sections of
+    /// 2–8 m at −12°…+12°, some on a lower friction, and a speed profile of 1–3 steps), any terrain
+    /// spec with a course end, or a course file (`.toml`: sections and a speed profile; docs/strategy.md).
     #[arg(long, default_value = "flat-slope")]
     course: String,
     /// quadgait's incline map (from `quadgait map --inclines`, or `reproduce`'s map-inclines.json), for the adaptive and lookahead strategies (lookahead needs the map's layers per view of the ground ahead, written since 2026-12-22).

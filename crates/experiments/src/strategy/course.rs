@@ -81,13 +81,46 @@ impl Course {
         all
     }
 
-    /// A built-in course by name, or a terrain with an end (drawn speeds); the error lists the names.
+    /// A course drawn from `seed`, one the strategy was never tuned on: 2 m of level ground, then
+    /// two to five sections of 2–8 m inclined −12° to +12° (in steps of 0.5°), a quarter of them on
+    /// a lower friction (μ 0.35–0.6), and a speed profile of one to three steps within
+    /// [`COURSE_SPEEDS`] (0.05 m/s steps), the later ones starting between x = 2 m and 3 m before the end.
+    /// Named `random-SEED`.
+    pub fn random(seed: u64) -> Course {
+        let mut rng = quadgait_harness::SeededRng::new(seed ^ 0xc0_75e5);
+        // A draw rounded to 1/`per` (per unit): n / per is the double nearest the decimal, as written.
+        let pick = |rng: &mut quadgait_harness::SeededRng, lo: f64, hi: f64, per: f64| (rng.uniform(lo, hi) * per).round() / per;
+        let count = 2 + (rng.uniform(0.0, 4.0).floor() as usize).min(3);
+        let mut list = vec![(2.0, 0.0, None)];
+        for _ in 0..count {
+            let length = pick(&mut rng, 2.0, 8.0, 10.0);
+            let deg = pick(&mut rng, -12.0, 12.0, 2.0);
+            let slippery = rng.uniform(0.0, 1.0) < 0.25;
+            let mu = pick(&mut rng, 0.35, 0.6, 20.0);
+            list.push((length, deg, slippery.then_some(mu)));
+        }
+        let end: f64 = list.iter().map(|(l, _, _)| l).sum();
+        let steps = 1 + (rng.uniform(0.0, 3.0).floor() as usize).min(2);
+        let mut starts: Vec<f64> = (1..steps).map(|_| pick(&mut rng, 2.0, end - 3.0, 10.0)).collect();
+        starts.sort_by(f64::total_cmp);
+        starts.dedup();
+        let mut speeds = vec![SpeedStep { from: 0.0, speed: pick(&mut rng, COURSE_SPEEDS.0, COURSE_SPEEDS.1, 20.0) }];
+        speeds.extend(starts.into_iter().map(|from| SpeedStep { from, speed: pick(&mut rng, COURSE_SPEEDS.0, COURSE_SPEEDS.1, 20.0) }));
+        Course { name: format!("random-{seed}"), terrain: sections(&list), speeds: SpeedPlan::Profile(speeds) }
+    }
+
+    /// A built-in course by name, `random:SEED` ([`Course::random`]), or a terrain with an end (drawn
+    /// speeds); the error lists the names.
     pub fn named(name: &str) -> Result<Course, ExperimentError> {
         if let Some(c) = Course::built_in().into_iter().find(|c| c.name == name) {
             return Ok(c);
         }
+        if let Some(seed) = name.strip_prefix("random:") {
+            let seed: u64 = seed.parse().map_err(|_| ExperimentError::config("course", format!("'{name}': random:SEED takes a non-negative whole number, not '{seed}'")))?;
+            return Ok(Course::random(seed));
+        }
         let names: Vec<String> = Course::built_in().into_iter().map(|c| c.name).collect();
-        let terrain: TerrainSpec = name.parse().map_err(|e| ExperimentError::config("course", format!("'{name}' is not a course ({e}); built in: {}", names.join(", "))))?;
+        let terrain: TerrainSpec = name.parse().map_err(|e| ExperimentError::config("course", format!("'{name}' is not a course ({e}); built in: {}, or random:SEED", names.join(", "))))?;
         Course::drawn(terrain)
     }
 
@@ -261,5 +294,31 @@ mod tests {
         assert!(e.contains("at least one [[section]]"), "{e}");
         let e = err("[[section]]\nlength = 0.1\n");
         assert!(e.contains("line 2") && e.contains("section[0].length: 0.1 m is outside [0.5, 100]"), "{e}");
+    }
+
+    #[test]
+    fn a_random_course_is_a_valid_course_its_seed_repeats() {
+        let mut profiles = std::collections::BTreeSet::new();
+        for seed in 0..200 {
+            let c = Course::random(seed);
+            assert_eq!(c, Course::random(seed), "a seed gives its course again");
+            assert_eq!(Course::named(&format!("random:{seed}")).unwrap(), c);
+            let end = c.end().unwrap();
+            let TerrainSpec::Sections(ref list) = c.terrain else { panic!("{:?}", c.terrain) };
+            let list = list.as_slice();
+            assert!((3..=6).contains(&list.len()), "{list:?}");
+            assert_eq!((list[0].length, list[0].deg), (2.0, 0.0));
+            for s in &list[1..] {
+                assert!((2.0..=8.0).contains(&s.length) && s.deg.abs() <= 12.0 && s.mu.is_none_or(|mu| (0.35..=0.6).contains(&mu)), "{s:?}");
+            }
+            let SpeedPlan::Profile(ref steps) = c.speeds else { panic!() };
+            assert!((1..=3).contains(&steps.len()) && steps[0].from == 0.0);
+            assert!(steps.windows(2).all(|w| w[0].from < w[1].from) && steps.iter().all(|s| s.from <= end - 3.0 + 1e-9));
+            assert!(steps.iter().all(|s| (COURSE_SPEEDS.0..=COURSE_SPEEDS.1).contains(&s.speed)));
+            profiles.insert(format!("{:?}", c.terrain));
+        }
+        assert!(profiles.len() > 190, "seeds give different courses");
+        let err = Course::named("random:x").unwrap_err().to_string();
+        assert!(err.contains("random:SEED"), "{err}");
     }
 }
