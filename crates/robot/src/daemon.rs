@@ -34,7 +34,8 @@ pub struct DaemonConfig {
     pub lockstep: bool,
     /// Lock-step: take a LowState only once two copies of its tick agree ([`crate::samples`]'s
     /// `Confirmation`), for a server that can publish a torn copy (unitree_mujoco's `headless.py`).
-    /// Against a server that sends each tick once (`sim-serve`) every period then waits for a resend.
+    /// Against a server that sends each tick once (`sim-serve`, which repeats its state after 5 ms without
+    /// a command) every period waits for that repeat.
     pub confirm_readings: bool,
     /// Ask for `SCHED_FIFO` at this priority (and locked memory); `None`: normal scheduling.
     pub real_time_priority: Option<i32>,
