@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use quadgait_gait_core::GaitId;
 use quadgait_metrics::{build_map as build_gait_map, cell_means, InclineTrial, TrialRecord, MAP_COEFFICIENTS};
 use quadgait_model::{RobotModel, TerrainSpec};
-use quadgait_experiments::strategy::{strategy_result, Course, Method, StrategyMaps, StrategyPlan, TerrainSensing};
+use quadgait_experiments::strategy::{strategy_result, Course, Method, SeedSet, StrategyMaps, StrategyPlan, TerrainSensing};
 use quadgait_experiments::sweep::{read_results, run_sweep_trial as sweep_trial, sweep_rows, SweepConfig, SweepError, SweepOptions, TrialKey, RESULTS_FILE};
 use pyo3::prelude::*;
 use serde::Deserialize;
@@ -154,6 +154,8 @@ pub fn build_map(records_json: &str, coefficients: Option<Vec<f64>>) -> PyResult
 
 /// The strategy comparison on `course`; returns `(table_json, result_json)`. `sweep_json` (sweep rows)
 /// gives Wang's terrain-agnostic map; without it, the map's c = 0.5 rows stand in.
+/// `seed` is a development seed (run i has `seed + i`); the held-out evaluation seeds (docs/strategy.md)
+/// are `quadgait reproduce`'s alone and raise ValueError.
 #[pyfunction]
 #[pyo3(signature = (map, course="flat-slope", runs=30, seed=0, sweep_json=None, estimate_terrain=false, jobs=None, actuators="go2", state="estimated", incline_map_json=None, methods=None))]
 #[allow(clippy::too_many_arguments)]
@@ -199,7 +201,7 @@ pub fn run_strategy(
     let jobs = default_jobs(jobs)?;
     let sensing = TerrainSensing::for_state(state, estimate_terrain);
     let model = RobotModel::go2();
-    let (result, signal) = interruptible(py, |stop| strategy_result(&model, &maps, &methods, &StrategyPlan { course, runs, seed, sensing, actuators, state, jobs }, stop, None))?;
+    let (result, signal) = interruptible(py, |stop| strategy_result(&model, &maps, &methods, &StrategyPlan { course, runs, seed, seeds: SeedSet::Development, sensing, actuators, state, jobs }, stop, None))?;
     if let Some(signal) = signal {
         return Err(signal);
     }

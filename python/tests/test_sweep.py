@@ -61,6 +61,9 @@ def test_a_map_from_the_sweep_and_the_strategy_table(local):
     assert (table["runs"] == 1).all()
     assert len(table.attrs["runs"]) == 8 and len(table.attrs["speeds"]) == 1
     assert table.attrs["strategy"] == "multi-gait c=0.5" and len(table.attrs["comparisons"]) == 7
+    # The held-out evaluation seeds are `quadgait reproduce`'s alone.
+    with pytest.raises(ValueError, match="seed: run seeds 7340000..=7340000 reach the held-out evaluation seeds"):
+        quadgait.strategy(m, course="flat-slope", runs=1, seed=7_340_000, sweep=local)
     # The sweep ran the Go2's motors (the default); every row has its electrical CoT, never below the
     # mechanical one, and a map can be built from it.
     assert (local["cot_electrical"] >= local["cot"]).all()

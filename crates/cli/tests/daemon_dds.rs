@@ -364,7 +364,7 @@ const SIGINT_AT: f64 = 9.0;
 #[test]
 fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint_in_lock_step() {
     let test = "stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint_in_lock_step";
-    let Some(run) = against_unitree_mujoco(test, LOCKSTEP_SIM, LOCKSTEP_DAEMON, &lockstep_ending(Some(SIGINT_AT)), false) else { return };
+    let Some(run) = against_unitree_mujoco(test, LOCKSTEP_SIM, LOCKSTEP_DAEMON, &lockstep_ending(Some(SIGINT_AT)), true) else { return };
     run.ended_well().unwrap_or_else(|why| panic!("{why}\n{}", run.detail));
     // Standing 4 s after the first command, and still at the SIGINT; lying at the end.
     let stop_t = run.truth.last().unwrap()["t"].as_f64().unwrap();
@@ -384,7 +384,7 @@ fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint_in_lock_step() {
 fn walks_the_unitree_mujoco_go2_for_20_s_in_lock_step(test: &str, gait: &str, speed: f64) {
     let told = speed * breakage().1;
     let args = format!("{LOCKSTEP_DAEMON} --speed {told} --gait {gait} --duration 20");
-    let Some(run) = against_unitree_mujoco(test, LOCKSTEP_SIM, &args, &lockstep_ending(None), false) else { return };
+    let Some(run) = against_unitree_mujoco(test, LOCKSTEP_SIM, &args, &lockstep_ending(None), true) else { return };
     let verdict = || -> Result<String, String> {
         run.ended_well()?;
         let walk_time = run.daemon["walk_time"].as_f64().ok_or("no walk_time in the daemon's summary")?;

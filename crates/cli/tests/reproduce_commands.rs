@@ -30,6 +30,13 @@ fn reproduce_quick_writes_every_figure_and_table_and_a_second_run_resumes() {
     let map: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("map.json")).unwrap()).unwrap();
     assert_eq!(map["source"]["state"], "estimated");
     assert!(report.contains("on estimated state"), "report.md does not say its state");
+    // Every course run is on held-out evaluation seeds, the held-out family among them.
+    assert!(report.contains("held-out evaluation seeds") && report.contains("The held-out family of random courses") && report.contains("| held-out family (2 random courses) |"), "report.md lacks the held-out runs");
+    for name in ["flat-slope", "up-down", "speed-profile", "friction-change", "random-7345000", "random-7345001"] {
+        let runs: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join(format!("strategy/{name}.json"))).unwrap()).unwrap();
+        let seeds: Vec<u64> = runs["runs"].as_array().unwrap().iter().map(|r| r["seed"].as_u64().unwrap()).collect();
+        assert!(!seeds.is_empty() && seeds.iter().all(|s| (7_340_000..7_350_000).contains(s)), "{name}: run seeds {seeds:?}");
+    }
     // `quadgait map --inclines` on the same sweeps builds the same incline map.
     let mut crossings: Vec<String> = std::fs::read_dir(out.join("sweep-crossings")).unwrap().map(|e| e.unwrap().path().display().to_string()).collect();
     crossings.sort();
@@ -71,6 +78,13 @@ fn strategy_refuses_bad_input_with_status_2() {
     let out = quadgait(&["strategy", "--map", map.to_str().unwrap(), "--course", "flat"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--course"));
+    // The held-out evaluation seeds and courses are reproduce's alone.
+    for (args, field) in [(&["strategy", "--map", "m.json", "--seed", "7340000"][..], "--seed"), (&["strategy", "--map", "m.json", "--seed", "7339990", "--runs", "30"][..], "--seed"), (&["strategy", "--map", "m.json", "--course", "random:7345003"][..], "--course")] {
+        let out = quadgait(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(field) && err.contains("held-out evaluation seed"), "{args:?}: {err}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -3,7 +3,7 @@
 use quadgait_harness::{Actuators, StateSource};
 use std::sync::atomic::AtomicBool;
 
-use quadgait_experiments::strategy::{run_course, run_strategy, strategy_result, strategy_speeds, table, Course, CourseConfig, Method, SpeedPlan, SpeedStep, StrategyMaps, StrategyPlan, TerrainSensing};
+use quadgait_experiments::strategy::{run_course, run_strategy, strategy_result, strategy_speeds, table, Course, CourseConfig, Method, SpeedPlan, SeedSet, SpeedStep, StrategyMaps, EVALUATION_SEED, StrategyPlan, TerrainSensing};
 use quadgait_gait_core::{GaitId, GaitMap, GaitSet, InclineMap, MapCell, PreviewMaps, TerrainClass};
 use quadgait_model::{RobotModel, TerrainSpec};
 
@@ -30,10 +30,16 @@ fn every_method_runs_on_the_same_speeds_and_the_table_has_one_row_each() {
     let speeds = strategy_speeds(2, 7);
     assert_eq!(speeds, strategy_speeds(2, 7), "the speeds are seeded");
     assert!(speeds.iter().all(|v| (0.3..=2.7).contains(v)));
-    let plan = StrategyPlan { course: short_course(), runs: 2, seed: 7, sensing: TerrainSensing::StanceFeet, actuators: Actuators::Go2, state: StateSource::Estimated, jobs: 2 };
+    let plan = StrategyPlan { course: short_course(), runs: 2, seed: 7, seeds: SeedSet::Development, sensing: TerrainSensing::StanceFeet, actuators: Actuators::Go2, state: StateSource::Estimated, jobs: 2 };
     assert_eq!(plan.speeds(), speeds);
     let runs = run_strategy(&model, &maps(), &methods, &plan, &AtomicBool::new(false), None).unwrap();
     assert_eq!(runs.len(), methods.len() * speeds.len());
+    // A development study is refused the held-out evaluation seeds, and the evaluation those outside them.
+    let held_out = StrategyPlan { seed: EVALUATION_SEED, ..plan.clone() };
+    let err = run_strategy(&model, &maps(), &methods, &held_out, &AtomicBool::new(false), None).err().expect("a development plan ran on held-out seeds").to_string();
+    assert!(err.contains("seed") && err.contains("held-out evaluation seeds"), "{err}");
+    let mislabelled = StrategyPlan { seeds: SeedSet::Evaluation, ..plan.clone() };
+    assert!(run_strategy(&model, &maps(), &methods, &mislabelled, &AtomicBool::new(false), None).is_err());
     for m in &methods {
         let mine: Vec<f64> = runs.iter().filter(|r| r.method == *m).map(|r| r.speed).collect();
         assert_eq!(mine, speeds, "{m} ran on other speeds");
@@ -66,7 +72,7 @@ fn ours_switches_gait_where_the_terrain_changes_and_the_others_do_not() {
 
 #[test]
 fn an_interrupted_experiment_resumes_from_its_journal_with_the_same_result() {
-    let plan = |seed| StrategyPlan { course: short_course(), runs: 2, seed, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, jobs: 2 };
+    let plan = |seed| StrategyPlan { course: short_course(), runs: 2, seed, seeds: SeedSet::Development, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, jobs: 2 };
     let model = RobotModel::go2();
     let dir = std::env::temp_dir().join(format!("quadgait-strategy-journal-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -181,7 +187,7 @@ fn methods_that_choose_alike_share_one_run_and_it_is_the_run_each_would_make() {
     let model = RobotModel::go2();
     // Below 1 m/s the hand-made map trots on both terrains: the paper's strategy is fixed trot there.
     let course = short_course();
-    let plan = StrategyPlan { course: course.clone(), runs: 1, seed: 5, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, jobs: 2 };
+    let plan = StrategyPlan { course: course.clone(), runs: 1, seed: 5, seeds: SeedSet::Development, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, jobs: 2 };
     let maps = maps();
     let speed = plan.speeds()[0];
     let (ours, trot) = (Method::MultiGait { c: 0.5 }, Method::Fixed(GaitId::Trot));

@@ -2,6 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
+use quadgait_experiments::strategy::SeedSet;
 use quadgait_experiments::sweep::{read_results, SweepConfig, RESULTS_FILE};
 use quadgait_experiments::sweep_maps::Energy;
 use quadgait_harness::{Actuators, StateSource};
@@ -23,6 +24,10 @@ pub struct ReproduceConfig {
     pub energy: Energy,
     /// Where the controller's state comes from.
     pub state: StateSource,
+    /// The seeds of the course runs: [`SeedSet::Evaluation`] (the held-out ones, and the held-out
+    /// family of random courses: the acceptance) or [`SeedSet::Development`] (seed 0, the runs the
+    /// strategy is tuned on; no family).
+    pub seeds: SeedSet,
     /// Finished reproductions whose findings the report's ablation table sets beside this one's.
     pub compare: Vec<PathBuf>,
 }

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use quadgait_experiments::strategy::{Course, Method, StrategyMaps, StrategyPlan, StrategyResult, TableRow, TerrainSensing};
+use quadgait_experiments::strategy::{comparison_statistics, evaluation_family, strategy_of, ComparisonStatistics, Course, CourseOutcome, Method, SeedSet, StrategyMaps, StrategyPlan, StrategyResult, TableRow, TerrainSensing, EVALUATION_FAMILY_COURSES, EVALUATION_FAMILY_RUNS, EVALUATION_SEED};
 use quadgait_experiments::incline_sweeps::{run_incline_sweeps, InclineSweeps, InclineSweepsReport};
 use quadgait_experiments::sweep::{SweepConfig, SweepOptions, CROSSING_REPEATED_FROM, CROSSING_REPETITIONS};
 use quadgait_experiments::sweep_maps::{incline_map_json, incline_map_of_folders};
@@ -21,12 +21,58 @@ fn stage(stage: &'static str) -> impl Fn(String) -> ReproduceError {
     move |reason| ReproduceError::Stage { stage, reason }
 }
 
-/// Runs the comparison of `methods` on `course` into `out/strategy`, resuming from its journal (which
-/// holds every finished run with the maps, speeds, seeds and world they came from, and is replaced if
-/// any differs: runs of another map are never reused).
-pub(crate) fn course_stage(model: &RobotModel, maps: &StrategyMaps, course: Course, methods: &[Method], runs: usize, config: &ReproduceConfig, stop: &AtomicBool) -> Result<StrategyResult, ReproduceError> {
-    let plan = StrategyPlan { course, runs, seed: 0, sensing: TerrainSensing::for_state(config.state, false), actuators: config.actuators, state: config.state, jobs: config.jobs };
+/// Runs the comparison of `methods` on `course` into `out/strategy`, its runs seeded from `first`
+/// (in the reproduction's seed set), resuming from its journal (which holds every finished run with
+/// the maps, speeds, seeds and world they came from, and is replaced if any differs: runs of another
+/// map are never reused).
+pub(crate) fn course_stage(model: &RobotModel, maps: &StrategyMaps, course: Course, methods: &[Method], runs: usize, first: u64, config: &ReproduceConfig, stop: &AtomicBool) -> Result<StrategyResult, ReproduceError> {
+    let plan = StrategyPlan { course, runs, seed: first, seeds: config.seeds, sensing: TerrainSensing::for_state(config.state, false), actuators: config.actuators, state: config.state, jobs: config.jobs };
     strategy_experiment(model, maps, methods, &plan, &config.out.join("strategy"), stop).map_err(|e| if stop.load(Ordering::Relaxed) { ReproduceError::Interrupted } else { stage("strategy")(e.to_string()) })
+}
+
+/// The first run seed of the built-in courses in the reproduction's seed set.
+pub(crate) fn first_seed(config: &ReproduceConfig) -> u64 {
+    match config.seeds {
+        SeedSet::Evaluation => EVALUATION_SEED,
+        SeedSet::Development => 0,
+    }
+}
+
+/// The held-out family of random courses ([`evaluation_family`]; two of them with one run each in
+/// the quick variant), each compared like the built-in courses, and the comparison over the whole
+/// family (its runs pooled, paired by seed). `None` on the development seeds, which have no family.
+pub(crate) fn family_stage(model: &RobotModel, maps: &StrategyMaps, methods: &[Method], config: &ReproduceConfig, stop: &AtomicBool, say: &dyn Fn(&str)) -> Result<Option<FamilyResult>, ReproduceError> {
+    if config.seeds != SeedSet::Evaluation {
+        return Ok(None);
+    }
+    let (courses, runs) = if config.quick { (2, 1) } else { (EVALUATION_FAMILY_COURSES as usize, EVALUATION_FAMILY_RUNS) };
+    let mut results = Vec::with_capacity(courses);
+    for (k, (course, first)) in evaluation_family().into_iter().take(courses).enumerate() {
+        if stop.load(Ordering::Relaxed) {
+            return Err(ReproduceError::Interrupted);
+        }
+        say(&format!("strategy on {} (held-out family, {} of {courses})", course.name, k + 1));
+        results.push(course_stage(model, maps, course, methods, runs, first, config, stop)?);
+    }
+    let pooled: Vec<CourseOutcome> = results.iter().flat_map(|r| r.runs.iter().cloned()).collect();
+    let statistics = comparison_statistics(methods, strategy_of(methods), &pooled, 0.5, EVALUATION_SEED).map_err(|e| stage("held-out family")(e.to_string()))?;
+    Ok(Some(FamilyResult { courses: results, statistics }))
+}
+
+/// What the course runs' seeds are, for the report.
+fn seeds_text(seeds: SeedSet) -> String {
+    match seeds {
+        SeedSet::Evaluation => format!("On the **held-out evaluation seeds** (run seeds from {EVALUATION_SEED}, with their own speeds and perturbations) and the held-out family of random courses: nothing in the strategy was tuned on them (docs/strategy.md); `quadgait reproduce --development` gives the same tables on the development seeds, on which changes of the strategy are judged."),
+        SeedSet::Development => "On the **development seeds** (run seeds from 0, the runs the strategy is tuned on: this is not the acceptance; `quadgait reproduce` without `--development` judges it on held-out seeds and courses).".into(),
+    }
+}
+
+/// The held-out family's comparisons: each course's, and that over the family.
+pub(crate) struct FamilyResult {
+    /// Each random course's comparison.
+    pub courses: Vec<StrategyResult>,
+    /// Every method over the family's runs, and the strategy's paired comparisons with the others.
+    pub statistics: ComparisonStatistics,
 }
 
 /// What the incline stage produced.
@@ -93,20 +139,21 @@ fn incline_map_markdown(map: &quadgait_gait_core::InclineMap, c: f64) -> String 
     out
 }
 
-/// One course's acceptance check of issue 20 for the strategy `ours`: its successes against the most
-/// reliable fixed baseline's, its mean J_e against every fixed baseline's and Wang's, and whether
-/// each of those differences is significant.
-fn acceptance_row(s: &StrategyResult, ours: Method) -> String {
-    let get = |m: Method| s.statistics.methods.iter().find(|x| x.method == m);
-    let Some(mine) = get(ours) else { return format!("| {} | (no runs of {ours}) | | | | |\n", s.course.name) };
+/// The acceptance check for the strategy `ours` on `name` (a course, or the family): its successes
+/// against the most reliable fixed baseline's, its mean J_e against every fixed baseline's, Wang's and
+/// the paper's multi-gait strategy's (c = 0.5) where they ran, and whether each of those differences
+/// is significant.
+fn acceptance_row(name: &str, statistics: &ComparisonStatistics, ours: Method) -> String {
+    let get = |m: Method| statistics.methods.iter().find(|x| x.method == m);
+    let Some(mine) = get(ours) else { return format!("| {name} | (no runs of {ours}) | | | | |\n") };
     let fixed = Method::FIXED_BASELINES.iter().filter_map(|&m| get(m)).max_by_key(|x| x.successes);
-    let rivals: Vec<Method> = Method::FIXED_BASELINES.iter().copied().chain([Method::Wang { c: 0.5 }]).filter(|m| get(*m).is_some()).collect();
+    let rivals: Vec<Method> = Method::FIXED_BASELINES.iter().copied().chain([Method::Wang { c: 0.5 }, Method::MultiGait { c: 0.5 }]).filter(|m| get(*m).is_some()).collect();
     let worst_gap = rivals.iter().filter_map(|&m| get(m)).map(|x| x.j_e.mean - mine.j_e.mean).fold(f64::INFINITY, f64::min);
-    let significant = rivals.iter().all(|&m| s.statistics.baselines.iter().any(|b| b.baseline == m && b.significant && b.difference.mean < 0.0));
+    let significant = rivals.iter().all(|&m| statistics.baselines.iter().any(|b| b.baseline == m && b.significant && b.difference.mean < 0.0));
     let reliable = fixed.is_none_or(|f| mine.successes >= f.successes);
     format!(
         "| {} | {}/{} | {} | {} | {:.3} | {} | {} |\n",
-        s.course.name,
+        name,
         mine.successes,
         mine.runs,
         fixed.map_or("—".into(), |f| format!("{} {}/{}", f.method, f.successes, f.runs)),
@@ -117,9 +164,47 @@ fn acceptance_row(s: &StrategyResult, ours: Method) -> String {
     )
 }
 
+/// The report's part on the held-out family: how it is drawn, a line per course, and the comparison
+/// over the family.
+fn family_markdown(family: &FamilyResult, ours: Method) -> String {
+    let mut out = String::new();
+    let runs = family.courses.first().map_or(0, |c| c.speeds.len());
+    let _ = writeln!(
+        out,
+        "### The held-out family of random courses\n\n{} courses drawn from held-out seeds by `--course random:SEED` (2 m of level ground, then 2–5 sections of 2–8 m at −12° to +12°, a quarter of them on a lower friction, and a speed profile of one to three steps within 0.3–2.7 m/s), {runs} runs each on held-out run seeds: courses nothing in the strategy was chosen or tuned on. Per course (success, J_e with c = 0.5, failures at the caps):\n",
+        family.courses.len()
+    );
+    let methods: Vec<Method> = family.statistics.methods.iter().map(|m| m.method).collect();
+    out.push_str("| course | terrain | speeds (from x m: m/s) |");
+    for m in &methods {
+        let _ = write!(out, " {m} |");
+    }
+    out.push_str("\n|---|---|---|");
+    out.push_str(&"---|".repeat(methods.len()));
+    out.push('\n');
+    for c in &family.courses {
+        let speeds = match &c.course.speeds {
+            quadgait_experiments::strategy::SpeedPlan::Profile(steps) => steps.iter().map(|s| format!("{}: {}", s.from, s.speed)).collect::<Vec<_>>().join(", "),
+            quadgait_experiments::strategy::SpeedPlan::Drawn => "drawn".into(),
+        };
+        let _ = write!(out, "| {} | `{}` | {speeds} |", c.course.name, c.course.terrain);
+        for m in &methods {
+            match c.statistics.methods.iter().find(|x| x.method == *m) {
+                Some(x) => {
+                    let _ = write!(out, " {}/{}, {:.3} |", x.successes, x.runs, x.j_e.mean);
+                }
+                None => out.push_str(" — |"),
+            }
+        }
+        out.push('\n');
+    }
+    let _ = writeln!(out, "\nOver the family ({ours} against each other method, paired by run):\n\n{}", statistics_markdown(&family.statistics));
+    out
+}
+
 /// The report's section on quadgait's strategy: the map, the sweep's cost, each new course's
 /// comparison, and the acceptance checks on every course.
-pub(crate) fn adaptive_section(stage: &InclineStage, paper_courses: &[StrategyResult], new_courses: &[StrategyResult], ours: Method) -> String {
+pub(crate) fn adaptive_section(stage: &InclineStage, paper_courses: &[StrategyResult], new_courses: &[StrategyResult], family: Option<&FamilyResult>, seeds: SeedSet, ours: Method) -> String {
     let mut out = String::from("## quadgait's strategy: inclines both ways, eligible gaits, no chatter (issue 20)\n\n");
     let b = &stage.build;
     let _ = writeln!(
@@ -153,11 +238,18 @@ pub(crate) fn adaptive_section(stage: &InclineStage, paper_courses: &[StrategyRe
     }
     let _ = writeln!(
         out,
-        "### Acceptance on every course ({ours})\n\nSuccess: the end reached without a fall, in time and at the commanded pace. J_e with c = 0.5 (failures at the caps), mean over runs; significance from the paired comparisons above (95 % bootstrap interval of the mean difference below 0).\n\n| course | {ours} success | most reliable fixed gait | as reliable? | {ours} J_e | J_e below every fixed gait's and Wang's? | significantly? |\n|---|---|---|---|---|---|---|"
+        "### Acceptance on every course ({ours})\n\n{}\n\nSuccess: the end reached without a fall, in time and at the commanded pace. J_e with c = 0.5 (failures at the caps), mean over runs; significance from the paired comparisons above (95 % bootstrap interval of the mean difference below 0).\n\n| course | {ours} success | most reliable fixed gait | as reliable? | {ours} J_e | J_e below every fixed gait's, Wang's and multi-gait c=0.5's? | significantly? |\n|---|---|---|---|---|---|---|",
+        seeds_text(seeds)
     );
     for s in paper_courses.iter().chain(new_courses) {
-        out.push_str(&acceptance_row(s, ours));
+        out.push_str(&acceptance_row(&s.course.name, &s.statistics, ours));
+    }
+    if let Some(family) = family {
+        out.push_str(&acceptance_row(&format!("held-out family ({} random courses)", family.courses.len()), &family.statistics, ours));
     }
     out.push('\n');
+    if let Some(family) = family {
+        out.push_str(&family_markdown(family, ours));
+    }
     out
 }

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use quadgait_experiments::sweep_maps::Energy;
 use quadgait_harness::{Actuators, StateSource};
+use quadgait_experiments::strategy::SeedSet;
 use quadgait_model::RobotModel;
 use quadgait_report::reproduce::{reproduce as run, ReproduceConfig, ReproduceError};
 
@@ -17,7 +18,7 @@ pub struct ReproduceArgs {
     /// The small variant (about a minute): a 24-trial sweep, 3 runs per method and course.
     #[arg(long)]
     quick: bool,
-    /// The output folder (default out/reproduce, or out/reproduce-quick with --quick).
+    /// The output folder (default out/reproduce, out/reproduce-quick with --quick, with -development after it with --development).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Worker threads (default: all cores).
@@ -35,6 +36,11 @@ pub struct ReproduceArgs {
     #[arg(long, default_value = "estimated")]
     state: StateSource,
 
+    /// Run the courses on the development seeds (seed 0: the runs the strategy is tuned on), without
+    /// the held-out family of random courses; the default is the held-out evaluation seeds and family,
+    /// on which the report's acceptance is judged (docs/strategy.md).
+    #[arg(long)]
+    development: bool,
     /// Finished reproductions (folders) to compare with in the report's ablation table.
     #[arg(long, value_delimiter = ',')]
     compare: Vec<PathBuf>,
@@ -44,14 +50,14 @@ pub struct ReproduceArgs {
 }
 
 pub fn reproduce(args: &ReproduceArgs) -> Result<(), CliError> {
-    let out = args.out.clone().unwrap_or_else(|| PathBuf::from(if args.quick { "out/reproduce-quick" } else { "out/reproduce" }));
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/reproduce{}{}", if args.quick { "-quick" } else { "" }, if args.development { "-development" } else { "" })));
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if jobs == 0 {
         return Err(CliError::Input("--jobs: must be at least 1".into()));
     }
     // An unusable output folder is the user's input, found before any work.
     super::check_output_dir("--out", &out)?;
-    let config = ReproduceConfig { quick: args.quick, out: out.clone(), jobs, progress: !args.json, actuators: args.actuators, energy: args.energy, state: args.state, compare: args.compare.clone() };
+    let config = ReproduceConfig { quick: args.quick, out: out.clone(), jobs, progress: !args.json, actuators: args.actuators, energy: args.energy, state: args.state, seeds: if args.development { SeedSet::Development } else { SeedSet::Evaluation }, compare: args.compare.clone() };
     let stop = stop_flag();
     let report = run(&RobotModel::go2(), &config, &stop).map_err(|e| match e {
         ReproduceError::Interrupted => CliError::Interrupted(format!("interrupted: run the same command again to resume into {}", out.display())),

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use quadgait_experiments::strategy::{course_config, figure_run, run_course_observed, Course, Method, StrategyMaps, StrategyPlan, TerrainSensing};
+use quadgait_experiments::strategy::{course_config, figure_run, run_course_observed, Course, Method, SeedSet, StrategyMaps, StrategyPlan, TerrainSensing};
 use quadgait_experiments::sweep_maps::Energy;
 use quadgait_gait_core::GaitMap;
 use quadgait_harness::{Actuators, StateSource};
@@ -40,7 +40,7 @@ pub struct StrategyArgs {
     /// Runs per method.
     #[arg(long, default_value_t = 30)]
     runs: usize,
-    /// Seed of the speeds and perturbations.
+    /// Seed of the speeds and perturbations (run i has SEED + i): a development seed; the held-out evaluation seeds are `quadgait reproduce`'s alone and refused (docs/strategy.md).
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// The robot's actuators: ideal or go2 (docs/actuators.md).
@@ -77,6 +77,8 @@ pub struct StrategyArgs {
 }
 
 pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
+    // The held-out evaluation seeds are `reproduce`'s alone: refused before anything is loaded.
+    SeedSet::Development.check("--seed", args.seed, args.runs).map_err(experiment_error)?;
     if args.runs == 0 {
         return Err(CliError::Input("--runs: must be at least 1".into()));
     }
@@ -114,7 +116,7 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let sensing = TerrainSensing::for_state(args.state, args.estimate_terrain);
     let stop = stop_flag();
-    let plan = StrategyPlan { course: course.clone(), runs: args.runs, seed: args.seed, sensing, actuators: args.actuators, state: args.state, jobs };
+    let plan = StrategyPlan { course: course.clone(), runs: args.runs, seed: args.seed, seeds: SeedSet::Development, sensing, actuators: args.actuators, state: args.state, jobs };
     let result = strategy_experiment(&model, &maps, &methods, &plan, &args.out, &stop).map_err(|e| {
         if stop.load(std::sync::atomic::Ordering::Relaxed) { CliError::Interrupted("interrupted: finished runs are kept; run the same command again to resume".into()) } else { experiment_error(e) }
     })?;

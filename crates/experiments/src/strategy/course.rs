@@ -117,6 +117,12 @@ impl Course {
         }
         if let Some(seed) = name.strip_prefix("random:") {
             let seed: u64 = seed.parse().map_err(|_| ExperimentError::config("course", format!("'{name}': random:SEED takes a non-negative whole number, not '{seed}'")))?;
+            if super::SeedSet::of(seed) == super::SeedSet::Evaluation {
+                return Err(ExperimentError::config(
+                    "course",
+                    format!("'{name}': {seed} is a held-out evaluation seed ({}..{}), whose courses only `quadgait reproduce`'s report runs; pick another", super::EVALUATION_SEEDS.start, super::EVALUATION_SEEDS.end),
+                ));
+            }
             return Ok(Course::random(seed));
         }
         let names: Vec<String> = Course::built_in().into_iter().map(|c| c.name).collect();
@@ -320,5 +326,8 @@ mod tests {
         assert!(profiles.len() > 190, "seeds give different courses");
         let err = Course::named("random:x").unwrap_err().to_string();
         assert!(err.contains("random:SEED"), "{err}");
+        let held_out = super::super::EVALUATION_SEEDS.start + 7;
+        let err = Course::named(&format!("random:{held_out}")).unwrap_err().to_string();
+        assert!(err.contains("course") && err.contains("held-out evaluation seed"), "{err}");
     }
 }

@@ -16,6 +16,7 @@ mod maps;
 mod method;
 mod preview;
 mod run;
+mod seeds;
 mod statistics;
 pub use course::{course_end, Course, SpeedPlan, SpeedStep, COURSE_SPEEDS};
 pub use journal::RunJournal;
@@ -23,6 +24,7 @@ pub use maps::{wang_map, StrategyMaps};
 pub use method::{Method, UnknownMethod};
 pub use preview::{ahead_of_scan, PreviewConfig, View};
 pub use run::{run_course, run_course_observed};
+pub use seeds::{evaluation_family, SeedSet, EVALUATION_FAMILY_COURSES, EVALUATION_FAMILY_RUNS, EVALUATION_SEED, EVALUATION_SEEDS};
 pub use statistics::{comparison_statistics, BaselineComparison, ComparisonStatistics, Estimate, MethodStatistics, RESAMPLES};
 
 /// The paper's courses: the terrains a strategy run crosses, from x = 0 to their course end.
@@ -195,8 +197,11 @@ pub struct StrategyPlan {
     pub course: Course,
     /// Runs per method.
     pub runs: usize,
-    /// Seed of the speeds and of each run's perturbations.
+    /// Seed of the speeds and of each run's perturbations (run i has `seed + i`).
     pub seed: u64,
+    /// The seed set the runs' seeds must lie in: [`SeedSet::Development`] for every study but
+    /// `quadgait reproduce`'s report.
+    pub seeds: SeedSet,
     /// How the methods sense the terrain.
     pub sensing: TerrainSensing,
     /// The robot's actuators.
@@ -267,6 +272,7 @@ pub fn run_strategy(
     journal: Option<&RunJournal>,
 ) -> Result<Vec<CourseOutcome>, ExperimentError> {
     use rayon::prelude::*;
+    plan.seeds.check("seed", plan.seed, plan.runs)?;
     let (speeds, jobs) = (&plan.speeds(), plan.jobs);
     let work: Vec<(usize, usize)> = (0..methods.len()).flat_map(|m| (0..speeds.len()).map(move |s| (m, s))).collect();
     let policies: Vec<Option<Vec<GaitId>>> = work.iter().map(|&(m, s)| maps.policy(methods[m], &plan.course, speeds[s])).collect();
