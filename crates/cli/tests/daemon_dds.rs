@@ -60,8 +60,8 @@ fn in_namespace(script: &str, dir: &Path) -> std::process::Output {
     let full = format!("set -u\nip link set lo up\nip link set lo multicast on\nip route add 224.0.0.0/4 dev lo\nQ={QUADGAIT}\ncd {}\n{script}", dir.display());
     let path = dir.join("run.sh");
     std::fs::write(&path, full).unwrap();
-    // headless.py in lock-step takes about 25 ms of wall time a step with the daemon waiting for two
-    // copies of each reading (docs/daemon.md): a 20 s walk takes about 6 minutes.
+    // headless.py in lock-step, on a core of its own, takes about 9 ms of wall time a step with the
+    // daemon waiting for two copies of each reading (docs/daemon.md): a 20 s walk takes about 2 minutes.
     Command::new("timeout").args(["1500", "unshare", "-n", "bash"]).arg(&path).output().expect("unshare runs")
 }
 

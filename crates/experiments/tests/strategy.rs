@@ -36,7 +36,8 @@ fn every_method_runs_on_the_same_speeds_and_the_table_has_one_row_each() {
     assert_eq!(runs.len(), methods.len() * speeds.len());
     // A development study is refused the held-out evaluation seeds, and the evaluation those outside them.
     let held_out = StrategyPlan { seed: EVALUATION_SEED, ..plan.clone() };
-    let err = run_strategy(&model, &maps(), &methods, &held_out, &AtomicBool::new(false), None).err().expect("a development plan ran on held-out seeds").to_string();
+    let Err(err) = run_strategy(&model, &maps(), &methods, &held_out, &AtomicBool::new(false), None) else { panic!("a development plan ran on held-out seeds") };
+    let err = err.to_string();
     assert!(err.contains("seed") && err.contains("held-out evaluation seeds"), "{err}");
     let mislabelled = StrategyPlan { seeds: SeedSet::Evaluation, ..plan.clone() };
     assert!(run_strategy(&model, &maps(), &methods, &mislabelled, &AtomicBool::new(false), None).is_err());

@@ -21,12 +21,20 @@ fn stage(stage: &'static str) -> impl Fn(String) -> ReproduceError {
     move |reason| ReproduceError::Stage { stage, reason }
 }
 
-/// Runs the comparison of `methods` on `course` into `out/strategy`, its runs seeded from `first`
-/// (in the reproduction's seed set), resuming from its journal (which holds every finished run with
+/// How many runs a course stage makes, and the first run's seed (in the reproduction's seed set).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct CourseRuns {
+    /// Runs per method.
+    pub runs: usize,
+    /// The first run's seed; run i has `first + i`.
+    pub first: u64,
+}
+
+/// Runs the comparison of `methods` on `course` into `out/strategy` (its `runs`), resuming from its journal (which holds every finished run with
 /// the maps, speeds, seeds and world they came from, and is replaced if any differs: runs of another
 /// map are never reused).
-pub(crate) fn course_stage(model: &RobotModel, maps: &StrategyMaps, course: Course, methods: &[Method], runs: usize, first: u64, config: &ReproduceConfig, stop: &AtomicBool) -> Result<StrategyResult, ReproduceError> {
-    let plan = StrategyPlan { course, runs, seed: first, seeds: config.seeds, sensing: TerrainSensing::for_state(config.state, false), actuators: config.actuators, state: config.state, jobs: config.jobs };
+pub(crate) fn course_stage(model: &RobotModel, maps: &StrategyMaps, course: Course, methods: &[Method], runs: CourseRuns, config: &ReproduceConfig, stop: &AtomicBool) -> Result<StrategyResult, ReproduceError> {
+    let plan = StrategyPlan { course, runs: runs.runs, seed: runs.first, seeds: config.seeds, sensing: TerrainSensing::for_state(config.state, false), actuators: config.actuators, state: config.state, jobs: config.jobs };
     strategy_experiment(model, maps, methods, &plan, &config.out.join("strategy"), stop).map_err(|e| if stop.load(Ordering::Relaxed) { ReproduceError::Interrupted } else { stage("strategy")(e.to_string()) })
 }
 
@@ -52,7 +60,7 @@ pub(crate) fn family_stage(model: &RobotModel, maps: &StrategyMaps, methods: &[M
             return Err(ReproduceError::Interrupted);
         }
         say(&format!("strategy on {} (held-out family, {} of {courses})", course.name, k + 1));
-        results.push(course_stage(model, maps, course, methods, runs, first, config, stop)?);
+        results.push(course_stage(model, maps, course, methods, CourseRuns { runs, first }, config, stop)?);
     }
     let pooled: Vec<CourseOutcome> = results.iter().flat_map(|r| r.runs.iter().cloned()).collect();
     let statistics = comparison_statistics(methods, strategy_of(methods), &pooled, 0.5, EVALUATION_SEED).map_err(|e| stage("held-out family")(e.to_string()))?;
