@@ -179,8 +179,9 @@ fn family_markdown(family: &FamilyResult, ours: Method) -> String {
     let runs = family.courses.first().map_or(0, |c| c.speeds.len());
     let _ = writeln!(
         out,
-        "### The held-out family of random courses\n\n{} courses drawn from held-out seeds by `--course random:SEED` (2 m of level ground, then 2–5 sections of 2–8 m at −12° to +12°, a quarter of them on a lower friction, and a speed profile of one to three steps within 0.3–2.7 m/s), {runs} runs each on held-out run seeds: courses nothing in the strategy was chosen or tuned on. Per course (success, J_e with c = 0.5, failures at the caps):\n",
-        family.courses.len()
+        "### The held-out family of random courses\n\n{} courses drawn from held-out seeds by `--course random:SEED` (2 m of level ground, then 2–5 sections of 2–8 m at −12° to +12°, a quarter of them on a lower friction, and a speed profile of one to three steps within 0.3–2.7 m/s), {runs} {} each on held-out run seeds: courses nothing in the strategy was chosen or tuned on. Per course (success, J_e with c = 0.5, failures at the caps):\n",
+        family.courses.len(),
+        if runs == 1 { "run" } else { "runs" }
     );
     let methods: Vec<Method> = family.statistics.methods.iter().map(|m| m.method).collect();
     out.push_str("| course | terrain | speeds (from x m: m/s) |");
