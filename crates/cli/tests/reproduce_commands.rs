@@ -60,6 +60,14 @@ fn reproduce_quick_writes_every_figure_and_table_and_a_second_run_resumes() {
     let v: serde_json::Value = serde_json::from_slice(&second.stdout).unwrap();
     assert!(v["findings"].as_u64().unwrap() >= 10);
     assert!(t0.elapsed().as_secs_f64() < 10.0, "the resumed run redid work: {:?}", t0.elapsed());
+    // On the development seeds (the same sweeps, resumed): the courses on run seeds from 0, no family.
+    let development = quadgait(&["reproduce", "--quick", "--development", "--out", out.to_str().unwrap(), "--json"]);
+    assert!(development.status.success(), "{}", String::from_utf8_lossy(&development.stderr));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("on the development seeds") && !report.contains("The held-out family of random courses") && report.contains("reproduce --quick --development"), "report.md of --development");
+    let runs: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("strategy/flat-slope.json")).unwrap()).unwrap();
+    let seeds: Vec<u64> = runs["runs"].as_array().unwrap().iter().map(|r| r["seed"].as_u64().unwrap()).collect();
+    assert!(!seeds.is_empty() && seeds.iter().all(|s| *s < 3), "development run seeds {seeds:?}");
     let _ = std::fs::remove_dir_all(&out);
 }
 
