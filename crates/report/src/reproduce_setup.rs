@@ -10,7 +10,8 @@ use quadgait_harness::{Actuators, StateSource};
 /// What to reproduce and where.
 #[derive(Clone, Debug)]
 pub struct ReproduceConfig {
-    /// The small variant (a 24-trial sweep, 3 runs per method and course, short holds).
+    /// The small variant (a 24-trial sweep, 3 runs per method and course, short holds, two courses of
+    /// the held-out family with one run each).
     pub quick: bool,
     /// The output folder.
     pub out: PathBuf,

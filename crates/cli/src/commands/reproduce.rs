@@ -15,7 +15,7 @@ use crate::CliError;
 
 #[derive(Args, Debug, Default)]
 pub struct ReproduceArgs {
-    /// The small variant (about a minute): a 24-trial sweep, 3 runs per method and course.
+    /// The small variant: a 24-trial sweep, 3 runs per method and course, two courses of the held-out family once.
     #[arg(long)]
     quick: bool,
     /// The output folder (default out/reproduce, out/reproduce-quick with --quick, with -development after it with --development).
