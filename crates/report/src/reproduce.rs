@@ -19,7 +19,7 @@ use quadgait_model::{RobotModel, TerrainSpec};
 
 pub use crate::reproduce_setup::{ReproduceConfig, ReproduceError};
 use crate::reproduce_setup::set_aside_other_sweep;
-use crate::reproduce_strategy::{first_seed, CourseRuns};
+use crate::reproduce_strategy::CourseRuns;
 use crate::strategy_files::{paper_table, statistics_markdown, table_markdown, table_orderings};
 
 /// The findings file of a reproduction (`findings.json`), read by another's ablation table.
@@ -139,7 +139,7 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
             return Err(ReproduceError::Interrupted);
         }
         say(&format!("strategy on {} (Table I / Fig. 8)", course.name));
-        strategies.push(crate::reproduce_strategy::course_stage(model, &maps, course, &paper_methods, CourseRuns { runs, first: first_seed(config) }, config, stop)?);
+        strategies.push(crate::reproduce_strategy::course_stage(model, &maps, course, &paper_methods, CourseRuns { runs, first: config.seeds.first_seed() }, config, stop)?);
     }
     let mut new_courses: Vec<StrategyResult> = Vec::new();
     let methods: Vec<Method> = Method::comparison(0.5).into_iter().filter(|m| !matches!(m, Method::Adaptive { .. })).collect();
@@ -148,7 +148,7 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
             return Err(ReproduceError::Interrupted);
         }
         say(&format!("strategy on {} (quadgait's strategy)", course.name));
-        new_courses.push(crate::reproduce_strategy::course_stage(model, &maps, course, &methods, CourseRuns { runs, first: first_seed(config) }, config, stop)?);
+        new_courses.push(crate::reproduce_strategy::course_stage(model, &maps, course, &methods, CourseRuns { runs, first: config.seeds.first_seed() }, config, stop)?);
     }
     let family = crate::reproduce_strategy::family_stage(model, &maps, &methods, config, stop, &say)?;
 
@@ -167,7 +167,7 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
         sweep.total,
         runs,
         if config.seeds == SeedSet::Evaluation { "held-out evaluation seeds, with a held-out family of random courses (nothing in the strategy was tuned on them)" } else { "development seeds (the runs the strategy is tuned on; not the acceptance)" },
-        first_seed(config),
+        config.seeds.first_seed(),
         args_text(config)
     );
     let _ = writeln!(report, "## Gait transitions (Fig. 5)\n");

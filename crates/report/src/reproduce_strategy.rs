@@ -38,14 +38,6 @@ pub(crate) fn course_stage(model: &RobotModel, maps: &StrategyMaps, course: Cour
     strategy_experiment(model, maps, methods, &plan, &config.out.join("strategy"), stop).map_err(|e| if stop.load(Ordering::Relaxed) { ReproduceError::Interrupted } else { stage("strategy")(e.to_string()) })
 }
 
-/// The first run seed of the built-in courses in the reproduction's seed set.
-pub(crate) fn first_seed(config: &ReproduceConfig) -> u64 {
-    match config.seeds {
-        SeedSet::Evaluation => EVALUATION_SEED,
-        SeedSet::Development => 0,
-    }
-}
-
 /// The held-out family of random courses ([`evaluation_family`]; two of them with one run each in
 /// the quick variant), each compared like the built-in courses, and the comparison over the whole
 /// family (its runs pooled, paired by seed). `None` on the development seeds, which have no family.

@@ -40,6 +40,14 @@ impl SeedSet {
         if EVALUATION_SEEDS.contains(&seed) { SeedSet::Evaluation } else { SeedSet::Development }
     }
 
+    /// The first run seed of the built-in courses in this set (run i has it + i).
+    pub fn first_seed(self) -> u64 {
+        match self {
+            SeedSet::Evaluation => EVALUATION_SEED,
+            SeedSet::Development => 0,
+        }
+    }
+
     /// An error naming `field` unless the run seeds `first .. first + runs` all lie in this set.
     pub fn check(self, field: &'static str, first: u64, runs: usize) -> Result<(), ExperimentError> {
         let last = first.wrapping_add(runs.saturating_sub(1) as u64);
