@@ -163,10 +163,19 @@ pub struct DaemonSummary {
     pub strategy_switches: u32,
     /// PD targets moved to keep their torque within the limits.
     pub pd_limited: u64,
-    /// The gaits walked (each held outside a transition at least one period).
-    pub gaits_walked: Vec<String>,
+    /// The gaits walked, in order, each from the walk time it was first held outside a transition.
+    pub gaits_walked: Vec<WalkedGait>,
     /// The recording: samples written and dropped (`None` without `--record`).
     pub record: Option<crate::record::RecordStats>,
+}
+
+/// One gait of [`DaemonSummary::gaits_walked`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WalkedGait {
+    /// The gait's name.
+    pub gait: String,
+    /// Walk time (s) from which it was held outside a transition.
+    pub from: f64,
 }
 
 /// The loop's status, handed to the status line.
@@ -340,6 +349,7 @@ impl Daemon {
                 let mut confirmation = Confirmation::default();
                 let mut finished_at: Option<f64> = None;
                 let (mut walk_time, mut walk_distance) = (0.0, 0.0);
+                let mut server_silent = false;
                 loop {
                     // Wait: for the deadline, or in lock-step for the LowState of the last command.
                     let mut waited_out = false;
@@ -362,8 +372,11 @@ impl Daemon {
                                 }
                             }
                             // Lock-step counts the server's silence, not its speed: a busy machine may
-                            // answer late, a server that is gone does not answer at all.
-                            if now_ns() - waiting > timeout_ns.max(LOCKSTEP_TIMEOUT_NS) {
+                            // answer late, a server that is gone does not answer at all. Once it has
+                            // been silent that long, each further period waits only its own length, so
+                            // that the fault's damping runs out in wall time too.
+                            let patience = if server_silent { period_ns } else { timeout_ns.max(LOCKSTEP_TIMEOUT_NS) };
+                            if now_ns() - waiting > patience {
                                 waited_out = true;
                                 break;
                             }
@@ -378,6 +391,7 @@ impl Daemon {
                                 writer_thread.unpark();
                             }
                         }
+                        server_silent = waited_out;
                     } else {
                         clock.sleep_until(deadline);
                     }
@@ -501,7 +515,7 @@ impl Daemon {
                     strategy_switches: pilot.strategy_switches(),
                     pd_limited: pilot.pd_limited(),
                     record: recording.then_some(crate::record::RecordStats { written: 0, dropped }),
-                    gaits_walked: quadgait_gait_core::GaitId::ALL.iter().filter(|g| t.gaits_walked & (1 << g.index()) != 0).map(|g| g.to_string()).collect(),
+                    gaits_walked: t.gaits_walked.iter().map(|(gait, from)| WalkedGait { gait: gait.to_string(), from }).collect(),
                 })
             })
             .map_err(|e| DaemonError::Thread(format!("loop thread: {e}")))?;

@@ -32,6 +32,6 @@ pub use crc::{crc32_core, crc32_of_cmd, crc32_of_state, pack_cmd, pack_state, LO
 pub use msg::*;
 pub use remote::{Key, WirelessRemote};
 pub use transport::{local_link, Link, Receiver, RobotLink, Sender, ServerLink, TransportError};
-pub use pilot::{HeightBySpeed, Phase, Pilot, PilotConfig, PilotTelemetry, LIE_DOWN_HEIGHT};
+pub use pilot::{GaitsWalked, HeightBySpeed, Phase, Pilot, PilotConfig, PilotTelemetry, LIE_DOWN_HEIGHT};
 pub use safety::{readings, Fault, SafetyLimits, JOINT_NAMES};
 pub use strategy::MapStrategy;

@@ -36,7 +36,15 @@ fn runs_the_gait_transition_sequence_of_fig_5a() {
     let (daemon, served) = local::run(config, ServeConfig::default());
     assert!(!daemon.fault, "{}", daemon.exit);
     assert!(!served.fell, "{:?}", served.fall);
-    assert_eq!(daemon.gaits_walked, ["walk", "trot", "trot-run"], "every gait of the sequence was reached");
+    // Each gait of the sequence in its order, from its switch time plus the transition (the switch waits
+    // for the phase to line up, then blends over at most a gait cycle).
+    let walked: Vec<(&str, f64)> = daemon.gaits_walked.iter().map(|w| (w.gait.as_str(), w.from)).collect();
+    eprintln!("gaits walked: {walked:?}");
+    let names: Vec<&str> = walked.iter().map(|w| w.0).collect();
+    assert_eq!(names, ["trot", "walk", "trot", "trot-run"], "the sequence's gaits in its order");
+    for ((_, from), at) in walked.iter().zip([0.0, 4.0, 8.0, 12.0]) {
+        assert!(*from >= at && *from <= at + 1.0, "{walked:?}: a gait held from {from:.2} s for a switch at {at} s");
+    }
 }
 
 #[test]
@@ -55,6 +63,21 @@ fn lost_low_state_means_damping_within_50_ms_and_a_fault_exit() {
     assert!(ms >= 50.0, "damping {ms:.1} ms after the last LowState: not before the timeout");
 }
 
+/// In lock-step a server that goes silent (here: it stops serving 6 s in) is a lost robot too: after
+/// the lock-step wait (2 s of wall time) the daemon faults, damps for its hold and exits, without
+/// waiting that long again for each period of the hold (250 periods: over 8 minutes).
+#[test]
+fn in_lock_step_a_silent_server_means_a_fault_exit_after_the_damping_hold() {
+    let config = local::scripted(GaitId::Trot, 0.5, 30.0);
+    let started = std::time::Instant::now();
+    let (daemon, served) = local::run(config, ServeConfig { duration: Some(6.0), ..ServeConfig::default() });
+    let took = started.elapsed().as_secs_f64();
+    eprintln!("silent after {:.1} s of simulation: {} after {took:.1} s of wall time", served.log.last().map_or(0.0, |s| s.t), daemon.exit);
+    assert!(daemon.fault, "the daemon reports a fault: {}", daemon.exit);
+    assert!(daemon.exit.starts_with("no LowState for"), "{}", daemon.exit);
+    assert!(took < 60.0, "the daemon took {took:.0} s to end after its server went silent");
+}
+
 /// A walk commanded from standing: it starts as a trot (the pilot's first second of walking) and
 /// turns into the walk, and at 0.5 m/s the body is carried at the Go2's slow height (COM 0.31 m).
 #[test]
@@ -62,7 +85,9 @@ fn walks_at_0_5_m_s_from_a_trot_start_with_the_body_carried_at_the_slow_height()
     let (daemon, served) = local::run(local::scripted(GaitId::Walk, 0.5, 10.0), ServeConfig::default());
     assert!(!daemon.fault, "{}", daemon.exit);
     assert!(!served.fell, "{:?}", served.fall);
-    assert_eq!(daemon.gaits_walked, ["walk", "trot"], "a trot first, then the walk");
+    let walked: Vec<(&str, f64)> = daemon.gaits_walked.iter().map(|w| (w.gait.as_str(), w.from)).collect();
+    assert_eq!(walked.iter().map(|w| w.0).collect::<Vec<_>>(), ["trot", "walk"], "a trot first, then the walk: {walked:?}");
+    assert!(walked[1].1 >= 1.0 && walked[1].1 <= 2.5, "the walk from {:.2} s: the trot holds the first second", walked[1].1);
     let v = local::mean_speed(&served.log, WALK_STARTS + 4.0, WALK_STARTS + 10.0);
     assert!((v - 0.5).abs() <= 0.05, "true mean speed {v:.3} m/s for a 0.5 m/s walk");
     let model = quadgait_control::ControllerModel::new(&quadgait_model::RobotModel::go2(), quadgait_control::ControllerConfig::default()).unwrap();

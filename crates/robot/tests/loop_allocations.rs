@@ -72,5 +72,6 @@ fn the_loop_allocates_nothing_after_start_up() {
     let periods = COUNTED_PERIODS.load(Ordering::SeqCst);
     assert!(periods > 8000, "counted {periods} periods");
     assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), 0, "heap allocations in {periods} loop periods");
-    assert_eq!(daemon.gaits_walked, ["trot", "bound", "trot-run"]);
+    let walked: Vec<&str> = daemon.gaits_walked.iter().map(|w| w.gait.as_str()).collect();
+    assert_eq!(walked, ["trot", "bound", "trot", "trot-run"], "the sequence's gaits in its order");
 }

@@ -16,6 +16,9 @@ use lockstep::PERIOD as DT;
 fn the_body_rises_smoothly_after_the_take_over_and_lies_down_to_the_crouch_under_the_controller() {
     let model = RobotModel::go2();
     let config = PilotConfig::at_rate(1.0 / DT);
+    // The controller's heights are the COM's; the base sits com_in_base.z lower.
+    let com_in_base = quadgait_control::ControllerModel::new(&model, config.controller).unwrap().com_in_base.z;
+    let stand_base = config.body_height.at(0.0) - com_in_base;
     let mut mpc = ThreadedMpc::start(config.controller.mpc, true, None).unwrap();
     let mut pilot = Pilot::new(&model, config, None).unwrap();
     let mut server = SimServer::new(&model, ServeConfig::default()).unwrap();
@@ -34,7 +37,8 @@ fn the_body_rises_smoothly_after_the_take_over_and_lies_down_to_the_crouch_under
     let fastest = heights.windows(26).map(|w| (w[25] - w[0]) / (25.0 * DT)).fold(f64::MIN, f64::max);
     assert!(fastest < 0.2, "the body rose at up to {fastest:.2} m/s after the take-over");
     let standing = *heights.last().unwrap();
-    assert!(standing - start > 0.05, "the body rose from {start:.3} m to {standing:.3} m only");
+    eprintln!("took over at {start:.3} m, standing at {standing:.3} m (expected {stand_base:.3} m)");
+    assert!((standing - stand_base).abs() <= 0.01, "the body rose from {start:.3} m to {standing:.3} m; standing puts the base at {stand_base:.3} m");
     // Lying down: the controller lowers the body to the crouch, then the motors hold it.
     pilot.act(Action::Stop);
     let mut lowest = f64::MAX;
@@ -48,7 +52,9 @@ fn the_body_rises_smoothly_after_the_take_over_and_lies_down_to_the_crouch_under
     }
     let lying = server.truth().base_position.z;
     assert!(!server.summary().fell, "{:?}", server.summary().fall);
-    // The base sits a little above the COM height the crouch is defined by, and stays there (held).
-    assert!((lying - LIE_DOWN_HEIGHT).abs() < 0.04, "lying at {lying:.3} m for a crouch of {LIE_DOWN_HEIGHT} m (COM)");
+    // The base sits where the crouch's COM height puts it, and stays there (held).
+    let lying_base = LIE_DOWN_HEIGHT - com_in_base;
+    eprintln!("lying at {lying:.3} m (expected {lying_base:.3} m), lowest {lowest:.3} m");
+    assert!((lying - lying_base).abs() <= 0.01, "lying at {lying:.3} m; a crouch of {LIE_DOWN_HEIGHT} m (COM) puts the base at {lying_base:.3} m");
     assert!(lying - lowest < 0.01, "sagged to {lowest:.3} m and came back to {lying:.3} m");
 }

@@ -21,7 +21,7 @@ mod config;
 mod phase;
 
 pub use config::{HeightBySpeed, PilotConfig};
-pub use phase::{Phase, PilotTelemetry};
+pub use phase::{GaitsWalked, Phase, PilotTelemetry};
 
 /// The height the body is lowered to when the robot lies down (m, COM over the ground): knees bent
 /// to about thigh 1.05 / calf −2.1 rad, the body clear of the ground. (unitree_mujoco's
@@ -527,7 +527,7 @@ impl Pilot {
         t.speed_command = self.controller.speed_command();
         t.gait = self.estimating.then(|| self.controller.scheduler().gait());
         if self.phase == Phase::Walk && self.controller.scheduler().action().is_none() {
-            t.gaits_walked |= 1 << self.controller.scheduler().gait().index();
+            t.gaits_walked.note(self.controller.scheduler().gait(), self.time - self.walk_start);
         }
         t.saturated = self.controller.telemetry().saturated.count_ones();
         if self.estimating {

@@ -4,6 +4,7 @@ use quadgait_gait_core::GaitId;
 use quadgait_model::{JOINT_COUNT, LEG_COUNT};
 use serde::Serialize;
 
+
 /// Where the pilot is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -68,8 +69,8 @@ pub struct PilotTelemetry {
     pub battery_energy: f64,
     /// Torques that hit a limit this period.
     pub saturated: u32,
-    /// The gaits walked so far (bit `GaitId::index()`).
-    pub gaits_walked: u8,
+    /// The gaits walked so far, in order.
+    pub gaits_walked: GaitsWalked,
     /// Estimated base orientation (w, x, y, z).
     pub orientation: [f64; 4],
     /// Joint angles as read (rad).
@@ -86,4 +87,69 @@ pub struct PilotTelemetry {
     pub accelerometer: [f64; 3],
     /// The IMU's angular velocity as read (rad/s, IMU frame).
     pub gyroscope: [f64; 3],
+}
+
+/// The gaits walked, in the order they were walked: a gait is entered once it is held outside a
+/// transition for a period, and again only after another gait. Fixed-size (the loop does not
+/// allocate): past [`GaitsWalked::CAPACITY`] entries, further gaits are counted, not kept.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct GaitsWalked {
+    entries: [Option<(GaitId, f64)>; GaitsWalked::CAPACITY],
+    len: usize,
+    current: Option<GaitId>,
+    dropped: u32,
+}
+
+impl GaitsWalked {
+    /// The entries kept.
+    pub const CAPACITY: usize = 16;
+
+    /// Notes that `gait` is walked at walk time `at` (s); a gait already last in the list is not repeated.
+    pub fn note(&mut self, gait: GaitId, at: f64) {
+        if self.current == Some(gait) {
+            return;
+        }
+        self.current = Some(gait);
+        if self.len < Self::CAPACITY {
+            self.entries[self.len] = Some((gait, at));
+            self.len += 1;
+        } else {
+            self.dropped += 1;
+        }
+    }
+
+    /// The gait walked last.
+    pub fn last(&self) -> Option<GaitId> {
+        self.current
+    }
+
+    /// The gaits in order, each with the walk time (s) it began.
+    pub fn iter(&self) -> impl Iterator<Item = (GaitId, f64)> + '_ {
+        self.entries[..self.len].iter().flatten().copied()
+    }
+
+    /// Gaits entered after the list was full.
+    pub fn dropped(&self) -> u32 {
+        self.dropped
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gaits_are_kept_in_order_a_repeat_only_after_another_gait() {
+        let mut w = GaitsWalked::default();
+        for (g, t) in [(GaitId::Trot, 0.0), (GaitId::Trot, 0.1), (GaitId::Walk, 4.2), (GaitId::Trot, 8.3), (GaitId::TrotRun, 12.1)] {
+            w.note(g, t);
+        }
+        let got: Vec<_> = w.iter().collect();
+        assert_eq!(got, [(GaitId::Trot, 0.0), (GaitId::Walk, 4.2), (GaitId::Trot, 8.3), (GaitId::TrotRun, 12.1)]);
+        for i in 0..40 {
+            w.note(if i % 2 == 0 { GaitId::Bound } else { GaitId::Trot }, 20.0 + i as f64);
+        }
+        assert_eq!(w.iter().count(), GaitsWalked::CAPACITY);
+        assert_eq!(w.dropped(), 40 - (GaitsWalked::CAPACITY as u32 - 4));
+    }
 }
