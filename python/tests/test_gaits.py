@@ -15,15 +15,25 @@ def test_the_five_gaits_with_their_spec_parameters():
     assert all(0 < g["duty_factor"] < 1 and g["period"] > 0 for g in table.values())
 
 
-def test_fsm_paths_follow_the_table_and_never_join_run_and_trot_run():
-    for a in ["walk", "trot", "bound", "run", "trot-run"]:
-        for b in ["walk", "trot", "bound", "run", "trot-run"]:
-            path = quadgait.fsm_path(a, b)
-            assert path[0] == a and path[-1] == b
-            assert len(path) <= 4, "at most three actions"
-            for x, y in zip(path, path[1:]):
-                assert {x, y} != {"run", "trot-run"}, f"{a} → {b}: {path}"
-    assert quadgait.fsm_path("trot", "trot") == ["trot"]
+# SPEC §4's table of transitions: the actions a_ij the FSM answers event E_j with in state i, written
+# out here as the gaits they pass through (a_ii: stay).
+GAITS = ["walk", "trot", "bound", "run", "trot-run"]
+ACTIONS = {
+    "walk": ["a00", "a01", "a01 a12", "a01 a12 a23", "a01 a14"],
+    "trot": ["a10", "a11", "a12", "a12 a23", "a14"],
+    "bound": ["a21 a10", "a21", "a22", "a23", "a21 a14"],
+    "run": ["a32 a21 a10", "a32 a21", "a32", "a33", "a32 a21 a14"],
+    "trot-run": ["a41 a10", "a41", "a41 a12", "a41 a12 a23", "a44"],
+}
+
+
+def test_fsm_paths_are_the_spec_table_of_transitions():
+    for a in GAITS:
+        for b, actions in zip(GAITS, ACTIONS[a]):
+            steps = [(GAITS[int(x[1])], GAITS[int(x[2])]) for x in actions.split()]
+            expected = [a] + [to for frm, to in steps if frm != to]
+            assert quadgait.fsm_path(a, b) == expected, f"{a} → {b}: {actions}"
+            assert {"run", "trot-run"} not in [set(p) for p in zip(expected, expected[1:])]
 
 
 def test_unknown_gait_names_raise_value_error_listing_the_valid_ones():

@@ -52,7 +52,7 @@ def test_sigint_interrupts_a_local_sweep():
         import sys, quadgait
         print("started", flush=True)
         try:
-            quadgait.sweep(speeds=[1.0], gaits=["trot"], terrains=["flat"], reps=8, duration=60.0, jobs=2)
+            quadgait.sweep(speeds=[1.0], gaits=["trot"], terrains=["flat"], reps=4, duration=600.0, jobs=2)
         except KeyboardInterrupt:
             print("interrupted", flush=True)
             sys.exit(3)
@@ -60,9 +60,12 @@ def test_sigint_interrupts_a_local_sweep():
     child = _child(script)
     assert child.stdout.readline().strip() == "started"
     time.sleep(1.0)
+    sent = time.time()
     os.kill(child.pid, signal.SIGINT)
-    out, _ = child.communicate(timeout=60)
+    out, _ = child.communicate(timeout=120)
     assert child.returncode == 3 and "interrupted" in out
+    # Each trial is 600 s of simulation (a minute or more of computing): the trials in flight stop too.
+    assert time.time() - sent < 10.0, "KeyboardInterrupt stops the trials in flight, not after them"
 
 
 def test_the_gil_is_released_while_rust_simulates():

@@ -51,13 +51,23 @@ def test_a_dask_local_cluster_on_localhost_gives_the_same_rows(local):
 def test_a_map_from_the_sweep_and_the_strategy_table(local):
     m = quadgait.build_map(local)
     assert m.speeds == [0.5, 1.2]
-    assert {row[0] for row in m.rows} == {"flat", "slope"}
-    assert all(g in ("trot", "trot-run") for _, _, gaits in m.rows for g in gaits)
+    # Each entry is the gait of lowest mean J_e = c·STB + (1 − c)·CoT at its speed (SPEC §6), computed
+    # here from the rows; the two gaits differ in J_e enough to tell (no near-tie decides the check).
+    means = local.assign(terrain=local["terrain"].str.split(":").str[0]).groupby(["terrain", "speed", "gait"])[["cot", "stb"]].mean()
+    assert {(t, c) for t, c, _ in m.rows} == {(t, c) for t in ("flat", "slope") for c in (0.1, 0.3, 0.5, 0.7, 0.9)}
+    for terrain, c, gaits in m.rows:
+        for speed, gait in zip(m.speeds, gaits):
+            j = {g: c * means.loc[(terrain, speed, g), "stb"] + (1 - c) * means.loc[(terrain, speed, g), "cot"] for g in ("trot", "trot-run")}
+            assert gait == min(j, key=j.get), f"{terrain} c={c} at {speed} m/s: the map says {gait}, J_e {j}"
+            assert m.lookup(terrain, c, speed) == gait
     table = quadgait.strategy(m, course="flat-slope", runs=1, sweep=local)
     assert list(table["method"]) == ["trot", "trot-run", "Wang's method", "multi-gait c=0.1", "multi-gait c=0.3", "multi-gait c=0.5", "multi-gait c=0.7", "multi-gait c=0.9"]
     for q in ("cot", "stb", "j_e"):
         assert (table[f"{q}_low"] <= table[q]).all() and (table[q] <= table[f"{q}_high"]).all(), q
-    assert ((table["success_low"] <= table["successes"] / table["runs"]) & (table["successes"] / table["runs"] <= table["success_high"])).all()
+    # One run each on the same course and speed: every fixed gait and every map method walked it, and a
+    # method's J_e is c·STB + (1 − c)·CoT of its own run (c = 0.5 for the fixed gaits' and Wang's J_e).
+    assert (table["successes"] == 1).all(), table[["method", "successes"]]
+    assert table["j_e"].to_numpy() == pytest.approx((0.5 * table["stb"] + 0.5 * table["cot"]).to_numpy(), rel=1e-9)
     assert (table["runs"] == 1).all()
     assert len(table.attrs["runs"]) == 8 and len(table.attrs["speeds"]) == 1
     assert table.attrs["strategy"] == "multi-gait c=0.5" and len(table.attrs["comparisons"]) == 7
