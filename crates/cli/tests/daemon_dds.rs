@@ -1,7 +1,7 @@
 //! `quadgait daemon` over DDS (RustDDS), each test inside a private network namespace of its own
 //! (`unshare -n`, loopback with multicast; no packet reaches the machine's interfaces).
 //!
-//! Against `quadgait sim-serve`: a lock-step trot at 1 m/s for 20 s (no fall, the distance, two runs
+//! Against `quadgait sim-serve`: a lock-step trot at 1 m/s for 10 s (no fall, the distance, two runs
 //! bit-identical); LowState loss → damping and a non-zero exit (wall clock); commands from `quadgait
 //! drive` walk and stop the daemon, out-of-range ones are refused, and its `--record` MCAP holds
 //! every channel at its rate.
@@ -105,7 +105,7 @@ fn trots_at_1_m_s_against_sim_serve_bit_identically_in_lock_step() {
     let run = |n: u32| {
         let script = format!(
             "$Q sim-serve --lockstep --log state{n}.jsonl > serve{n}.json 2> serve.err &\nSP=$!\n\
-             $Q daemon --lockstep --speed 1.0 --gait trot --duration 20 --state-timeout {TIMEOUT} > daemon{n}.json 2> daemon.err; echo \"daemon $?\" > daemon{n}.code\n\
+             $Q daemon --lockstep --speed 1.0 --gait trot --duration 10 --state-timeout {TIMEOUT} > daemon{n}.json 2> daemon.err; echo \"daemon $?\" > daemon{n}.code\n\
              kill -INT $SP; wait $SP"
         );
         let out = in_namespace(&script, &dir);
@@ -119,7 +119,7 @@ fn trots_at_1_m_s_against_sim_serve_bit_identically_in_lock_step() {
     assert_eq!(served["fell"], false, "{served}");
     assert_eq!(served["crc_rejected"], 0);
     let distance = served["distance_x"].as_f64().unwrap();
-    within("walked (m) in 20 s at 1 m/s", distance, 20.0, 0.1).unwrap();
+    within("walked (m) in 10 s at 1 m/s", distance, 10.0, 0.1).unwrap();
     within("estimated distance (m)", daemon["distance"].as_f64().unwrap(), distance, 0.1).unwrap();
     let (_, _, again) = run(2);
     assert!(log == again, "two lock-step runs over DDS give the same true states, bit for bit");

@@ -5,70 +5,11 @@ use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
+#[path = "../../../tests/support/figure.rs"]
+mod figure;
+
 fn quadgait(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_quadgait")).args(args).output().expect("run quadgait")
-}
-
-#[test]
-fn reproduce_quick_writes_every_figure_and_table_and_a_second_run_resumes() {
-    let out = std::env::temp_dir().join(format!("quadgait-reproduce-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let first = quadgait(&["reproduce", "--quick", "--out", out.to_str().unwrap(), "--json"]);
-    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
-    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    for needle in ["Fig. 5", "Fig. 6", "Fig. 7", "Table I", "paper CoT", "continuous-slope", "up-down", "holds", "95 % CI", "speed-profile", "Acceptance on every course"] {
-        assert!(report.contains(needle), "report.md lacks '{needle}'");
-    }
-    for f in ["fig5a.png", "fig5b.png", "fig6.png", "fig7.png", "map.json", "map-inclines.json", "strategy/flat-slope.png", "strategy/flat-slope.csv", "strategy/up-down.json", "strategy/speed-profile.json", "strategy/friction-change.png", "sweep/results.jsonl", "sweep-inclines/results.jsonl"] {
-        assert!(out.join(f).exists(), "{f} missing");
-    }
-    // The default world, named in every file: the Go2's motors on estimated state.
-    let findings: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("findings.json")).unwrap()).unwrap();
-    assert_eq!(findings["world"], "go2 / mechanical / estimated");
-    let strategy: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("strategy/up-down.json")).unwrap()).unwrap();
-    assert_eq!(strategy["state"], "estimated");
-    let map: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("map.json")).unwrap()).unwrap();
-    assert_eq!(map["source"]["state"], "estimated");
-    assert!(report.contains("on estimated state"), "report.md does not say its state");
-    // Every course run is on held-out evaluation seeds, the held-out family among them.
-    assert!(report.contains("held-out evaluation seeds") && report.contains("The held-out family of random courses") && report.contains("| held-out family (2 random courses) |"), "report.md lacks the held-out runs");
-    for name in ["flat-slope", "up-down", "speed-profile", "friction-change", "random-7345000", "random-7345001"] {
-        let runs: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join(format!("strategy/{name}.json"))).unwrap()).unwrap();
-        let seeds: Vec<u64> = runs["runs"].as_array().unwrap().iter().map(|r| r["seed"].as_u64().unwrap()).collect();
-        assert!(!seeds.is_empty() && seeds.iter().all(|s| (7_340_000..7_350_000).contains(s)), "{name}: run seeds {seeds:?}");
-    }
-    // `quadgait map --inclines` on the same sweeps builds the same incline map.
-    let mut crossings: Vec<String> = std::fs::read_dir(out.join("sweep-crossings")).unwrap().map(|e| e.unwrap().path().display().to_string()).collect();
-    crossings.sort();
-    let inclines = std::iter::once(out.join("sweep-inclines").display().to_string()).chain(crossings).collect::<Vec<_>>().join(",");
-    let rebuilt = out.join("rebuilt-map-inclines.json");
-    let built = quadgait(&["map", "--sweep", out.join("sweep").to_str().unwrap(), "--inclines", &inclines, "--out", rebuilt.to_str().unwrap()]);
-    assert!(built.status.success(), "{}", String::from_utf8_lossy(&built.stderr));
-    assert!(String::from_utf8_lossy(&built.stdout).contains("+12.0° c = 0.5: "), "{}", String::from_utf8_lossy(&built.stdout));
-    let read = |f: &str| -> serde_json::Value { serde_json::from_str(&std::fs::read_to_string(out.join(f)).unwrap()).unwrap() };
-    let (theirs, ours) = (read("map-inclines.json"), read("rebuilt-map-inclines.json"));
-    for key in ["inclines", "speeds", "coefficients", "rows"] {
-        assert_eq!(theirs[key], ours[key], "map --inclines differs from reproduce's map in {key}");
-    }
-    assert_eq!(theirs["source"]["fallbacks"], ours["source"]["fallbacks"]);
-    let csv = std::fs::read_to_string(out.join("strategy/flat-slope.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 10, "a header, Table I's eight methods, fixed bound and quadgait's strategy");
-    // Everything is kept: the second run only rewrites the report.
-    let t0 = std::time::Instant::now();
-    let second = quadgait(&["reproduce", "--quick", "--out", out.to_str().unwrap(), "--json"]);
-    assert!(second.status.success());
-    let v: serde_json::Value = serde_json::from_slice(&second.stdout).unwrap();
-    assert!(v["findings"].as_u64().unwrap() >= 10);
-    assert!(t0.elapsed().as_secs_f64() < 10.0, "the resumed run redid work: {:?}", t0.elapsed());
-    // On the development seeds (the same sweeps, resumed): the courses on run seeds from 0, no family.
-    let development = quadgait(&["reproduce", "--quick", "--development", "--out", out.to_str().unwrap(), "--json"]);
-    assert!(development.status.success(), "{}", String::from_utf8_lossy(&development.stderr));
-    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(report.contains("on the development seeds") && !report.contains("The held-out family of random courses") && report.contains("reproduce --quick --development"), "report.md of --development");
-    let runs: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("strategy/flat-slope.json")).unwrap()).unwrap();
-    let seeds: Vec<u64> = runs["runs"].as_array().unwrap().iter().map(|r| r["seed"].as_u64().unwrap()).collect();
-    assert!(!seeds.is_empty() && seeds.iter().all(|s| *s < 3), "development run seeds {seeds:?}");
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -140,8 +81,105 @@ fn exit_code(mut child: Child) -> Option<i32> {
     }
 }
 
+/// Every JSON Lines file of finished trials and runs under `dir`, with its contents (each trial's line
+/// holds the wall time it took: a trial run again differs there).
+fn results_files(dir: &Path) -> Vec<(std::path::PathBuf, String)> {
+    let mut found = Vec::new();
+    let mut folders = vec![dir.to_path_buf()];
+    while let Some(folder) = folders.pop() {
+        for entry in std::fs::read_dir(&folder).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                folders.push(path);
+            } else if path.extension().is_some_and(|e| e == "jsonl") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                found.push((path, text));
+            }
+        }
+    }
+    found.sort();
+    found
+}
+
+/// What a finished `reproduce --quick` in `out` must hold, on the held-out evaluation seeds; then a second
+/// run that only rewrites the report, and the development variant on the same sweeps.
+fn check_quick_reproduction(out: &Path) {
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for needle in ["Fig. 5", "Fig. 6", "Fig. 7", "Table I", "paper CoT", "continuous-slope", "up-down", "holds", "95 % CI", "speed-profile", "Acceptance on every course"] {
+        assert!(report.contains(needle), "report.md lacks '{needle}'");
+    }
+    for f in ["fig5a.png", "fig5b.png", "fig6.png", "fig7.png", "strategy/flat-slope.png", "strategy/friction-change.png"] {
+        figure::assert_figure(&out.join(f));
+    }
+    for f in ["map.json", "map-inclines.json", "strategy/up-down.json", "strategy/speed-profile.json"] {
+        let text = std::fs::read_to_string(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        serde_json::from_str::<serde_json::Value>(&text).unwrap_or_else(|e| panic!("{f}: {e}"));
+    }
+    // The sweeps: a header naming the format, then every line a finished trial with its CoT and STB.
+    for f in ["sweep/results.jsonl", "sweep-inclines/results.jsonl"] {
+        let text = std::fs::read_to_string(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        let mut lines = text.lines().map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap_or_else(|e| panic!("{f}: {e}: {l}")));
+        assert_eq!(lines.next().map(|h| h["format"].clone()), Some(serde_json::json!("quadgait-sweep")), "{f}: its header");
+        let trials: Vec<serde_json::Value> = lines.collect();
+        assert!(trials.len() >= 10, "{f}: {} trials", trials.len());
+        for t in &trials {
+            assert!(t["cot"].as_f64().is_some_and(|c| c > 0.0) && t["stb"].as_f64().is_some_and(|s| s > 0.0), "{f}: {t}");
+        }
+    }
+    // The default world, named in every file: the Go2's motors on estimated state.
+    let findings: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("findings.json")).unwrap()).unwrap();
+    assert_eq!(findings["world"], "go2 / mechanical / estimated");
+    let strategy: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("strategy/up-down.json")).unwrap()).unwrap();
+    assert_eq!(strategy["state"], "estimated");
+    let map: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("map.json")).unwrap()).unwrap();
+    assert_eq!(map["source"]["state"], "estimated");
+    assert!(report.contains("on estimated state"), "report.md does not say its state");
+    // Every course run is on held-out evaluation seeds, the held-out family among them.
+    assert!(report.contains("held-out evaluation seeds") && report.contains("The held-out family of random courses") && report.contains("| held-out family (2 random courses) |"), "report.md lacks the held-out runs");
+    for name in ["flat-slope", "up-down", "speed-profile", "friction-change", "random-7345000", "random-7345001"] {
+        let runs: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join(format!("strategy/{name}.json"))).unwrap()).unwrap();
+        let seeds: Vec<u64> = runs["runs"].as_array().unwrap().iter().map(|r| r["seed"].as_u64().unwrap()).collect();
+        assert!(!seeds.is_empty() && seeds.iter().all(|s| (7_340_000..7_350_000).contains(s)), "{name}: run seeds {seeds:?}");
+    }
+    // `quadgait map --inclines` on the same sweeps builds the same incline map.
+    let mut crossings: Vec<String> = std::fs::read_dir(out.join("sweep-crossings")).unwrap().map(|e| e.unwrap().path().display().to_string()).collect();
+    crossings.sort();
+    let inclines = std::iter::once(out.join("sweep-inclines").display().to_string()).chain(crossings).collect::<Vec<_>>().join(",");
+    let rebuilt = out.join("rebuilt-map-inclines.json");
+    let built = quadgait(&["map", "--sweep", out.join("sweep").to_str().unwrap(), "--inclines", &inclines, "--out", rebuilt.to_str().unwrap()]);
+    assert!(built.status.success(), "{}", String::from_utf8_lossy(&built.stderr));
+    assert!(String::from_utf8_lossy(&built.stdout).contains("+12.0° c = 0.5: "), "{}", String::from_utf8_lossy(&built.stdout));
+    let read = |f: &str| -> serde_json::Value { serde_json::from_str(&std::fs::read_to_string(out.join(f)).unwrap()).unwrap() };
+    let (theirs, ours) = (read("map-inclines.json"), read("rebuilt-map-inclines.json"));
+    for key in ["inclines", "speeds", "coefficients", "rows"] {
+        assert_eq!(theirs[key], ours[key], "map --inclines differs from reproduce's map in {key}");
+    }
+    assert_eq!(theirs["source"]["fallbacks"], ours["source"]["fallbacks"]);
+    let csv = std::fs::read_to_string(out.join("strategy/flat-slope.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 10, "a header, Table I's eight methods, fixed bound and quadgait's strategy");
+    // Everything is kept: the second run only rewrites the report, and runs no trial again.
+    let results = results_files(out);
+    assert!(results.len() >= 10, "{} results files", results.len());
+    let second = quadgait(&["reproduce", "--quick", "--out", out.to_str().unwrap(), "--json"]);
+    assert!(second.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&second.stdout).unwrap();
+    assert!(v["findings"].as_u64().unwrap() >= 10);
+    assert!(results_files(out) == results, "the resumed run changed finished results (ran trials again)");
+    // On the development seeds (the same sweeps, resumed): the courses on run seeds from 0, no family.
+    let development = quadgait(&["reproduce", "--quick", "--development", "--out", out.to_str().unwrap(), "--json"]);
+    assert!(development.status.success(), "{}", String::from_utf8_lossy(&development.stderr));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("on the development seeds") && !report.contains("The held-out family of random courses") && report.contains("reproduce --quick --development"), "report.md of --development");
+    let runs: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("strategy/flat-slope.json")).unwrap()).unwrap();
+    let seeds: Vec<u64> = runs["runs"].as_array().unwrap().iter().map(|r| r["seed"].as_u64().unwrap()).collect();
+    assert!(!seeds.is_empty() && seeds.iter().all(|s| *s < 3), "development run seeds {seeds:?}");
+}
+
+/// `reproduce --quick` interrupted three ways (SIGINT in the sweep, SIGTERM in the strategy's first course,
+/// kill -9 in a later one), then run to its end: every finished trial and run kept, none redone; then
+/// everything the finished reproduction must hold ([`check_quick_reproduction`]).
 #[test]
-fn reproduce_stops_on_sigint_and_sigterm_keeps_every_finished_trial_and_survives_kill_9() {
+fn reproduce_quick_survives_sigint_sigterm_and_kill_9_and_writes_every_figure_and_table() {
     let out = std::env::temp_dir().join(format!("quadgait-reproduce-signals-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let sweep = out.join("sweep/results.jsonl");
@@ -174,13 +212,13 @@ fn reproduce_stops_on_sigint_and_sigterm_keeps_every_finished_trial_and_survives
 
     let last = quadgait(&["reproduce", "--quick", "--jobs", "2", "--out", out.to_str().unwrap(), "--json"]);
     assert!(last.status.success(), "{}", String::from_utf8_lossy(&last.stderr));
-    assert!(out.join("report.md").exists());
     for (file, kept) in [(&flat_slope, &after_term), (&up_down, &after_kill)] {
         let done = complete_lines(file);
         // Table I's eight methods, fixed bound and quadgait's strategy, three runs each.
         assert_eq!(done.len(), 1 + 10 * 3, "{}: every run once", file.display());
         assert_eq!(&done[..kept.len()], &kept[..], "{}: finished runs kept, not redone", file.display());
     }
+    check_quick_reproduction(&out);
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_file(out.with_extension("log"));
 }

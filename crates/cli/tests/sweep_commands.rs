@@ -1,6 +1,9 @@
 //! `quadgait sweep` and `quadgait map` as a user runs them: bad input, real interruptions of a child
 //! process (SIGINT, SIGTERM, SIGKILL) and resuming.
 
+#[path = "../../../tests/support/figure.rs"]
+mod figure;
+
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -119,6 +122,22 @@ fn a_quick_sweep_makes_a_map_and_its_figures() {
     assert_eq!(v["speeds"], serde_json::json!([0.5, 1.5]));
     assert_eq!(v["entries"].as_array().unwrap().len(), 5, "one row per c on flat");
     for f in ["fig6.png", "fig6.svg", "fig7.png", "fig7.svg"] {
-        assert!(std::fs::metadata(figs.join(f)).unwrap().len() > 1000, "{f}");
+        figure::assert_figure(&figs.join(f));
     }
+}
+
+#[test]
+fn the_figure_check_refuses_a_blank_or_small_image_and_an_svg_with_nothing_drawn() {
+    let dir = temp("figure-check");
+    std::fs::create_dir_all(&dir).unwrap();
+    let blank = dir.join("blank.png");
+    image::RgbImage::from_pixel(800, 600, image::Rgb([255, 255, 255])).save(&blank).unwrap();
+    let small = dir.join("small.png");
+    image::RgbImage::from_fn(100, 80, |x, y| image::Rgb([(x * 2) as u8, (y * 3) as u8, 7])).save(&small).unwrap();
+    let empty = dir.join("empty.svg");
+    std::fs::write(&empty, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"800\" height=\"600\"><rect width=\"800\" height=\"600\" fill=\"white\"/></svg>").unwrap();
+    for path in [&blank, &small, &empty] {
+        assert!(std::panic::catch_unwind(|| figure::assert_figure(path)).is_err(), "{} passed the figure check", path.display());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
