@@ -165,6 +165,8 @@ pub struct DaemonSummary {
     pub pd_limited: u64,
     /// The gaits walked, in order, each from the walk time it was first held outside a transition.
     pub gaits_walked: Vec<WalkedGait>,
+    /// Gaits walked after `gaits_walked` was full (it keeps the first [`crate::GaitsWalked::CAPACITY`]).
+    pub gaits_not_listed: u32,
     /// The recording: samples written and dropped (`None` without `--record`).
     pub record: Option<crate::record::RecordStats>,
 }
@@ -516,6 +518,7 @@ impl Daemon {
                     pd_limited: pilot.pd_limited(),
                     record: recording.then_some(crate::record::RecordStats { written: 0, dropped }),
                     gaits_walked: t.gaits_walked.iter().map(|(gait, from)| WalkedGait { gait: gait.to_string(), from }).collect(),
+                    gaits_not_listed: t.gaits_walked.dropped(),
                 })
             })
             .map_err(|e| DaemonError::Thread(format!("loop thread: {e}")))?;

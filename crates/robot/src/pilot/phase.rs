@@ -4,7 +4,6 @@ use quadgait_gait_core::GaitId;
 use quadgait_model::{JOINT_COUNT, LEG_COUNT};
 use serde::Serialize;
 
-
 /// Where the pilot is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -69,7 +68,8 @@ pub struct PilotTelemetry {
     pub battery_energy: f64,
     /// Torques that hit a limit this period.
     pub saturated: u32,
-    /// The gaits walked so far, in order.
+    /// The gaits walked so far, in order (in the daemon's summary, not in each period's record).
+    #[serde(skip)]
     pub gaits_walked: GaitsWalked,
     /// Estimated base orientation (w, x, y, z).
     pub orientation: [f64; 4],
@@ -92,7 +92,7 @@ pub struct PilotTelemetry {
 /// The gaits walked, in the order they were walked: a gait is entered once it is held outside a
 /// transition for a period, and again only after another gait. Fixed-size (the loop does not
 /// allocate): past [`GaitsWalked::CAPACITY`] entries, further gaits are counted, not kept.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GaitsWalked {
     entries: [Option<(GaitId, f64)>; GaitsWalked::CAPACITY],
     len: usize,
@@ -116,11 +116,6 @@ impl GaitsWalked {
         } else {
             self.dropped += 1;
         }
-    }
-
-    /// The gait walked last.
-    pub fn last(&self) -> Option<GaitId> {
-        self.current
     }
 
     /// The gaits in order, each with the walk time (s) it began.
