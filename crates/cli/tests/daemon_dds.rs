@@ -12,7 +12,8 @@
 //! and the estimated distance within 10 % of the true one. One real-time run (stand, trot 0.5 m/s,
 //! the simulator and the daemon on a core each) checks the loop itself: LowCmds delivered, period and
 //! jitter percentiles. It is skipped, with the measurement, where `quadgait bench wake` finds that the
-//! machine does not wake a thread on time; never passed.
+//! machine does not wake a thread on time, `bench mpc` that its cores are slow, or a short run that
+//! the simulator's readings reach the loop late; never passed.
 //!
 //! Where `unshare -n`, Unitree's SDK or the Python with mujoco and cyclonedds are absent, a test is
 //! skipped (a failure under `CI=true`: `.ci/run` installs them; `tests/support/skip.rs`).
@@ -431,6 +432,18 @@ const UNFIT_LATE_SHARE: f64 = 0.01;
 /// unitree_mujoco's Python bridge falls behind: docs/daemon.md).
 const UNFIT_MPC_MEDIAN_MS: f64 = 1.0;
 
+/// The 99th percentile of the readings' age in the daemon's loop (its summary's `state_age`, ms) over
+/// 4 s of headless.py and the daemon waiting and standing up, just before the real-time run, above which
+/// the simulator does not serve the robot's rate, and the real-time test is skipped with that
+/// measurement. The Go2 publishes a LowState every 2 ms, so a reading is at most about 2 ms old;
+/// twice that is allowed. unitree_mujoco's bridge publishes from Python threads that wait
+/// for the interpreter's lock while the physics holds it: on a 2-core VM where `bench mpc` gave 0.85
+/// ms, a new reading came in 40–72 % of the periods of a trot, p99 8–23 ms old (5.9–6.8 ms over this
+/// measurement's stand-up), and the daemon's trot faulted in 6 of 16 real-time runs (a calf out of its
+/// range, the estimate off by up to 0.15 m in height), where in lock-step, a new reading every period,
+/// it trots (docs/daemon.md).
+const UNFIT_STATE_AGE_P99_MS: f64 = 4.0;
+
 /// The loop rate of the real-time run (Hz): unitree_mujoco's bridge decodes every LowCmd in Python
 /// (about 0.5 ms each); at 500 Hz it takes most of a core and its physics stalls, at 333 Hz about
 /// two thirds (docs/daemon.md).
@@ -446,15 +459,16 @@ const MAX_OVERRUN_SHARE: f64 = 0.01;
 
 /// The daemon against unitree_mujoco in real time, a core each: it stands, trots 0.5 m/s for 10 s,
 /// stops and lies down with no fall and no fault, and its loop holds the bounds above. Skipped, with
-/// the measurement, where `bench wake` finds the machine waking threads late ([`UNFIT_LATE_SHARE`])
-/// or `bench mpc` finds its cores slow ([`UNFIT_MPC_MEDIAN_MS`]), both measured first.
+/// the measurement, where `bench wake` finds the machine waking threads late ([`UNFIT_LATE_SHARE`]),
+/// `bench mpc` finds its cores slow ([`UNFIT_MPC_MEDIAN_MS`]) or the simulator's readings reach the
+/// loop late ([`UNFIT_STATE_AGE_P99_MS`]), all measured first.
 #[test]
 fn holds_its_loop_in_real_time_against_unitree_mujoco_trotting_0_5_m_s() {
     let test = "holds_its_loop_in_real_time_against_unitree_mujoco_trotting_0_5_m_s";
     if !private_network(test) {
         return;
     }
-    let Some((_, python)) = unitree(test) else { return };
+    let Some((third_party, python)) = unitree(test) else { return };
     let dir = scratch("wake");
     let out = in_namespace(&format!("{}\n$DAEMON_PIN $Q bench wake --ticks 1000 --json > wake.json\n$DAEMON_PIN $Q bench mpc --json > mpc.json", pin_cores(&python)), &dir);
     let wake = std::fs::read_to_string(dir.join("wake.json")).unwrap_or_else(|e| panic!("bench wake: {e}: {}", show(&out, &dir)));
@@ -470,6 +484,27 @@ fn holds_its_loop_in_real_time_against_unitree_mujoco_trotting_0_5_m_s() {
     }
     if mpc_median > UNFIT_MPC_MEDIAN_MS {
         skip(test, &format!("the machine's cores are too slow to hold real time: bench mpc's N = 10 median on the daemon's core is {mpc_median:.2} ms (at most {UNFIT_MPC_MEDIAN_MS} ms)"), Cause::Machine);
+        return;
+    }
+    // The simulator's pace: headless.py with the daemon waiting and standing up for 4 s, then told to
+    // stop (the summary covers only periods with the simulator publishing).
+    let dir = scratch("serve");
+    let pre = format!(
+        "export PYTHONPATH={tp}/unitree_sdk2_python\n{pins}\n\
+         $SIM_PIN {py} {tp}/unitree_mujoco/headless.py --duration 20 > headless.out 2> headless.err &\nHP=$!\nsleep 1\n\
+         $DAEMON_PIN $Q daemon --rate {REAL_TIME_RATE} --state-timeout {TIMEOUT} --summary pre.json > /dev/null 2> daemon.err &\nDP=$!\n\
+         sleep 4\nkill -INT $DP\nwait $DP\nkill $HP\nwait $HP",
+        tp = third_party.display(),
+        pins = pin_cores(&python),
+        py = python.display(),
+    );
+    let out = in_namespace(&pre, &dir);
+    let pre = std::fs::read_to_string(dir.join("pre.json")).unwrap_or_else(|e| panic!("the simulator's pace: {e}: {}", show(&out, &dir)));
+    let pre: serde_json::Value = serde_json::from_str(&pre).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let age_p99 = pre["state_age"]["p99"].as_f64().expect("the daemon's summary has state_age");
+    if age_p99 > UNFIT_STATE_AGE_P99_MS {
+        skip(test, &format!("the simulator does not serve the Go2's rate: over 4 s of headless.py serving the daemon, its readings were {age_p99:.1} ms old at p99 (at most {UNFIT_STATE_AGE_P99_MS} ms; {} LowStates in {} periods)", pre["states_received"], pre["period"]["count"]), Cause::Machine);
         return;
     }
     let told = 0.5 * breakage().1;
@@ -499,7 +534,7 @@ fn holds_its_loop_in_real_time_against_unitree_mujoco_trotting_0_5_m_s() {
         let walked = run.headless["distance_x"].as_f64().ok_or("no distance_x")?;
         let walk_time = d["walk_time"].as_f64().ok_or("no walk_time")?;
         within("true mean speed (m/s)", walked / walk_time, 0.5, 0.1)?;
-        Ok(format!("delivered {:.1} %, period p99 {p99:.3} ms, jitter p99 {jitter:.3} ms, overruns {}, {walked:.2} m in {walk_time:.2} s; bench wake {wake}", 100.0 * delivered, d["overruns"]))
+        Ok(format!("delivered {:.1} %, period p99 {p99:.3} ms, jitter p99 {jitter:.3} ms, overruns {}, readings p99 {} ms old, {walked:.2} m in {walk_time:.2} s; bench wake {wake}; before the run, readings p99 {age_p99:.1} ms old", 100.0 * delivered, d["overruns"], d["state_age"]["p99"]))
     };
     match verdict() {
         Ok(line) => eprintln!("unitree_mujoco, real time: {line}"),

@@ -70,6 +70,13 @@ pub struct SwingConfig {
     /// flat cell (docs/locomotion.md). Trot-run lifts its legs off stretched far behind, where the
     /// Cartesian law straightens the knee.
     pub laws: [SwingLaw; 5],
+    /// Whether a [`SwingLaw::Joint`] leg's PD runs in its motor drivers: the tick gives each motor the
+    /// targets q*, q̇* and the gains K, D ([`MotorCommand`](crate::MotorCommand)), and the driver closes
+    /// the loop on its own encoder at its own rate, instead of the tick closing it on the measured state.
+    /// A reading that comes late then delays the trajectory, not the feedback. Default false. (Closed
+    /// on a reading up to 16 ms old, as unitree_mujoco's bridge delivers them in real time, the
+    /// daemon's swing calf ran to 30 rad/s and out of its range: docs/daemon.md.)
+    pub on_motors: bool,
 }
 
 impl SwingConfig {
@@ -106,7 +113,7 @@ impl SwingLaw {
 
 impl Default for SwingConfig {
     fn default() -> Self {
-        SwingConfig { apex_height: 0.08, kp: [800.0; 3], kd: [20.0; 3], velocity_feedback: 0.1, max_offset: [0.1, 0.12], laws: [SwingLaw::Cartesian, SwingLaw::Cartesian, SwingLaw::Cartesian, SwingLaw::Cartesian, SwingLaw::JOINT] }
+        SwingConfig { apex_height: 0.08, kp: [800.0; 3], kd: [20.0; 3], velocity_feedback: 0.1, max_offset: [0.1, 0.12], laws: [SwingLaw::Cartesian, SwingLaw::Cartesian, SwingLaw::Cartesian, SwingLaw::Cartesian, SwingLaw::JOINT], on_motors: false }
     }
 }
 

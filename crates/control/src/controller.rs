@@ -8,6 +8,8 @@ use quadgait_model::{Ground, RobotModel, RobotState, JOINT_COUNT, LEG_COUNT};
 use quadgait_mpc::{ConvexMpc, MpcError};
 
 use crate::executor::{InlineMpc, MpcExecutor};
+use crate::legs::SwingCommand;
+use crate::motor::MotorCommand;
 
 use crate::config::{ConfigError, ControllerConfig};
 use crate::model::ControllerModel;
@@ -189,44 +191,69 @@ impl LocomotionController {
         result
     }
 
+    /// [`tick`](Self::tick) as motor commands ([`tick_motors_with`](Self::tick_motors_with), the MPC
+    /// inline).
+    pub fn tick_motors(&mut self, m: &RobotState, ground: &dyn Ground) -> Result<[MotorCommand; JOINT_COUNT], ControlError> {
+        let mut inline = self.mpc.take().expect(INLINE);
+        let result = self.tick_motors_with(m, ground, &mut inline);
+        self.mpc = Some(inline);
+        result
+    }
+
     /// [`tick`](Self::tick) with the MPC solved by `executor` instead of inline. A solution that is not
     /// ready when the tick polls is applied on the tick it arrives (counted in
     /// [`ControllerStats::mpc_late`]); meanwhile the forces of the last plan are kept and no new solve
     /// starts ([`ControllerStats::mpc_skipped`]). An executor that always has the solution at the first
     /// poll gives exactly [`tick`](Self::tick)'s torques.
     pub fn tick_with(&mut self, m: &RobotState, ground: &dyn Ground, executor: &mut dyn MpcExecutor) -> Result<[f64; JOINT_COUNT], ControlError> {
+        let commands = self.tick_motors_with(m, ground, executor)?;
+        Ok(std::array::from_fn(|i| commands[i].torque_at(m.q[i], m.qd[i])))
+    }
+
+    /// [`tick_with`](Self::tick_with) as motor commands: torques, and for a swing leg under
+    /// [`SwingConfig::on_motors`](crate::SwingConfig::on_motors) its joint PD with the leg's gravity hold
+    /// as feed-forward. Each command applies at most its effort limit at the measured joint state; the
+    /// drivers bound what it asks elsewhere. [`tick_with`](Self::tick_with)'s torques are these commands
+    /// at the measured state.
+    pub fn tick_motors_with(&mut self, m: &RobotState, ground: &dyn Ground, executor: &mut dyn MpcExecutor) -> Result<[MotorCommand; JOINT_COUNT], ControlError> {
         if !m.is_finite() {
             return Err(ControlError::NonFiniteMeasurement(m.time));
         }
         let (body, contacts, previous) = self.schedule(m, ground);
         self.plan_forces(m, &body, ground, &contacts, &previous, executor)?;
-        let mut tau = [0.0; JOINT_COUNT];
+        let mut commands = [MotorCommand::default(); JOINT_COUNT];
         let gravity_base = body.r.transpose() * Vector3::new(0.0, 0.0, -self.model.config.gravity);
         for leg in 0..LEG_COUNT {
             // Each leg also holds its own links against gravity (the MPC's forces carry the whole robot).
             let hold = self.model.robot.leg_gravity_torques(leg, m.leg_q(leg), &gravity_base);
-            let leg_tau = hold
-                + match contacts[leg] {
-                    Contact::Stance => self.stance_torques(leg, m, &body),
-                    Contact::Swing => self.swing_torques(leg, m, &body),
-                };
-            for k in 0..3 {
-                tau[3 * leg + k] = leg_tau[k];
-            }
+            let leg_commands: [MotorCommand; 3] = match contacts[leg] {
+                Contact::Stance => {
+                    let tau = hold + self.stance_torques(leg, m, &body);
+                    std::array::from_fn(|k| MotorCommand::torque(tau[k]))
+                }
+                Contact::Swing => match self.swing_command(leg, m, &body) {
+                    SwingCommand::Torque(t) => {
+                        let tau = hold + t;
+                        std::array::from_fn(|k| MotorCommand::torque(tau[k]))
+                    }
+                    SwingCommand::Joint { q, qd, kp, kd } => std::array::from_fn(|k| MotorCommand { tau: hold[k], q: q[k], qd: qd[k], kp: kp[k], kd: kd[k] }),
+                },
+            };
+            commands[3 * leg..3 * leg + 3].copy_from_slice(&leg_commands);
         }
-        self.limit(&mut tau);
+        self.limit(&mut commands, m);
         self.advance()?;
-        Ok(tau)
+        Ok(commands)
     }
 
-    /// Stage **limits**: clamps each torque to its effort limit and notes which were clamped.
-    fn limit(&mut self, tau: &mut [f64; JOINT_COUNT]) {
+    /// Stage **limits**: bounds each command's torque at the measured state to its effort limit and
+    /// notes which were bounded.
+    fn limit(&mut self, commands: &mut [MotorCommand; JOINT_COUNT], m: &RobotState) {
         let s = &mut self.state;
         s.saturated = 0;
-        for (i, (t, limit)) in tau.iter_mut().zip(self.model.effort).enumerate() {
-            if t.abs() > limit {
+        for (i, (c, limit)) in commands.iter_mut().zip(self.model.effort).enumerate() {
+            if c.bound(m.q[i], m.qd[i], limit) {
                 s.saturated |= 1 << i;
-                *t = t.clamp(-limit, limit);
             }
         }
         s.stats.saturated_ticks += u64::from(s.saturated != 0);

@@ -21,8 +21,9 @@ impl LocomotionController {
 
     /// A swing leg follows its trajectory from lift-off to the foothold under its gait's [`SwingLaw`]: a
     /// Cartesian PD in the base frame, τ = Jᵀ(Kp·e + Kd·ė), or a joint PD about the trajectory's inverse
-    /// kinematics.
-    pub(crate) fn swing_torques(&self, leg: usize, m: &RobotState, body: &BodyFrame) -> Vector3<f64> {
+    /// kinematics, evaluated here or (with [`SwingConfig::on_motors`](crate::SwingConfig::on_motors))
+    /// left to the motor drivers.
+    pub(crate) fn swing_command(&self, leg: usize, m: &RobotState, body: &BodyFrame) -> SwingCommand {
         let q = m.leg_q(leg);
         let qd = m.leg_qd(leg);
         let j = &body.kin[leg].jacobian;
@@ -39,7 +40,7 @@ impl LocomotionController {
                 let e = p_des - body.kin[leg].foot;
                 let ev = v_des - j * qd;
                 let f = Vector3::new(s.kp[0] * e.x + s.kd[0] * ev.x, s.kp[1] * e.y + s.kd[1] * ev.y, s.kp[2] * e.z + s.kd[2] * ev.z);
-                j.transpose() * f
+                SwingCommand::Torque(j.transpose() * f)
             }
             SwingLaw::Joint { stiffness, damping } => {
                 let robot = &self.model.robot;
@@ -48,10 +49,22 @@ impl LocomotionController {
                 // q̇* = J⁻¹v* by damped least squares (bounded at a straight leg).
                 let qd_des = damped_least_squares(&inverse.kinematics.jacobian, &v_des, VELOCITY_DAMPING);
                 let (kp, kd) = &self.model.swing_joint_gains[leg];
-                Vector3::from_fn(|k, _| stiffness * kp[k] * (q_des[k] - q[k]) + damping * kd[k] * (qd_des[k] - qd[k]))
+                if s.on_motors {
+                    SwingCommand::Joint { q: q_des, qd: qd_des, kp: kp.map(|k| stiffness * k), kd: kd.map(|k| damping * k) }
+                } else {
+                    SwingCommand::Torque(Vector3::from_fn(|k, _| stiffness * kp[k] * (q_des[k] - q[k]) + damping * kd[k] * (qd_des[k] - qd[k])))
+                }
             }
         }
     }
+}
+
+/// A swing leg's command: torques, or a joint PD for its motor drivers.
+pub(crate) enum SwingCommand {
+    /// Joint torques (hip, thigh, calf; N·m).
+    Torque(Vector3<f64>),
+    /// Target angles (rad) and speeds (rad/s) with their gains (N·m/rad, N·m·s/rad).
+    Joint { q: [f64; 3], qd: Vector3<f64>, kp: [f64; 3], kd: [f64; 3] },
 }
 
 /// Damping λ² (m²) of the least-squares joint velocity of a swing trajectory.

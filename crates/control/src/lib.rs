@@ -2,13 +2,14 @@
 //!
 //! The locomotion controller of quadgait: gait-core's scheduler gives the contact states and the
 //! horizon schedule, the convex MPC gives stance forces, swing legs follow smooth trajectories to
-//! Raibert-style footholds on the ground, and everything becomes twelve joint torques clamped to the
-//! robot's limits.
+//! Raibert-style footholds on the ground, and everything becomes twelve joint torques within the
+//! robot's limits, or twelve [`MotorCommand`]s where a swing leg's joint PD is left to the motor
+//! drivers.
 //!
 //! It knows nothing of any simulator and nothing of the true terrain: a tick reads a
 //! [`RobotState`](quadgait_model::RobotState) (ground truth or an estimate) and a
 //! [`Ground`](quadgait_model::Ground) (a terrain, or a [`GroundPlane`](quadgait_model::GroundPlane)
-//! estimated under the feet) and returns torques. A controller is a [`ControllerModel`], built once
+//! estimated under the feet) and returns torques or motor commands. A controller is a [`ControllerModel`], built once
 //! from a validated [`ControllerConfig`], and a [`ControllerState`] that can be snapshotted and restored.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -22,6 +23,7 @@ mod controller;
 mod executor;
 mod legs;
 mod model;
+mod motor;
 mod plan;
 mod schedule;
 mod state;
@@ -32,5 +34,6 @@ pub use config::{ConfigError, ControllerConfig, InertiaModel, PeriodRule, SwingC
 pub use controller::{ControlError, LocomotionController, Telemetry};
 pub use executor::MpcExecutor;
 pub use model::ControllerModel;
+pub use motor::MotorCommand;
 pub use state::{Command, ControllerSnapshot, ControllerState, ControllerStats, Mode};
 pub use swing::{foothold, swing_point, FootholdInput, SwingPoint};

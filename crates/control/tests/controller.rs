@@ -66,3 +66,40 @@ fn standing_torques_carry_the_weight_within_the_limits() {
     let weight = model.total_mass() * 9.81;
     assert!((total.z - weight).abs() / weight < 0.05, "the feet carry {:.1} N of {:.1} N", total.z, weight);
 }
+
+/// A trot's swing legs under the joint law, closed in the tick or left to the motor drivers: at the
+/// measured state the drivers apply exactly the tick's torques; stance legs stay torques; the swing
+/// legs' commands carry their targets and gains, and away from the measurement they pull back
+/// towards the target (the feedback the drivers close on their own encoders).
+#[test]
+fn a_swing_pd_on_the_motors_applies_the_ticks_torques_at_the_measured_state() {
+    use quadgait_control::{Mode, MotorCommand, SwingConfig, SwingLaw};
+    let model = RobotModel::go2();
+    let m = standing();
+    let controller = |on_motors: bool| {
+        let swing = SwingConfig { laws: [SwingLaw::JOINT; 5], on_motors, ..SwingConfig::default() };
+        let mut c = LocomotionController::new(&model, ControllerConfig { swing, ..ControllerConfig::default() }, GaitId::Trot).unwrap();
+        c.set_mode(Mode::Locomote);
+        c
+    };
+    let (mut in_tick, mut on_motors) = (controller(false), controller(true));
+    let mut swung = 0;
+    for k in 0..150 {
+        let mut s = m;
+        s.time = k as f64 * 0.001;
+        let tau = in_tick.tick(&s, &Terrain::flat()).unwrap();
+        let commands: [MotorCommand; 12] = on_motors.tick_motors(&s, &Terrain::flat()).unwrap();
+        let contacts = on_motors.telemetry().contacts;
+        for i in 0..12 {
+            let at = commands[i].torque_at(s.q[i], s.qd[i]);
+            assert!((at - tau[i]).abs() < 1e-9, "tick {k}, joint {i}: {at} on the motors, {} in the tick", tau[i]);
+            let swing = contacts[i / 3] == quadgait_gait_core::Contact::Swing;
+            assert_eq!(commands[i].kp > 0.0, swing, "tick {k}, joint {i}: gains only on swing legs");
+            if swing && commands[i].kp > 0.0 {
+                swung += 1;
+                assert!(commands[i].torque_at(s.q[i] + 0.05, s.qd[i]) < at, "a joint ahead of the measurement is pulled back");
+            }
+        }
+    }
+    assert!(swung > 100, "the trot swung legs in 150 ticks ({swung} joint-ticks)");
+}

@@ -134,6 +134,10 @@ pub struct DaemonSummary {
     pub jitter: Timing,
     /// Work per period (read, pilot, hand-off).
     pub compute: Timing,
+    /// Age of the reading each period acted on, from its arrival to the period's wake-up (ms; zero in
+    /// lock-step), once the robot is no longer waiting (discovery may pause the stream while it waits):
+    /// how late the robot's sensors reach the loop. The Go2 publishes every 2 ms.
+    pub state_age: Timing,
     /// Periods that ended after the next deadline.
     pub overruns: u64,
     /// Periods skipped after overruns.
@@ -335,6 +339,7 @@ impl Daemon {
                 let mut periods = Histogram::new(Duration::from_micros(5), Duration::from_millis(50));
                 let mut jitter = Histogram::new(Duration::from_micros(1), Duration::from_millis(20));
                 let mut compute = Histogram::new(Duration::from_micros(5), Duration::from_millis(20));
+                let mut state_age = Histogram::new(Duration::from_micros(20), Duration::from_millis(250));
                 let (mut overruns, mut skipped) = (0u64, 0u64);
                 let mut deadline = clock.now_ns();
                 let mut last_wake = 0u64;
@@ -431,6 +436,9 @@ impl Daemon {
                     let stamped = current;
                     last_tick = Some(stamped.state.tick);
                     let age = if lockstep && !waited_out { 0.0 } else { (wake.saturating_sub(stamped.at_ns)) as f64 * 1e-9 };
+                    if pilot.phase() != Phase::Wait {
+                        state_age.add((age * 1e9) as u64);
+                    }
                     while let Ok(message) = commands_out.pop() {
                         let _ = pilot.drive(&message.drive());
                         if let Some(a) = message.action {
@@ -502,6 +510,7 @@ impl Daemon {
                     period: Timing::of(&periods),
                     jitter: Timing::of(&jitter),
                     compute: Timing::of(&compute),
+                    state_age: Timing::of(&state_age),
                     overruns,
                     skipped_periods: skipped,
                     mpc_solves: stats.mpc_solves,

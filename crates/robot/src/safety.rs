@@ -4,6 +4,7 @@
 use std::fmt;
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use quadgait_control::MotorCommand;
 use quadgait_estimation::{ImuReading, JointReading};
 use quadgait_model::{RobotModel, JOINT_COUNT};
 
@@ -142,10 +143,10 @@ pub fn joint_pd(cmd: &mut LowCmd, target: &[f64; JOINT_COUNT], feedforward: &[f6
     (tau, limited)
 }
 
-/// Fills `cmd`'s twelve motors with torques `tau` (already within the limits), no gains.
-pub fn torques(cmd: &mut LowCmd, tau: &[f64; JOINT_COUNT]) {
-    for i in 0..JOINT_COUNT {
-        cmd.motor_cmd[i] = crate::msg::MotorCmd { mode: MOTOR_SERVO, q: 0.0, dq: 0.0, tau: tau[i] as f32, kp: 0.0, kd: 0.0, reserve: [0; 3] };
+/// Fills `cmd`'s twelve motors with the controller's commands (already within the limits).
+pub fn motor_commands(cmd: &mut LowCmd, commands: &[MotorCommand; JOINT_COUNT]) {
+    for (m, c) in cmd.motor_cmd.iter_mut().zip(commands) {
+        *m = crate::msg::MotorCmd { mode: MOTOR_SERVO, q: c.q as f32, dq: c.qd as f32, tau: c.tau as f32, kp: c.kp as f32, kd: c.kd as f32, reserve: [0; 3] };
     }
 }
 

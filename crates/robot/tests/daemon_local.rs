@@ -34,8 +34,9 @@ fn runs_the_gait_transition_sequence_of_fig_5a() {
     let mut config = local::scripted(GaitId::Trot, 1.2, 16.0);
     config.pilot.sequence = vec![(0.0, GaitId::Trot), (4.0, GaitId::Walk), (8.0, GaitId::Trot), (12.0, GaitId::TrotRun)];
     let (daemon, served) = local::run(config, ServeConfig::default());
-    assert!(!daemon.fault, "{}", daemon.exit);
-    assert!(!served.fell, "{:?}", served.fall);
+    let walked = || format!("after {:.2} s of walking, the gaits {:?}", daemon.walk_time, daemon.gaits_walked.iter().map(|w| (w.gait.as_str(), w.from)).collect::<Vec<_>>());
+    assert!(!daemon.fault, "{}: {}", daemon.exit, walked());
+    assert!(!served.fell, "{:?}: {}", served.fall, walked());
     // Each gait of the sequence in its order, from its switch time plus the transition (the switch waits
     // for the phase to line up, then blends over at most a gait cycle).
     let walked: Vec<(&str, f64)> = daemon.gaits_walked.iter().map(|w| (w.gait.as_str(), w.from)).collect();

@@ -1,6 +1,6 @@
 //! How the pilot stands up, walks and stops: its settings, and the body's height by speed.
 
-use quadgait_control::ControllerConfig;
+use quadgait_control::{ControllerConfig, SwingConfig, SwingLaw};
 use quadgait_estimation::EstimatorConfig;
 use quadgait_gait_core::GaitId;
 
@@ -60,7 +60,15 @@ impl PilotConfig {
     pub fn at_rate(rate: f64) -> PilotConfig {
         // The MPC solves on its own thread (see `mpc_thread`), so it keeps the faster solver cache per
         // contact pattern (its setups allocate, off the loop).
-        let controller = ControllerConfig { dt: 1.0 / rate, stand_over_feet: true, ..ControllerConfig::default() };
+        // Every swing leg under the joint law, closed in the motor drivers: the loop's reading may be a
+        // few periods old (docs/daemon.md), the drivers' encoders are not. The walk at the full
+        // stiffness of the Cartesian gains: at half of it (`SwingLaw::JOINT`) the Fig. 5a sequence's
+        // walk at 1.2 m/s tipped over on Rapier's Go2 1.9 s after the switch.
+        let defaults = ControllerConfig::default();
+        let mut laws = [SwingLaw::JOINT; 5];
+        laws[quadgait_gait_core::GaitId::Walk.index()] = SwingLaw::Joint { stiffness: 1.0, damping: 1.0 };
+        let swing = SwingConfig { laws, on_motors: true, ..defaults.swing };
+        let controller = ControllerConfig { dt: 1.0 / rate, stand_over_feet: true, swing, ..defaults };
         PilotConfig {
             period: 1.0 / rate,
             stand_up_time: 2.0,

@@ -14,7 +14,7 @@ use crate::command::{Action, CommandRefused, DriveCommand, Motion};
 use crate::crc::crc32_of_cmd;
 use crate::msg::{LowCmd, LowState};
 use crate::remote::{Key, WirelessRemote};
-use crate::safety::{damping, joint_pd, readings, torques, Fault, SafetyLimits};
+use crate::safety::{damping, joint_pd, motor_commands, readings, Fault, SafetyLimits};
 use crate::strategy::MapStrategy;
 
 mod config;
@@ -408,10 +408,10 @@ impl Pilot {
         let ground = estimator.estimate().ground;
         self.update_height_command();
         self.transitions(&ground, measured.base_orientation.euler_angles().2);
-        match self.controller.tick_with(&measured, &ground, mpc) {
-            Ok(tau) => {
-                torques(&mut self.cmd, &tau);
-                tau
+        match self.controller.tick_motors_with(&measured, &ground, mpc) {
+            Ok(commands) => {
+                motor_commands(&mut self.cmd, &commands);
+                std::array::from_fn(|i| commands[i].torque_at(joints.q[i], joints.qd[i]))
             }
             Err(e) => {
                 self.enter_fault(Fault::Controller(e.to_string()));
