@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use quadgait_estimation::{EstimatorConfig, EstimatorInput, StartPose, StateEstimator};
 use quadgait_gait_core::GaitId;
-use quadgait_harness::{schedule_contact_trust, SensorConfig, SimulatedSensors, StateSource, TrialConfig, TrialRun};
+use quadgait_harness::{SensorConfig, SimulatedSensors, StateSource, TrialConfig, TrialRun};
 use quadgait_model::RobotModel;
 use serde::Serialize;
 
@@ -43,7 +43,7 @@ pub fn bench_estimator(model: &RobotModel, updates: usize) -> Result<EstimatorBe
             return Err(BenchError::Fell(run.fall().unwrap_or("fell").to_string()));
         }
         let frame = sensors.read(run.sim.state(), &forces(&run), config.sim.gravity);
-        let trust = schedule_contact_trust(&run.controller);
+        let trust = run.controller.schedule_contact_trust();
         let input = EstimatorInput { dt: config.sim.dt, imu: frame.imu, joints: frame.joints, contact_trust: trust };
         let t0 = Instant::now();
         std::hint::black_box(estimator.update(&input).map_err(|e| BenchError::Fell(e.to_string()))?);

@@ -5,11 +5,11 @@ use std::time::Duration;
 use nalgebra::Vector3;
 use quadgait_gait_core::{Contact, GaitId, GaitScheduler, LegContacts};
 use quadgait_model::{Ground, RobotModel, RobotState, JOINT_COUNT, LEG_COUNT};
+use quadgait_estimation::schedule_trust;
 use quadgait_mpc::{ConvexMpc, MpcError};
 
 use crate::executor::{InlineMpc, MpcExecutor};
-use crate::legs::SwingCommand;
-use crate::motor::MotorCommand;
+use crate::motor::{MotorCommand, SwingCommand};
 
 use crate::config::{ConfigError, ControllerConfig};
 use crate::model::ControllerModel;
@@ -79,6 +79,10 @@ pub struct LocomotionController {
 }
 
 const INLINE: &str = "the inline MPC is in place outside a tick";
+
+/// Fraction of a stance over which [`LocomotionController::schedule_contact_trust`] ramps the trust in
+/// and out (the MIT Cheetah software's 0.2).
+pub const CONTACT_TRUST_WINDOW: f64 = 0.2;
 
 impl LocomotionController {
     fn inline(&self) -> &InlineMpc {
@@ -180,6 +184,15 @@ impl LocomotionController {
     /// The ramped forward speed command (m/s).
     pub fn speed_command(&self) -> f64 {
         self.state.speed
+    }
+
+    /// The state estimator's contact trust from the gait schedule: 1 on every foot while standing,
+    /// else each stance ramped in and out over [`CONTACT_TRUST_WINDOW`] of its length, 0 in swing.
+    pub fn schedule_contact_trust(&self) -> [f64; LEG_COUNT] {
+        match self.state.mode {
+            Mode::Stand => [1.0; LEG_COUNT],
+            Mode::Locomote => self.state.scheduler.legs().map(|l| schedule_trust(l.contact.is_stance(), l.progress, CONTACT_TRUST_WINDOW)),
+        }
     }
 
     /// One control tick: the torques (canonical order, clamped to the effort limits) for the measured

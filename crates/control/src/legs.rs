@@ -8,6 +8,7 @@ use quadgait_model::{damped_least_squares, RobotState};
 use crate::body::BodyFrame;
 use crate::config::SwingLaw;
 use crate::controller::LocomotionController;
+use crate::motor::SwingCommand;
 use crate::swing::swing_point;
 
 impl LocomotionController {
@@ -57,14 +58,6 @@ impl LocomotionController {
             }
         }
     }
-}
-
-/// A swing leg's command: torques, or a joint PD for its motor drivers.
-pub(crate) enum SwingCommand {
-    /// Joint torques (hip, thigh, calf; N·m).
-    Torque(Vector3<f64>),
-    /// Target angles (rad) and speeds (rad/s) with their gains (N·m/rad, N·m·s/rad).
-    Joint { q: [f64; 3], qd: Vector3<f64>, kp: [f64; 3], kd: [f64; 3] },
 }
 
 /// Damping λ² (m²) of the least-squares joint velocity of a swing trajectory.

@@ -31,7 +31,7 @@ mod swing;
 mod workspace;
 
 pub use config::{ConfigError, ControllerConfig, InertiaModel, PeriodRule, SwingConfig, SwingLaw};
-pub use controller::{ControlError, LocomotionController, Telemetry};
+pub use controller::{ControlError, LocomotionController, Telemetry, CONTACT_TRUST_WINDOW};
 pub use executor::MpcExecutor;
 pub use model::ControllerModel;
 pub use motor::MotorCommand;

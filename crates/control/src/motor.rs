@@ -1,5 +1,7 @@
 //! What the controller asks of each joint's motor driver.
 
+use nalgebra::Vector3;
+
 /// One joint's command in the form the Go2's motor drivers take (Unitree's `MotorCmd`): the driver
 /// applies `tau + kp (q − q_joint) + kd (qd − qd_joint)` on its own encoder, at its own rate.
 ///
@@ -59,6 +61,14 @@ impl MotorCommand {
         }
         true
     }
+}
+
+/// A swing leg's command: torques, or a joint PD for its motor drivers.
+pub(crate) enum SwingCommand {
+    /// Joint torques (hip, thigh, calf; N·m).
+    Torque(Vector3<f64>),
+    /// Target angles (rad) and speeds (rad/s) with their gains (N·m/rad, N·m·s/rad).
+    Joint { q: [f64; 3], qd: Vector3<f64>, kp: [f64; 3], kd: [f64; 3] },
 }
 
 #[cfg(test)]

@@ -7,25 +7,13 @@ use std::fmt;
 use std::str::FromStr;
 
 use quadgait_control::{LocomotionController, Mode};
-use quadgait_estimation::{force_trust, schedule_trust, EstimatorInput, EstimatorStats, StartPose, StateEstimator};
+use quadgait_estimation::{force_trust, EstimatorInput, EstimatorStats, StartPose, StateEstimator};
 use quadgait_model::{Ground, GroundPlane, RobotModel, RobotState, Terrain, LEG_COUNT};
 use quadgait_sim_rapier::Simulator;
 use serde::{Deserialize, Serialize};
 
 use crate::error::TrialError;
 use crate::robot_sensors::{SensorConfig, SensorFrame, SimulatedSensors};
-
-/// Fraction of a stance over which the contact trust ramps in and out (MIT Cheetah software: 0.2).
-const TRUST_WINDOW: f64 = 0.2;
-
-/// The estimator's contact trust from `controller`'s gait schedule: 1 on every foot while it stands,
-/// else each stance ramped in and out over 20 % of its length, 0 in swing.
-pub fn schedule_contact_trust(controller: &LocomotionController) -> [f64; LEG_COUNT] {
-    match controller.mode() {
-        Mode::Stand => [1.0; LEG_COUNT],
-        Mode::Locomote => controller.scheduler().legs().map(|l| schedule_trust(l.contact.is_stance(), l.progress, TRUST_WINDOW)),
-    }
-}
 
 /// Where the controller's state comes from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -291,7 +279,7 @@ impl Estimation {
         let c = self.sensors.config();
         let mut trust = match frame.foot_forces {
             Some(f) => f.map(|f| force_trust(f, c.contact_force_low, c.contact_force_high)),
-            None => schedule_contact_trust(controller),
+            None => controller.schedule_contact_trust(),
         };
         if let Some(late) = self.faults.late_contact
             && t >= late.time

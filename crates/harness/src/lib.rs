@@ -34,7 +34,7 @@ mod timeseries;
 mod trial;
 
 pub use error::{TrialConfigError, TrialError};
-pub use estimated::{schedule_contact_trust, EncoderSpike, EstimationErrors, Faults, FootSlip, ImuDropout, LateContact, StateSource};
+pub use estimated::{EncoderSpike, EstimationErrors, Faults, FootSlip, ImuDropout, LateContact, StateSource};
 pub use robot_sensors::{SensorConfig, SensorFrame, SimulatedSensors};
 /// The state estimator's settings and its types (from quadgait-estimation), for studies and front ends.
 pub use quadgait_estimation::{Estimate, EstimatorConfig, EstimatorStats, GroundEstimator};

@@ -7,7 +7,7 @@ use std::sync::atomic::Ordering;
 
 use quadgait_estimation::{EstimatorConfig, EstimatorInput, StartPose, StateEstimator};
 use quadgait_gait_core::GaitId;
-use quadgait_harness::{schedule_contact_trust, SensorConfig, SimulatedSensors, StateSource, TrialConfig, TrialRun};
+use quadgait_harness::{SensorConfig, SimulatedSensors, StateSource, TrialConfig, TrialRun};
 use quadgait_model::{RobotModel, TerrainSpec};
 
 #[path = "support/counting.rs"]
@@ -39,7 +39,7 @@ fn an_estimator_update_allocates_nothing() {
         if tick % 500 == 11 {
             frame.joints.q[5] += 0.3; // an encoder spike: a gated measurement
         }
-        let trust = schedule_contact_trust(&run.controller);
+        let trust = run.controller.schedule_contact_trust();
         let input = EstimatorInput { dt: 0.001, imu: frame.imu, joints: frame.joints, contact_trust: trust };
         ALLOCATIONS.store(0, Ordering::SeqCst);
         COUNTING.store(true, Ordering::SeqCst);

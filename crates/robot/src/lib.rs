@@ -23,7 +23,6 @@ pub mod rt;
 mod safety;
 mod samples;
 pub mod socket;
-pub mod sim_serve;
 mod strategy;
 pub mod transport;
 

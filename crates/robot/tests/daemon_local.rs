@@ -6,7 +6,7 @@
 mod local;
 
 use quadgait_gait_core::GaitId;
-use quadgait_robot::sim_serve::{Pacing, ServeConfig};
+use quadgait_sim_serve::{Pacing, ServeConfig};
 
 /// Stand-up (2 s), settle (0.5 s) and balance (1 s) before walking starts.
 const WALK_STARTS: f64 = 3.5;

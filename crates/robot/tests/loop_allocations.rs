@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use quadgait_gait_core::GaitId;
 use quadgait_robot::daemon::PeriodEvent;
-use quadgait_robot::sim_serve::ServeConfig;
+use quadgait_sim_serve::ServeConfig;
 
 struct Counting;
 

@@ -8,7 +8,7 @@ mod lockstep;
 use quadgait_gait_core::{GaitId, GaitMap, TerrainClass};
 use quadgait_model::{GroundPlane, RobotModel};
 use quadgait_robot::mpc_thread::ThreadedMpc;
-use quadgait_robot::sim_serve::{ServeConfig, SimServer};
+use quadgait_sim_serve::{ServeConfig, SimServer};
 use quadgait_robot::{DriveCommand, Key, MapStrategy, Phase, Pilot, PilotConfig, WirelessRemote};
 
 /// Steps `pilot` against `server` in lock-step for `seconds`, with `remote` pressed in the LowState.

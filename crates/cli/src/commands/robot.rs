@@ -13,7 +13,7 @@ use quadgait_gait_core::GaitId;
 use quadgait_model::{RobotModel, TerrainSpec};
 use quadgait_robot::daemon::{Daemon, DaemonConfig};
 use quadgait_robot::dds::DdsNetwork;
-use quadgait_robot::sim_serve::{serve, Pacing, ServeConfig, SimServer};
+use quadgait_sim_serve::{serve, Pacing, ServeConfig, SimServer};
 use quadgait_robot::{Action, CommandMessage, MapStrategy, Motion, PilotConfig};
 
 use super::introspect::parse_gait;

@@ -7,7 +7,6 @@ use nalgebra::Vector3;
 use quadgait_control::{Command, LocomotionController, Mode, MpcExecutor};
 use quadgait_estimation::{force_trust, EstimatorInput, ImuReading, JointReading, StartPose, StateEstimator};
 use quadgait_gait_core::{Contact, GaitId};
-use quadgait_harness::schedule_contact_trust;
 use quadgait_model::{home_pose, RobotModel, JOINT_COUNT, LEG_COUNT};
 
 use crate::command::{Action, CommandRefused, DriveCommand, Motion};
@@ -270,7 +269,7 @@ impl Pilot {
     fn contact_trust(&self) -> [f64; LEG_COUNT] {
         match self.config.foot_force_trust {
             Some([low, high]) => self.foot_forces.map(|f| force_trust(f, low, high)),
-            None => schedule_contact_trust(&self.controller),
+            None => self.controller.schedule_contact_trust(),
         }
     }
 

@@ -8,7 +8,7 @@ use quadgait_gait_core::GaitId;
 use quadgait_model::RobotModel;
 use quadgait_robot::daemon::{Daemon, DaemonConfig, DaemonSummary};
 use quadgait_robot::local_link;
-use quadgait_robot::sim_serve::{serve, ServeConfig, ServeSummary, SimServer, TruthSample};
+use quadgait_sim_serve::{serve, ServeConfig, ServeSummary, SimServer, TruthSample};
 use quadgait_robot::{Motion, PilotConfig};
 
 /// A scripted daemon: `gait` at `speed` for `walk` seconds, lock-step unless `config` says otherwise.

@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use quadgait_robot::mpc_thread::ThreadedMpc;
-use quadgait_robot::sim_serve::SimServer;
+use quadgait_sim_serve::SimServer;
 use quadgait_robot::{Pilot, WirelessRemote};
 
 /// The control period of these runs (s): 500 Hz, two 1 ms physics steps.

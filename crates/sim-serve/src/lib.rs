@@ -1,8 +1,14 @@
+//! # quadgait-sim-serve
+//!
 //! `quadgait sim-serve`: quadgait's own simulator (Rapier, the Go2's motors, its simulated sensors)
 //! behind the robot's low-level interface: it publishes LowState and applies each LowCmd's motor
 //! law τ = tau + kp (q − q_meas) + kd (dq − dq_meas) at every physics step, as the Go2's motor drivers
 //! do (they run the law far faster than the command rate). Lock-step (one LowState period of physics
-//! per LowCmd: deterministic) or paced by the wall clock. It knows nothing of the controller.
+//! per LowCmd: deterministic) or paced by the wall clock. It knows nothing of the controller; the
+//! robot's side (`quadgait-robot`) knows nothing of it.
+#![warn(missing_docs)]
+// Per-joint index loops mirror the motor slots (joint i of LowCmd and of the model).
+#![allow(clippy::needless_range_loop)]
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
@@ -13,10 +19,9 @@ use quadgait_model::{RobotModel, RobotState, Terrain, TerrainSpec, JOINT_COUNT, 
 use quadgait_sim_rapier::{ActuatorConfig, JointCommand, SimConfig, Simulator};
 use serde::Serialize;
 
-use crate::crc::crc32_of_cmd;
-use crate::msg::{LowCmd, LowState, GO2_MOTORS, MOTOR_SERVO};
-use crate::rt::{now_ns, sleep_until};
-use crate::transport::ServerLink;
+use quadgait_robot::rt::{now_ns, sleep_until};
+use quadgait_robot::transport::{ServerLink, TransportError};
+use quadgait_robot::{crc32_of_cmd, crc32_of_state, LowCmd, LowState, GO2_MOTORS, MOTOR_SERVO};
 
 /// The pose the robot starts in, lying (unitree_mujoco's `stand_go2.py` stand-down pose, hip, thigh, calf).
 const LYING_LEG: [f64; 3] = [0.0473455, 1.22187, -2.44375];
@@ -182,7 +187,7 @@ impl SimServer {
         if let Some(f) = frame.foot_forces {
             s.foot_force = f.map(|n| n.round().clamp(0.0, f64::from(i16::MAX)) as i16);
         }
-        s.crc = crate::crc::crc32_of_state(&s);
+        s.crc = crc32_of_state(&s);
         s
     }
 
@@ -256,14 +261,14 @@ impl SimServer {
 pub fn serve(server: SimServer, link: ServerLink, stop: &AtomicBool) -> Result<ServeSummary, String> {
     let mut server = server;
     match serve_until(&mut server, link, stop) {
-        Ok(()) | Err(crate::transport::TransportError::Closed) => Ok(server.summary.clone()),
-        Err(crate::transport::TransportError::Endpoint(e)) => Err(e),
+        Ok(()) | Err(TransportError::Closed) => Ok(server.summary.clone()),
+        Err(TransportError::Endpoint(e)) => Err(e),
         Err(e) => Err(format!("transport: {e}")),
     }
 }
 
-fn serve_until(server: &mut SimServer, mut link: ServerLink, stop: &AtomicBool) -> Result<(), crate::transport::TransportError> {
-    let sim = crate::transport::TransportError::Endpoint;
+fn serve_until(server: &mut SimServer, mut link: ServerLink, stop: &AtomicBool) -> Result<(), TransportError> {
+    let sim = TransportError::Endpoint;
     let per_state = server.steps_per_state();
     match server.config.pacing {
         Pacing::LockStep => {
