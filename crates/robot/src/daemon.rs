@@ -15,13 +15,12 @@ use quadgait_model::RobotModel;
 use serde::Serialize;
 use triple_buffer::triple_buffer;
 
-use crate::command::{Action, CommandMessage};
 use crate::mpc_thread::ThreadedMpc;
 use crate::msg::{LowCmd, LowState};
-use crate::pilot::{Phase, Pilot, PilotConfig, PilotTelemetry};
+use crate::sdk_pilot::SdkPilot;
+use quadgait_runtime::{Action, CommandMessage, MapStrategy, Phase, PilotConfig, PilotTelemetry};
 use crate::rt::{now_ns, request_real_time, Histogram, RealTimeGrant, RobotClock};
 use crate::samples::{Confirmation, SampleClock};
-use crate::strategy::MapStrategy;
 use crate::transport::RobotLink;
 
 /// How the daemon runs.
@@ -236,7 +235,7 @@ impl Daemon {
     /// Starts the daemon on `link`: waits for the first LowState, then the loop runs until the pilot
     /// finishes. `stop` (e.g. set by SIGINT) asks it to stop and lie down.
     pub fn start(model: &RobotModel, config: DaemonConfig, link: RobotLink, strategy: Option<MapStrategy>, stop: Arc<AtomicBool>) -> Result<Daemon, DaemonError> {
-        let pilot = Pilot::new(model, config.pilot.clone(), strategy).map_err(DaemonError::Config)?;
+        let pilot = SdkPilot::new(model, config.pilot.clone(), strategy).map_err(DaemonError::Config)?;
         let mut mpc = ThreadedMpc::start(config.pilot.controller.mpc, config.lockstep, config.real_time_priority.filter(|_| !config.lockstep).map(|p| p - 1)).map_err(|e| DaemonError::Config(format!("mpc: {e}")))?;
         let helpers_stop = Arc::new(AtomicBool::new(false));
         let mut helpers = Vec::new();

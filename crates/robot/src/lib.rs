@@ -10,27 +10,21 @@
 // Per-joint index loops mirror the motor slots (joint i of LowCmd and of the model).
 #![allow(clippy::needless_range_loop)]
 
-mod command;
 mod crc;
 pub mod daemon;
 pub mod dds;
 pub mod mpc_thread;
 mod msg;
-mod pilot;
 pub mod record;
 mod remote;
 pub mod rt;
-mod safety;
 mod samples;
+mod sdk_pilot;
 pub mod socket;
-mod strategy;
 pub mod transport;
 
-pub use command::{Action, CommandLimits, CommandMessage, CommandRefused, DriveCommand, Motion};
 pub use crc::{crc32_core, crc32_of_cmd, crc32_of_state, pack_cmd, pack_state, LOW_CMD_PACKED, LOW_STATE_PACKED};
 pub use msg::*;
 pub use remote::{Key, WirelessRemote};
 pub use transport::{local_link, Link, Receiver, RobotLink, Sender, ServerLink, TransportError};
-pub use pilot::{GaitsWalked, HeightBySpeed, Phase, Pilot, PilotConfig, PilotTelemetry, LIE_DOWN_HEIGHT};
-pub use safety::{readings, Fault, SafetyLimits, JOINT_NAMES};
-pub use strategy::MapStrategy;
+pub use sdk_pilot::{fill, sensor_frame, SdkPilot};

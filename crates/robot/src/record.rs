@@ -20,8 +20,7 @@ use quadgait_model::RobotModel;
 use serde::Serialize;
 use serde_json::json;
 
-use crate::pilot::{Phase, PilotTelemetry};
-use crate::safety::JOINT_NAMES;
+use quadgait_runtime::{Phase, PilotTelemetry, JOINT_NAMES};
 
 /// One loop period, as recorded.
 #[derive(Clone, Copy, Debug, Serialize)]

@@ -7,7 +7,7 @@ use std::net::{SocketAddr, TcpListener, TcpStream};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-use crate::command::{CommandLimits, CommandMessage};
+use quadgait_runtime::{CommandLimits, CommandMessage};
 
 /// Binds `addr`, which must be a loopback address.
 pub fn bind(addr: SocketAddr) -> Result<TcpListener, String> {

@@ -92,7 +92,7 @@ fn walks_at_0_5_m_s_from_a_trot_start_with_the_body_carried_at_the_slow_height()
     let v = local::mean_speed(&served.log, WALK_STARTS + 4.0, WALK_STARTS + 10.0);
     assert!((v - 0.5).abs() <= 0.05, "true mean speed {v:.3} m/s for a 0.5 m/s walk");
     let model = quadgait_control::ControllerModel::new(&quadgait_model::RobotModel::go2(), quadgait_control::ControllerConfig::default()).unwrap();
-    let expected = quadgait_robot::HeightBySpeed::GO2.at(0.5) - model.com_in_base.z;
+    let expected = quadgait_runtime::HeightBySpeed::GO2.at(0.5) - model.com_in_base.z;
     let height = local::mean_of(&served.log, WALK_STARTS + 4.0, WALK_STARTS + 10.0, |s| s.pos[2]);
     eprintln!("walk 0.5 m/s: true mean speed {v:.3} m/s, base {height:.3} m (expected {expected:.3} m)");
     assert!((height - expected).abs() <= 0.01, "base at {height:.3} m, the slow height puts it at {expected:.3} m");

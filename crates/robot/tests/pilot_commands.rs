@@ -9,7 +9,8 @@ use quadgait_gait_core::{GaitId, GaitMap, TerrainClass};
 use quadgait_model::{GroundPlane, RobotModel};
 use quadgait_robot::mpc_thread::ThreadedMpc;
 use quadgait_sim_serve::{ServeConfig, SimServer};
-use quadgait_robot::{DriveCommand, Key, MapStrategy, Phase, Pilot, PilotConfig, WirelessRemote};
+use quadgait_robot::{Key, SdkPilot as Pilot, WirelessRemote};
+use quadgait_runtime::{DriveCommand, MapStrategy, Phase, PilotConfig};
 
 /// Steps `pilot` against `server` in lock-step for `seconds`, with `remote` pressed in the LowState.
 fn drive(pilot: &mut Pilot, server: &mut SimServer, mpc: &mut ThreadedMpc, seconds: f64, remote: WirelessRemote) {

@@ -8,7 +8,8 @@ mod lockstep;
 use quadgait_model::RobotModel;
 use quadgait_robot::mpc_thread::ThreadedMpc;
 use quadgait_sim_serve::{ServeConfig, SimServer};
-use quadgait_robot::{Action, Phase, Pilot, PilotConfig, LIE_DOWN_HEIGHT};
+use quadgait_robot::SdkPilot as Pilot;
+use quadgait_runtime::{Action, Phase, PilotConfig, LIE_DOWN_HEIGHT};
 
 use lockstep::PERIOD as DT;
 

@@ -14,7 +14,7 @@ use quadgait_model::{RobotModel, TerrainSpec};
 use quadgait_robot::daemon::{Daemon, DaemonConfig};
 use quadgait_robot::dds::DdsNetwork;
 use quadgait_sim_serve::{serve, Pacing, ServeConfig, SimServer};
-use quadgait_robot::{Action, CommandMessage, MapStrategy, Motion, PilotConfig};
+use quadgait_runtime::{Action, CommandMessage, MapStrategy, Motion, PilotConfig};
 
 use super::introspect::parse_gait;
 use super::print_json;
@@ -153,7 +153,7 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
     pilot.start = Motion { forward: args.speed.unwrap_or(0.0), lateral: args.lateral, yaw_rate: args.yaw_rate, gait: args.gait.or(if args.strategy.is_some() { None } else { Some(GaitId::Trot) }) };
     pilot.walk_at_start = args.speed.is_some();
     // Refused before anything joins a network.
-    pilot.limits.check(&quadgait_robot::DriveCommand { forward: Some(pilot.start.forward), lateral: Some(pilot.start.lateral), yaw_rate: Some(pilot.start.yaw_rate), gait: None }).map_err(|e| CliError::Input(format!("--speed/--lateral/--yaw-rate: {e}")))?;
+    pilot.limits.check(&quadgait_runtime::DriveCommand { forward: Some(pilot.start.forward), lateral: Some(pilot.start.lateral), yaw_rate: Some(pilot.start.yaw_rate), gait: None }).map_err(|e| CliError::Input(format!("--speed/--lateral/--yaw-rate: {e}")))?;
     pilot.walk_duration = args.duration;
     if !(args.rest.is_finite() && args.rest >= 0.0) {
         return Err(input(format!("--rest: {} s is not a non-negative time", args.rest)));
@@ -167,7 +167,7 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
         if !(h.is_finite() && (BODY_HEIGHT_RANGE[0]..=BODY_HEIGHT_RANGE[1]).contains(&h)) {
             return Err(input(format!("--body-height: {h} m is outside [{}, {}] m (refused, not clamped)", BODY_HEIGHT_RANGE[0], BODY_HEIGHT_RANGE[1])));
         }
-        pilot.body_height = quadgait_robot::HeightBySpeed::fixed(h);
+        pilot.body_height = quadgait_runtime::HeightBySpeed::fixed(h);
     }
     let strategy = match &args.strategy {
         Some(path) => Some(MapStrategy::load(path, args.c, 1.0).map_err(|e| CliError::Input(format!("--strategy {e}")))?),

@@ -9,7 +9,7 @@ use quadgait_model::RobotModel;
 use quadgait_robot::daemon::{Daemon, DaemonConfig, DaemonSummary};
 use quadgait_robot::local_link;
 use quadgait_sim_serve::{serve, ServeConfig, ServeSummary, SimServer, TruthSample};
-use quadgait_robot::{Motion, PilotConfig};
+use quadgait_runtime::{Motion, PilotConfig};
 
 /// A scripted daemon: `gait` at `speed` for `walk` seconds, lock-step unless `config` says otherwise.
 pub fn scripted(gait: GaitId, speed: f64, walk: f64) -> DaemonConfig {

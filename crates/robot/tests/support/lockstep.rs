@@ -3,7 +3,7 @@
 
 use quadgait_robot::mpc_thread::ThreadedMpc;
 use quadgait_sim_serve::SimServer;
-use quadgait_robot::{Pilot, WirelessRemote};
+use quadgait_robot::{SdkPilot as Pilot, WirelessRemote};
 
 /// The control period of these runs (s): 500 Hz, two 1 ms physics steps.
 pub const PERIOD: f64 = 0.002;

@@ -1,19 +1,18 @@
-//! The pilot: one control period from a LowState to a LowCmd, with no thread, clock or I/O of its own
-//! (the daemon's real-time loop calls it; tests call it directly). It stands the robot up with joint
+//! The pilot: one control period from a sensor frame to twelve motor commands, with no thread, clock
+//! or I/O of its own (the daemon's real-time loop calls it, behind its LowState/LowCmd adapter; tests
+//! call it directly). It stands the robot up with joint
 //! PD, hands over to the estimator and the locomotion controller, walks as commanded, stops and lies
 //! down, and goes into damping on any fault. Allocation-free after start-up.
 
 use nalgebra::Vector3;
-use quadgait_control::{Command, LocomotionController, Mode, MpcExecutor};
+use quadgait_control::{Command, LocomotionController, Mode, MotorCommand, MpcExecutor};
 use quadgait_estimation::{force_trust, EstimatorInput, ImuReading, JointReading, StartPose, StateEstimator};
 use quadgait_gait_core::{Contact, GaitId};
 use quadgait_model::{home_pose, RobotModel, JOINT_COUNT, LEG_COUNT};
 
 use crate::command::{Action, CommandRefused, DriveCommand, Motion};
-use crate::crc::crc32_of_cmd;
-use crate::msg::{LowCmd, LowState};
-use crate::remote::{Key, WirelessRemote};
-use crate::safety::{damping, joint_pd, motor_commands, readings, Fault, SafetyLimits};
+use crate::frame::SensorFrame;
+use crate::safety::{damping, joint_pd, Fault, SafetyLimits};
 use crate::strategy::MapStrategy;
 
 mod config;
@@ -53,8 +52,7 @@ pub struct Pilot {
     stop_requested: bool,
     stop_again: bool,
     fault: Option<Fault>,
-    remote: WirelessRemote,
-    cmd: LowCmd,
+    cmd: [MotorCommand; JOINT_COUNT],
     telemetry: PilotTelemetry,
     walk_start: f64,
     last_xy: [f64; 2],
@@ -79,7 +77,7 @@ const STOPPING_LIMIT: f64 = 2.0;
 const WALK_STARTS_AS_TROT: f64 = 1.0;
 /// How long the lowered body settles under the controller before the motors hold it (s).
 const LIE_DOWN_SETTLE: f64 = 0.3;
-/// How long the pilot waits for a usable LowState of a robot at rest (s).
+/// How long the pilot waits for a usable reading of a robot at rest (s).
 const WAIT_LIMIT: f64 = 10.0;
 /// How long the robot must have been at rest before it stands up (s).
 const REST_BEFORE_STANDING: f64 = 0.3;
@@ -131,8 +129,7 @@ impl Pilot {
             stop_requested: false,
             stop_again: false,
             fault: None,
-            remote: WirelessRemote::default(),
-            cmd: LowCmd::default(),
+            cmd: [MotorCommand::default(); JOINT_COUNT],
             telemetry: PilotTelemetry::default(),
             walk_start: 0.0,
             last_xy: [0.0; 2],
@@ -143,6 +140,11 @@ impl Pilot {
             sample: None,
             rest_since: None,
         })
+    }
+
+    /// Its settings.
+    pub fn config(&self) -> &PilotConfig {
+        &self.config
     }
 
     /// Where it is.
@@ -222,44 +224,13 @@ impl Pilot {
         self.enter(Phase::Damping);
     }
 
-    /// The remote's sticks and keys: Start walks, Select stops, L2 + B damps; A trot, B bound, X walk,
-    /// Y run, up trot-run; the left stick forward/sideways, the right stick turns. Sticks take over
-    /// only when they move.
-    fn read_remote(&mut self, state: &LowState) {
-        let r = WirelessRemote::decode(&state.wireless_remote);
-        let before = self.remote;
-        let pressed = |k: Key| r.pressed(k) && !before.pressed(k);
-        if r.pressed(Key::L2) && pressed(Key::B) {
-            self.act(Action::Damp);
-        } else {
-            if pressed(Key::Start) {
-                self.act(Action::Walk);
-            }
-            if pressed(Key::Select) {
-                self.act(Action::Stop);
-            }
-            let gait = [(Key::A, GaitId::Trot), (Key::B, GaitId::Bound), (Key::X, GaitId::Walk), (Key::Y, GaitId::Run), (Key::Up, GaitId::TrotRun)].into_iter().find(|(k, _)| pressed(*k)).map(|(_, g)| g);
-            if gait.is_some() {
-                self.motion.gait = gait;
-            }
-        }
-        let moved = (r.ly - self.remote.ly).abs() > 0.02 || (r.lx - self.remote.lx).abs() > 0.02 || (r.rx - self.remote.rx).abs() > 0.02;
-        if moved {
-            let l = &self.config.limits;
-            let ly = f64::from(r.ly).clamp(0.0, 1.0);
-            let command = DriveCommand { forward: Some(l.forward[0] + ly * (l.forward[1] - l.forward[0])), lateral: Some(-f64::from(r.lx).clamp(-1.0, 1.0) * l.lateral), yaw_rate: Some(-f64::from(r.rx).clamp(-1.0, 1.0) * l.yaw_rate), gait: None };
-            self.motion = self.motion.with(&command);
-        }
-        self.remote = r;
-    }
-
-    /// A LowState that came between two periods (the robot publishes at its own rate): the estimator
+    /// A reading that came between two periods (the robot publishes at its own rate): the estimator
     /// takes it, `interval` seconds after the one before, so that every sample is integrated once.
-    pub fn absorb(&mut self, state: &LowState, interval: f64) {
+    pub fn absorb(&mut self, frame: &SensorFrame, interval: f64) {
         if !self.estimating || !matches!(self.phase, Phase::Balance | Phase::Walk | Phase::Stopping) {
             return;
         }
-        let (imu, joints) = readings(state);
+        let (imu, joints) = frame.readings();
         let trust = self.contact_trust();
         if let Err(e) = self.estimator.update(&EstimatorInput { dt: interval, imu: Some(imu), joints, contact_trust: trust }) {
             self.enter_fault(Fault::Controller(e.to_string()));
@@ -273,25 +244,21 @@ impl Pilot {
         }
     }
 
-    /// One period: `state` (arrived `age` seconds ago), `dt` the measured period (s), `sample` the
-    /// interval since the LowState before it if it is new (`None`: no new LowState came this period,
-    /// and the estimator is not run on it again). Returns the command to send (CRC set).
-    pub fn step(&mut self, state: &LowState, dt: f64, age: f64, sample: Option<f64>, mpc: &mut dyn MpcExecutor) -> &LowCmd {
+    /// One period: `frame` (arrived `age` seconds ago), `dt` the measured period (s), `sample` the
+    /// interval since the reading before it if it is new (`None`: no new reading came this period,
+    /// and the estimator is not run on it again). Returns the twelve motors' commands.
+    pub fn step(&mut self, frame: &SensorFrame, dt: f64, age: f64, sample: Option<f64>, mpc: &mut dyn MpcExecutor) -> &[MotorCommand; JOINT_COUNT] {
         self.sample = sample;
         self.time += dt;
-        let (imu, joints) = readings(state);
-        self.foot_forces = state.foot_force.map(f64::from);
-        if self.config.remote && !self.finished() {
-            self.read_remote(state);
-        }
+        let (imu, joints) = frame.readings();
+        self.foot_forces = frame.foot_force;
         if self.phase == Phase::Wait {
             // A simulator may publish before its first step (a zero quaternion): wait for a real state.
-            let q = state.imu_state.quaternion;
-            let norm = q.iter().map(|v| f64::from(*v).powi(2)).sum::<f64>().sqrt();
+            let norm = frame.quaternion_norm();
             // … and for the robot to be at rest (a simulator may drop it onto the floor first).
             let resting = imu.gyroscope.norm() < 0.2 && (imu.accelerometer.norm() - 9.81).abs() < 1.0;
             // (No timeout while waiting: nothing is commanded but damping, and discovery may pause the stream.)
-            let usable = (norm - 1.0).abs() < 0.01 && self.limits.check(state, &imu, &joints, 0.0, false).is_none();
+            let usable = (norm - 1.0).abs() < 0.01 && self.limits.check(frame, &imu, &joints, 0.0, false).is_none();
             self.rest_since = if usable && resting { self.rest_since.or(Some(self.time)) } else { None };
             if self.rest_since.is_some_and(|t0| self.time - t0 >= REST_BEFORE_STANDING) {
                 self.from = joints.q;
@@ -300,15 +267,14 @@ impl Pilot {
                 self.enter_fault(Fault::NonFinite);
             }
         } else if !self.finished()
-            && let Some(fault) = self.limits.check(state, &imu, &joints, age, self.phase != Phase::StandUp)
+            && let Some(fault) = self.limits.check(frame, &imu, &joints, age, self.phase != Phase::StandUp)
         {
             self.enter_fault(fault);
         }
         let tau = self.command(&imu, &joints, mpc);
         self.telemetry.accelerometer = imu.accelerometer.into();
         self.telemetry.gyroscope = imu.gyroscope.into();
-        self.account(state, &joints, &tau, dt);
-        self.cmd.crc = crc32_of_cmd(&self.cmd);
+        self.account(frame, &joints, &tau, dt);
         &self.cmd
     }
 
@@ -409,7 +375,7 @@ impl Pilot {
         self.transitions(&ground, measured.base_orientation.euler_angles().2);
         match self.controller.tick_motors_with(&measured, &ground, mpc) {
             Ok(commands) => {
-                motor_commands(&mut self.cmd, &commands);
+                self.cmd = commands;
                 std::array::from_fn(|i| commands[i].torque_at(joints.q[i], joints.qd[i]))
             }
             Err(e) => {
@@ -513,7 +479,7 @@ impl Pilot {
         self.enter(Phase::LieDown);
     }
 
-    fn account(&mut self, state: &LowState, joints: &JointReading, tau: &[f64; JOINT_COUNT], dt: f64) {
+    fn account(&mut self, frame: &SensorFrame, joints: &JointReading, tau: &[f64; JOINT_COUNT], dt: f64) {
         self.last_q = joints.q;
         let t = &mut self.telemetry;
         t.q = joints.q;
@@ -522,7 +488,7 @@ impl Pilot {
         t.mpc_ms = self.controller.telemetry().mpc_time.as_secs_f64() * 1e3;
         t.time = self.time;
         t.energy += tau.iter().zip(&joints.qd).map(|(t, qd)| (t * qd).max(0.0)).sum::<f64>() * dt;
-        t.battery_energy += f64::from(state.power_v) * f64::from(state.power_a) * dt;
+        t.battery_energy += frame.battery_power * dt;
         t.speed_command = self.controller.speed_command();
         t.gait = self.estimating.then(|| self.controller.scheduler().gait());
         if self.phase == Phase::Walk && self.controller.scheduler().action().is_none() {

@@ -40,11 +40,11 @@ pub struct PilotConfig {
     pub max_tilt_deg: f64,
     /// Joint range margin (rad).
     pub joint_margin: f64,
-    /// LowState timeout (s).
+    /// Longest time without a sensor reading before damping (s).
     pub state_timeout: f64,
-    /// Foot force thresholds (LowState units) for contact trust from the foot sensors; `None`: from the schedule.
+    /// Foot force thresholds (the sensors' units) for contact trust from the foot sensors; `None`: from the schedule.
     pub foot_force_trust: Option<[f64; 2]>,
-    /// Commands from the wireless remote.
+    /// Commands from the wireless remote (read by the robot's adapter, which hands them over as actions and drive commands).
     pub remote: bool,
     /// The COM height carried while balancing and walking, by speed command (the controller's
     /// `body_height` is not used once the pilot has taken over).

@@ -3,17 +3,17 @@
 
 use std::fmt;
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 use quadgait_control::MotorCommand;
 use quadgait_estimation::{ImuReading, JointReading};
 use quadgait_model::{RobotModel, JOINT_COUNT};
 
-use crate::msg::{LowCmd, LowState, GO2_MOTORS, MOTOR_SERVO};
+use crate::frame::SensorFrame;
 
 /// Why the robot went into damping.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Fault {
-    /// No LowState for longer than the timeout.
+    /// No sensor reading for longer than the timeout.
     StateLost {
         /// How long the last one is old (s).
         age: f64,
@@ -34,7 +34,7 @@ pub enum Fault {
     },
     /// The state estimate diverged.
     EstimatorDiverged,
-    /// A LowState value is not finite.
+    /// A sensor value is not finite.
     NonFinite,
     /// The controller or the estimator failed.
     Controller(String),
@@ -57,18 +57,7 @@ impl fmt::Display for Fault {
 }
 
 /// The joint names in SDK order (for messages).
-pub const JOINT_NAMES: [&str; GO2_MOTORS] = ["FR_hip", "FR_thigh", "FR_calf", "FL_hip", "FL_thigh", "FL_calf", "RR_hip", "RR_thigh", "RR_calf", "RL_hip", "RL_thigh", "RL_calf"];
-
-/// The IMU and the encoders of a LowState as the estimator takes them.
-pub fn readings(state: &LowState) -> (ImuReading, JointReading) {
-    let imu = &state.imu_state;
-    let [w, x, y, z] = imu.quaternion.map(f64::from);
-    let orientation = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
-    let v = |a: [f32; 3]| Vector3::new(f64::from(a[0]), f64::from(a[1]), f64::from(a[2]));
-    let reading = ImuReading { orientation, gyroscope: v(imu.gyroscope), accelerometer: v(imu.accelerometer) };
-    let joints = JointReading { q: std::array::from_fn(|i| f64::from(state.motor_state[i].q)), qd: std::array::from_fn(|i| f64::from(state.motor_state[i].dq)) };
-    (reading, joints)
-}
+pub const JOINT_NAMES: [&str; JOINT_COUNT] = ["FR_hip", "FR_thigh", "FR_calf", "FL_hip", "FL_thigh", "FL_calf", "RR_hip", "RR_thigh", "RR_calf", "RL_hip", "RL_thigh", "RL_calf"];
 
 /// The limits the checks use.
 #[derive(Clone, Copy, Debug)]
@@ -79,7 +68,7 @@ pub struct SafetyLimits {
     pub joint_range: [[f64; 2]; JOINT_COUNT],
     /// Torque limits (N·m).
     pub effort: [f64; JOINT_COUNT],
-    /// Longest time without a LowState (s).
+    /// Longest time without a sensor reading (s).
     pub state_timeout: f64,
 }
 
@@ -95,14 +84,13 @@ impl SafetyLimits {
         }
     }
 
-    /// The first fault of `state` (`age`: seconds since it arrived), if any; joint ranges only if
+    /// The first fault of `frame` (`age`: seconds since it arrived; `imu`, `joints`: its readings), if any; joint ranges only if
     /// `joint_ranges` (not while standing up from wherever the joints lay).
-    pub fn check(&self, state: &LowState, imu: &ImuReading, joints: &JointReading, age: f64, joint_ranges: bool) -> Option<Fault> {
+    pub fn check(&self, frame: &SensorFrame, imu: &ImuReading, joints: &JointReading, age: f64, joint_ranges: bool) -> Option<Fault> {
         if age > self.state_timeout {
             return Some(Fault::StateLost { age });
         }
-        let finite = state.imu_state.quaternion.iter().chain(&state.imu_state.gyroscope).chain(&state.imu_state.accelerometer).all(|v| v.is_finite())
-            && state.motor_state[..GO2_MOTORS].iter().all(|m| m.q.is_finite() && m.dq.is_finite());
+        let finite = frame.quaternion.iter().chain(&frame.gyroscope).chain(&frame.accelerometer).chain(&frame.q).chain(&frame.qd).all(|v| v.is_finite());
         if !finite {
             return Some(Fault::NonFinite);
         }
@@ -121,10 +109,10 @@ impl SafetyLimits {
     }
 }
 
-/// Fills `cmd`'s twelve motors with joint PD to `target` (`kp`, `kd`) plus the torques `feedforward`,
-/// each target moved towards the measured angle where the torque it asks for now would exceed the
-/// effort limit. Returns the torques predicted from the measurement and how many targets were limited.
-pub fn joint_pd(cmd: &mut LowCmd, target: &[f64; JOINT_COUNT], feedforward: &[f64; JOINT_COUNT], joints: &JointReading, kp: f64, kd: f64, effort: &[f64; JOINT_COUNT]) -> ([f64; JOINT_COUNT], u32) {
+/// Joint PD to `target` (`kp`, `kd`) plus the torques `feedforward` as twelve motor commands, each
+/// target moved towards the measured angle where the torque it asks for now would exceed the effort
+/// limit. Returns the torques predicted from the measurement and how many targets were limited.
+pub fn joint_pd(cmd: &mut [MotorCommand; JOINT_COUNT], target: &[f64; JOINT_COUNT], feedforward: &[f64; JOINT_COUNT], joints: &JointReading, kp: f64, kd: f64, effort: &[f64; JOINT_COUNT]) -> ([f64; JOINT_COUNT], u32) {
     let mut tau = [0.0; JOINT_COUNT];
     let mut limited = 0;
     for i in 0..JOINT_COUNT {
@@ -138,21 +126,12 @@ pub fn joint_pd(cmd: &mut LowCmd, target: &[f64; JOINT_COUNT], feedforward: &[f6
             limited += 1;
         }
         tau[i] = t;
-        cmd.motor_cmd[i] = crate::msg::MotorCmd { mode: MOTOR_SERVO, q: q_des as f32, dq: 0.0, tau: ff as f32, kp: kp as f32, kd: kd as f32, reserve: [0; 3] };
+        cmd[i] = MotorCommand { tau: ff, q: q_des, qd: 0.0, kp, kd };
     }
     (tau, limited)
 }
 
-/// Fills `cmd`'s twelve motors with the controller's commands (already within the limits).
-pub fn motor_commands(cmd: &mut LowCmd, commands: &[MotorCommand; JOINT_COUNT]) {
-    for (m, c) in cmd.motor_cmd.iter_mut().zip(commands) {
-        *m = crate::msg::MotorCmd { mode: MOTOR_SERVO, q: c.q as f32, dq: c.qd as f32, tau: c.tau as f32, kp: c.kp as f32, kd: c.kd as f32, reserve: [0; 3] };
-    }
-}
-
-/// Fills `cmd`'s twelve motors with damping: kp = 0, kd = `kd`, no torque.
-pub fn damping(cmd: &mut LowCmd, kd: f64) {
-    for m in &mut cmd.motor_cmd[..GO2_MOTORS] {
-        *m = crate::msg::MotorCmd { mode: MOTOR_SERVO, q: 0.0, dq: 0.0, tau: 0.0, kp: 0.0, kd: kd as f32, reserve: [0; 3] };
-    }
+/// Damping on every motor: kp = 0, kd = `kd`, no torque.
+pub fn damping(cmd: &mut [MotorCommand; JOINT_COUNT], kd: f64) {
+    *cmd = [MotorCommand { tau: 0.0, q: 0.0, qd: 0.0, kp: 0.0, kd }; JOINT_COUNT];
 }

@@ -8,7 +8,7 @@ use serde::Serialize;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Phase {
-    /// Waiting for a LowState that can be used (a unit IMU quaternion, finite values) of a robot at
+    /// Waiting for a reading that can be used (a unit IMU quaternion, finite values) of a robot at
     /// rest for 0.3 s: damping.
     Wait,
     /// Joint PD from wherever the joints are to the stand pose.
@@ -46,7 +46,7 @@ impl Phase {
 /// What one period did, for the status line and the records.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct PilotTelemetry {
-    /// Time since the first LowState (s).
+    /// Time since the first reading (s).
     pub time: f64,
     /// Estimated base position (world, m).
     pub position: [f64; 3],
@@ -64,7 +64,7 @@ pub struct PilotTelemetry {
     pub distance: f64,
     /// Positive mechanical work of the motors (J).
     pub energy: f64,
-    /// Battery energy (J; from LowState's power_v·power_a, zero where the robot does not report it).
+    /// Battery energy (J; from the frame's battery power, zero where the robot does not report it).
     pub battery_energy: f64,
     /// Torques that hit a limit this period.
     pub saturated: u32,

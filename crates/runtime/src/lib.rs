@@ -1,0 +1,27 @@
+//! # quadgait-runtime
+//!
+//! The robot's software: one call per control period, a [`SensorFrame`] (IMU, joint encoders, foot
+//! forces, battery) in and twelve [`MotorCommand`](quadgait_control::MotorCommand)s (Unitree's
+//! MotorCmd: tau, q, dq, kp, kd) out. The [`Pilot`] owns the phases (wait, stand up, balance, walk,
+//! stop, lie down, damping), the state estimator, the locomotion controller, the gait choice (a
+//! commanded gait, a scripted sequence, or a velocity-gait map: [`MapStrategy`]) and the safety checks
+//! ([`SafetyLimits`], [`Fault`]). Operator commands come as [`DriveCommand`]s and [`Action`]s.
+//!
+//! It knows nothing of a simulator, of DDS or of threads: the daemon (`quadgait-robot`) puts it behind
+//! Unitree SDK2's LowState and LowCmd and its real-time loop; the MPC runs behind the controller's
+//! executor seam (inline, or on the daemon's solver thread). Allocation-free after start-up.
+#![warn(missing_docs)]
+// Per-joint index loops mirror the motor slots (joint i of the frame and of the model).
+#![allow(clippy::needless_range_loop)]
+
+mod command;
+mod frame;
+mod pilot;
+mod safety;
+mod strategy;
+
+pub use command::{Action, CommandLimits, CommandMessage, CommandRefused, DriveCommand, Motion};
+pub use frame::SensorFrame;
+pub use pilot::{GaitsWalked, HeightBySpeed, Phase, Pilot, PilotConfig, PilotTelemetry, LIE_DOWN_HEIGHT};
+pub use safety::{damping, joint_pd, Fault, SafetyLimits, JOINT_NAMES};
+pub use strategy::MapStrategy;
