@@ -43,6 +43,28 @@ impl TerrainClass {
         if libm::fabs(incline) > Self::SLOPE_THRESHOLD { TerrainClass::Slope } else { TerrainClass::Flat }
     }
 
+    /// The incline (rad, either sign) above which the ground under a walking robot turns from flat to
+    /// a slope: 5°.
+    pub const SLOPE_ENTER: f64 = 5.0 * (core::f64::consts::PI / 180.0);
+
+    /// The incline (rad, either sign) below which the ground under a walking robot turns from a slope
+    /// back to flat: 3° (the 2° between the two keep an incline near either from switching the class
+    /// back and forth).
+    pub const SLOPE_LEAVE: f64 = 3.0 * (core::f64::consts::PI / 180.0);
+
+    /// The class of the ground under a walking robot once it has seen `incline` (rad, either sign),
+    /// coming from `self`: a slope above [`SLOPE_ENTER`](Self::SLOPE_ENTER), flat again below
+    /// [`SLOPE_LEAVE`](Self::SLOPE_LEAVE), else unchanged. The one such rule: the strategies' runs and
+    /// the robot's gait policy classify the estimated ground by it.
+    pub fn with_hysteresis(self, incline: f64) -> TerrainClass {
+        let angle = libm::fabs(incline);
+        match self {
+            TerrainClass::Flat if angle > Self::SLOPE_ENTER => TerrainClass::Slope,
+            TerrainClass::Slope if angle < Self::SLOPE_LEAVE => TerrainClass::Flat,
+            c => c,
+        }
+    }
+
     /// "flat" or "slope".
     pub const fn name(self) -> &'static str {
         match self {
@@ -415,6 +437,20 @@ mod serde_impl {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_ground_class_turns_to_slope_above_5_degrees_and_back_to_flat_below_3() {
+        let deg = |d: f64| d.to_radians();
+        assert_eq!(TerrainClass::Flat.with_hysteresis(deg(4.9)), TerrainClass::Flat);
+        assert_eq!(TerrainClass::Flat.with_hysteresis(deg(5.1)), TerrainClass::Slope);
+        assert_eq!(TerrainClass::Flat.with_hysteresis(deg(-5.1)), TerrainClass::Slope, "downhill too");
+        assert_eq!(TerrainClass::Slope.with_hysteresis(deg(4.0)), TerrainClass::Slope, "between the two it stays");
+        assert_eq!(TerrainClass::Slope.with_hysteresis(deg(3.1)), TerrainClass::Slope);
+        assert_eq!(TerrainClass::Slope.with_hysteresis(deg(2.9)), TerrainClass::Flat);
+        assert_eq!(TerrainClass::Flat.with_hysteresis(deg(4.0)), TerrainClass::Flat, "between the two it stays");
+        assert_eq!(TerrainClass::SLOPE_ENTER, 5f64.to_radians());
+        assert_eq!(TerrainClass::SLOPE_LEAVE, 3f64.to_radians());
+    }
 
     #[test]
     fn inclines_classify_by_one_threshold_either_way() {

@@ -43,12 +43,7 @@ impl MapStrategy {
     /// The gait for `speed` on `ground` (heading `yaw`) at time `t`: a new gait only after the dwell.
     /// Allocation-free.
     pub fn pick(&mut self, ground: &GroundPlane, yaw: f64, speed: f64, t: f64) -> Option<GaitId> {
-        let angle = ground.incline_along(yaw).abs();
-        self.class = match self.class {
-            TerrainClass::Flat if angle > 5f64.to_radians() => TerrainClass::Slope,
-            TerrainClass::Slope if angle < 3f64.to_radians() => TerrainClass::Flat,
-            c => c,
-        };
+        self.class = self.class.with_hysteresis(ground.incline_along(yaw));
         let class = if self.map.row(self.class, self.c).is_ok() { self.class } else { TerrainClass::Flat };
         let gait = self.map.lookup(class, self.c, speed).ok()?;
         if self.chosen != Some(gait) && t - self.last_switch >= self.dwell {

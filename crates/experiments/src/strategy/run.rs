@@ -39,12 +39,7 @@ impl GroundSensor {
         };
         let yaw = run.measured().roll_pitch_yaw().2;
         self.incline = plane.incline_along(yaw);
-        let angle = self.incline.abs();
-        self.class = match self.class {
-            TerrainClass::Flat if angle > 5f64.to_radians() => TerrainClass::Slope,
-            TerrainClass::Slope if angle < 3f64.to_radians() => TerrainClass::Flat,
-            c => c,
-        };
+        self.class = self.class.with_hysteresis(self.incline);
         (self.class, self.incline)
     }
 }
