@@ -111,7 +111,7 @@ impl Sim {
         let tau = twelve("tau", &tau)?;
         let or_zero = |name: &str, v: Option<Vec<f64>>| v.map_or(Ok([0.0; JOINT_COUNT]), |v| twelve(name, &v));
         let (q, qd, kp, kd) = (or_zero("q", q)?, or_zero("qd", qd)?, or_zero("kp", kp)?, or_zero("kd", kd)?);
-        let commands: [quadgait_sim_rapier::JointCommand; JOINT_COUNT] = std::array::from_fn(|i| quadgait_sim_rapier::JointCommand { tau: tau[i], q: q[i], qd: qd[i], kp: kp[i], kd: kd[i] });
+        let commands: [quadgait_model::MotorCommand; JOINT_COUNT] = std::array::from_fn(|i| quadgait_model::MotorCommand { tau: tau[i], q: q[i], qd: qd[i], kp: kp[i], kd: kd[i] });
         let sim = &mut self.sim;
         let report = py.detach(move || sim.step_commands(&commands)).map_err(|e| sim_error(&e))?;
         let clamped: Vec<bool> = (0..JOINT_COUNT).map(|i| report.clamped & (1 << i) != 0).collect();

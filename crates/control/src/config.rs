@@ -71,7 +71,7 @@ pub struct SwingConfig {
     /// Cartesian law straightens the knee.
     pub laws: [SwingLaw; 5],
     /// Whether a [`SwingLaw::Joint`] leg's PD runs in its motor drivers: the tick gives each motor the
-    /// targets q*, q̇* and the gains K, D ([`MotorCommand`](crate::MotorCommand)), and the driver closes
+    /// targets q*, q̇* and the gains K, D ([`MotorCommand`](quadgait_model::MotorCommand)), and the driver closes
     /// the loop on its own encoder at its own rate, instead of the tick closing it on the measured state.
     /// A reading that comes late then delays the trajectory, not the feedback. Default false. (Closed
     /// on a reading up to 16 ms old, as unitree_mujoco's bridge delivers them in real time, the

@@ -4,12 +4,12 @@ use std::time::Duration;
 
 use nalgebra::Vector3;
 use quadgait_gait_core::{Contact, GaitId, GaitScheduler, LegContacts};
-use quadgait_model::{Ground, RobotModel, RobotState, JOINT_COUNT, LEG_COUNT};
+use quadgait_model::{Ground, MotorCommand, RobotModel, RobotState, JOINT_COUNT, LEG_COUNT};
 use quadgait_estimation::schedule_trust;
 use quadgait_mpc::{ConvexMpc, MpcError};
 
 use crate::executor::{InlineMpc, MpcExecutor};
-use crate::motor::{MotorCommand, SwingCommand};
+use crate::motor::SwingCommand;
 
 use crate::config::{ConfigError, ControllerConfig};
 use crate::model::ControllerModel;

@@ -3,7 +3,7 @@
 //! The locomotion controller of quadgait: gait-core's scheduler gives the contact states and the
 //! horizon schedule, the convex MPC gives stance forces, swing legs follow smooth trajectories to
 //! Raibert-style footholds on the ground, and everything becomes twelve joint torques within the
-//! robot's limits, or twelve [`MotorCommand`]s where a swing leg's joint PD is left to the motor
+//! robot's limits, or twelve [`MotorCommand`](quadgait_model::MotorCommand)s where a swing leg's joint PD is left to the motor
 //! drivers.
 //!
 //! It knows nothing of any simulator and nothing of the true terrain: a tick reads a
@@ -34,6 +34,5 @@ pub use config::{ConfigError, ControllerConfig, InertiaModel, PeriodRule, SwingC
 pub use controller::{ControlError, LocomotionController, Telemetry, CONTACT_TRUST_WINDOW};
 pub use executor::MpcExecutor;
 pub use model::ControllerModel;
-pub use motor::MotorCommand;
 pub use state::{Command, ControllerSnapshot, ControllerState, ControllerStats, Mode};
 pub use swing::{foothold, swing_point, FootholdInput, SwingPoint};

@@ -73,7 +73,8 @@ fn standing_torques_carry_the_weight_within_the_limits() {
 /// towards the target (the feedback the drivers close on their own encoders).
 #[test]
 fn a_swing_pd_on_the_motors_applies_the_ticks_torques_at_the_measured_state() {
-    use quadgait_control::{Mode, MotorCommand, SwingConfig, SwingLaw};
+    use quadgait_control::{Mode, SwingConfig, SwingLaw};
+    use quadgait_model::MotorCommand;
     let model = RobotModel::go2();
     let m = standing();
     let controller = |on_motors: bool| {

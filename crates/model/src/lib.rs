@@ -26,6 +26,7 @@ mod home;
 mod inverse_kinematics;
 mod kinematics;
 mod mesh;
+mod motor;
 mod robot;
 mod state;
 mod terrain;
@@ -35,6 +36,7 @@ mod urdf;
 pub use error::{ModelError, ModelErrorKind};
 pub use inverse_kinematics::{damped_least_squares, LegInverse};
 pub use kinematics::{CompositeInertia, LegKinematics};
+pub use motor::MotorCommand;
 pub use robot::{
     ActuatedJoint, Body, Collider, JointRole, LegChain, RobotModel, Shape, JOINT_COUNT, LEG_COUNT, LEG_NAMES,
 };

@@ -4,9 +4,9 @@
 
 use std::ops::{Deref, DerefMut};
 
-use quadgait_control::{MotorCommand, MpcExecutor};
+use quadgait_control::MpcExecutor;
 use quadgait_gait_core::GaitId;
-use quadgait_model::{RobotModel, JOINT_COUNT};
+use quadgait_model::{MotorCommand, RobotModel, JOINT_COUNT};
 use quadgait_runtime::{Action, DriveCommand, MapStrategy, Pilot, PilotConfig, SensorFrame};
 
 use crate::crc::crc32_of_cmd;

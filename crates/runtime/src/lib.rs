@@ -1,7 +1,7 @@
 //! # quadgait-runtime
 //!
 //! The robot's software: one call per control period, a [`SensorFrame`] (IMU, joint encoders, foot
-//! forces, battery) in and twelve [`MotorCommand`](quadgait_control::MotorCommand)s (Unitree's
+//! forces, battery) in and twelve [`MotorCommand`](quadgait_model::MotorCommand)s (Unitree's
 //! MotorCmd: tau, q, dq, kp, kd) out. The [`Pilot`] owns the phases (wait, stand up, balance, walk,
 //! stop, lie down, damping), the state estimator, the locomotion controller, the gait choice (a
 //! commanded gait, a scripted sequence, or a velocity-gait map: [`MapStrategy`]) and the safety checks

@@ -4,7 +4,7 @@
 use std::fmt;
 
 use nalgebra::Vector3;
-use quadgait_control::MotorCommand;
+use quadgait_model::MotorCommand;
 use quadgait_estimation::{ImuReading, JointReading};
 use quadgait_model::{RobotModel, JOINT_COUNT};
 

@@ -44,7 +44,7 @@ mod convert;
 mod error;
 mod simulator;
 
-pub use actuator::{ActuatorConfig, Actuators, JointCommand, MotorParameters, MotorPower};
+pub use actuator::{ActuatorConfig, Actuators, MotorParameters, MotorPower};
 pub use config::SimConfig;
 pub use error::SimError;
 pub use simulator::{FootContact, Simulator, StepReport};

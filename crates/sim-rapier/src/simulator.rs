@@ -1,12 +1,12 @@
 //! The simulator: spawn, step with joint torques, read the state.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use quadgait_model::{Ground, RobotModel, RobotState, Terrain, JOINT_COUNT, LEG_COUNT};
+use quadgait_model::{Ground, MotorCommand, RobotModel, RobotState, Terrain, JOINT_COUNT, LEG_COUNT};
 use std::f64::consts::PI;
 
 use rapier3d_f64::dynamics::JointAxesMask;
 
-use crate::actuator::{Actuators, CommandDelay, JointCommand, MotorPower};
+use crate::actuator::{Actuators, CommandDelay, MotorPower};
 use crate::armature::ArmatureTree;
 use crate::build::{build, World};
 use crate::config::SimConfig;
@@ -225,14 +225,14 @@ impl Simulator {
     /// Advances the simulation by one step with the commanded joint torques `tau` (canonical order,
     /// N·m): [`Simulator::step_commands`] with torque commands.
     pub fn step(&mut self, tau: &[f64; JOINT_COUNT]) -> Result<StepReport, SimError> {
-        self.step_commands(&tau.map(JointCommand::torque))
+        self.step_commands(&tau.map(MotorCommand::torque))
     }
 
     /// Advances the simulation by one step with a command for each joint (canonical order). The
     /// actuators (see [`crate::actuator`]) turn the commands that act now into torques: the driver law on
     /// the joint state at the start of the step, then the effort limit (ideal) or the torque–speed
     /// envelope (go2); the report says which joints were limited.
-    pub fn step_commands(&mut self, commands: &[JointCommand; JOINT_COUNT]) -> Result<StepReport, SimError> {
+    pub fn step_commands(&mut self, commands: &[MotorCommand; JOINT_COUNT]) -> Result<StepReport, SimError> {
         for (i, c) in commands.iter().enumerate() {
             if let Some((field, value)) = c.invalid_field() {
                 return Err(SimError::InvalidCommand { joint: self.joint_names[i].clone(), field, value });
@@ -243,7 +243,7 @@ impl Simulator {
         let mut clamped = 0u16;
         for (i, (c, j)) in acting.iter().zip(&self.joints).enumerate() {
             let (q, qd) = (self.state.q[i], self.state.qd[i]);
-            let t = c.driver_torque(q, qd);
+            let t = c.torque_at(q, qd);
             let (limited, hit) = if go2 {
                 self.config.actuators.motor(i).limit(t, qd)
             } else {

@@ -3,8 +3,8 @@
 //! that holds and breaks away, I²R by hand, the command delay, determinism and bad parameters.
 
 use nalgebra::Isometry3;
-use quadgait_model::{home_pose, RobotModel, Terrain, JOINT_COUNT};
-use quadgait_sim_rapier::{ActuatorConfig, Actuators, JointCommand, MotorParameters, SimConfig, SimError, Simulator};
+use quadgait_model::{home_pose, MotorCommand, RobotModel, Terrain, JOINT_COUNT};
+use quadgait_sim_rapier::{ActuatorConfig, Actuators, MotorParameters, SimConfig, SimError, Simulator};
 
 fn go2() -> RobotModel {
     RobotModel::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/go2/go2.urdf")).unwrap()
@@ -190,7 +190,7 @@ fn a_static_stand_draws_the_copper_loss_computed_by_hand() {
     let config = SimConfig { actuators: ActuatorConfig::go2(), ..SimConfig::default() };
     let mut sim = Simulator::new(&model, &Terrain::flat(), config).unwrap();
     sim.spawn_standing(&home_pose(), 0.0, 0.0).unwrap();
-    let hold: [JointCommand; JOINT_COUNT] = std::array::from_fn(|i| JointCommand { tau: 0.0, q: home_pose()[i], qd: 0.0, kp: 60.0, kd: 5.0 });
+    let hold: [MotorCommand; JOINT_COUNT] = std::array::from_fn(|i| MotorCommand { tau: 0.0, q: home_pose()[i], qd: 0.0, kp: 60.0, kd: 5.0 });
     for _ in 0..3000 {
         sim.step_commands(&hold).unwrap();
     }
@@ -234,7 +234,7 @@ fn go2_runs_repeat_bit_for_bit() {
         let mut energy = 0.0;
         for k in 0..1500 {
             let s = *sim.state();
-            let cmd: [JointCommand; JOINT_COUNT] = std::array::from_fn(|i| JointCommand { tau: (k as f64 * 0.01).sin(), q: home_pose()[i], qd: 0.0, kp: 40.0, kd: 2.0 });
+            let cmd: [MotorCommand; JOINT_COUNT] = std::array::from_fn(|i| MotorCommand { tau: (k as f64 * 0.01).sin(), q: home_pose()[i], qd: 0.0, kp: 40.0, kd: 2.0 });
             sim.step_commands(&cmd).unwrap();
             energy += sim.motor_power().iter().map(|p| p.electrical).sum::<f64>() * 0.001;
             assert!(s.is_finite());
@@ -272,7 +272,7 @@ fn bad_actuator_parameters_are_named_errors() {
     assert!(message.contains("not a whole number of 0.001 s steps"), "{message}");
     // A negative gain in a command is refused by name.
     let mut sim = Simulator::new(&model, &Terrain::flat(), SimConfig { actuators: ActuatorConfig::go2(), ..SimConfig::default() }).unwrap();
-    let mut cmd = [JointCommand::default(); JOINT_COUNT];
+    let mut cmd = [MotorCommand::default(); JOINT_COUNT];
     cmd[4].kd = -1.0;
     match sim.step_commands(&cmd) {
         Err(SimError::InvalidCommand { joint, field, .. }) => assert_eq!((joint.as_str(), field), ("FL_thigh_joint", "kd")),

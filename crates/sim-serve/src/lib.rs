@@ -15,8 +15,8 @@ use std::time::Duration;
 
 use nalgebra::Vector3;
 use quadgait_harness::{fall_check, FallThresholds, SensorConfig, SimulatedSensors};
-use quadgait_model::{RobotModel, RobotState, Terrain, TerrainSpec, JOINT_COUNT, LEG_COUNT};
-use quadgait_sim_rapier::{ActuatorConfig, JointCommand, SimConfig, Simulator};
+use quadgait_model::{MotorCommand, RobotModel, RobotState, Terrain, TerrainSpec, JOINT_COUNT, LEG_COUNT};
+use quadgait_sim_rapier::{ActuatorConfig, SimConfig, Simulator};
 use serde::Serialize;
 
 use quadgait_robot::rt::{now_ns, sleep_until};
@@ -126,7 +126,7 @@ pub struct ServeSummary {
 pub struct SimServer {
     sim: Simulator,
     sensors: SimulatedSensors,
-    commands: [JointCommand; JOINT_COUNT],
+    commands: [MotorCommand; JOINT_COUNT],
     config: ServeConfig,
     summary: ServeSummary,
     start_x: f64,
@@ -149,7 +149,7 @@ impl SimServer {
         sim.spawn_standing(&lying, 0.0, 0.0).map_err(|e| format!("spawn: {e}"))?;
         let sensors = SimulatedSensors::new(config.sensors, config.seed, Vector3::from(quadgait_harness::EstimatorConfig::default().imu_position));
         let start_x = sim.state().base_position.x;
-        Ok(SimServer { sim, sensors, commands: [JointCommand::torque(0.0); JOINT_COUNT], config, summary: ServeSummary::default(), start_x, half_sum: 0.0, half_n: 0, tick_ms: 0, last_published_ns: 0, pause_started_ns: None })
+        Ok(SimServer { sim, sensors, commands: [MotorCommand::torque(0.0); JOINT_COUNT], config, summary: ServeSummary::default(), start_x, half_sum: 0.0, half_n: 0, tick_ms: 0, last_published_ns: 0, pause_started_ns: None })
     }
 
     /// The true state.
@@ -208,9 +208,9 @@ impl SimServer {
         for i in 0..GO2_MOTORS {
             let m = &cmd.motor_cmd[i];
             self.commands[i] = if m.mode == MOTOR_SERVO {
-                JointCommand { tau: f64::from(m.tau), q: f64::from(m.q), qd: f64::from(m.dq), kp: f64::from(m.kp).max(0.0), kd: f64::from(m.kd).max(0.0) }
+                MotorCommand { tau: f64::from(m.tau), q: f64::from(m.q), qd: f64::from(m.dq), kp: f64::from(m.kp).max(0.0), kd: f64::from(m.kd).max(0.0) }
             } else {
-                JointCommand::torque(0.0)
+                MotorCommand::torque(0.0)
             };
         }
     }

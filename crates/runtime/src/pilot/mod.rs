@@ -5,7 +5,8 @@
 //! down, and goes into damping on any fault. Allocation-free after start-up.
 
 use nalgebra::Vector3;
-use quadgait_control::{Command, LocomotionController, Mode, MotorCommand, MpcExecutor};
+use quadgait_control::{Command, LocomotionController, Mode, MpcExecutor};
+use quadgait_model::MotorCommand;
 use quadgait_estimation::{force_trust, EstimatorInput, ImuReading, JointReading, StartPose, StateEstimator};
 use quadgait_gait_core::{Contact, GaitId};
 use quadgait_model::{home_pose, RobotModel, JOINT_COUNT, LEG_COUNT};

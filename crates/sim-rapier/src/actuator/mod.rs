@@ -7,7 +7,7 @@
 //! - **go2**: the Go2's GO-M8010-6 joint motors ([`MotorParameters::GO2`], every value cited in
 //!   `docs/actuators.md`):
 //!   1. the motor driver's law `τ + kp(q* − q) + kd(q̇* − q̇)` evaluated every simulator step on the
-//!      true joint state ([`JointCommand`]);
+//!      true joint state ([`MotorCommand`]);
 //!   2. a command delay: a command given at step k acts from step k + d ([`ActuatorConfig::command_delay`]);
 //!   3. the torque–speed envelope of a current- and voltage-limited motor ([`MotorParameters::available_torque`]);
 //!   4. reflected rotor inertia (armature), a velocity correction after each Rapier step (an
@@ -18,7 +18,7 @@
 mod command;
 mod motor;
 
-pub use command::{CommandDelay, JointCommand};
+pub use command::CommandDelay;
 pub use motor::{MotorParameters, MotorPower};
 
 use serde::{Deserialize, Serialize};
