@@ -102,7 +102,7 @@ def run_trial(
     seed: int = 0,
     record: Optional[PathLike] = None,
     noise: bool = False,
-    rate: Optional[float] = None,
+    sample_hz: Optional[float] = None,
     actuators: str = "go2",
     state: str = "estimated",
 ) -> TrialResult:
@@ -111,7 +111,7 @@ def run_trial(
 
     ``terrain`` is a spec such as ``"flat"``, ``"slope:12"``, ``"flat-slope"``; ``seed`` sets the
     perturbations (and the sensor noise, with ``noise=True``); ``record`` writes every channel to a new
-    MCAP file; ``rate`` (Hz) samples the time series (default: every 1 ms control tick). The same
+    MCAP file; ``sample_hz`` (Hz) samples the time series (default: every 1 ms control tick). The same
     arguments give the same result, bit for bit. ``actuators`` is ``"go2"`` (the Go2's motors, the
     default) or ``"ideal"``; the summary names it and carries the electrical CoT (``cot_electrical``)
     and what the motors did (``motors``: energy split, envelope share, peak and p99 joint speeds).
@@ -123,7 +123,7 @@ def run_trial(
     Raises ValueError for bad arguments, FileExistsError if ``record`` exists, KeyboardInterrupt on
     Ctrl-C (a recording is then complete up to the interruption).
     """
-    summary, series = _native.run_trial(gait, float(speed), terrain, float(duration), _count("seed", seed), None if record is None else os.fspath(record), bool(noise), rate, str(actuators), str(state))
+    summary, series = _native.run_trial(gait, float(speed), terrain, float(duration), _count("seed", seed), None if record is None else os.fspath(record), bool(noise), sample_hz, str(actuators), str(state))
     return TrialResult(json.loads(summary), series)
 
 

@@ -108,7 +108,7 @@ def run_trial(
     seed: int = 0,
     record: Optional[str] = None,
     noise: bool = False,
-    rate: Optional[float] = None,
+    sample_hz: Optional[float] = None,
     actuators: str = "go2",
     state: str = "estimated",
 ) -> Tuple[str, Dict[str, npt.NDArray[np.generic]]]:

@@ -38,7 +38,7 @@ fn timeseries_dict<'py>(py: Python<'py>, ts: &TrialTimeseries) -> PyResult<Bound
 
 /// Runs one trial and returns `(summary_json, timeseries)`; see `quadgait.run_trial`.
 #[pyfunction]
-#[pyo3(signature = (gait="trot", speed=1.0, terrain="flat", duration=10.0, seed=0, record=None, noise=false, rate=None, actuators="go2", state="estimated"))]
+#[pyo3(signature = (gait="trot", speed=1.0, terrain="flat", duration=10.0, seed=0, record=None, noise=false, sample_hz=None, actuators="go2", state="estimated"))]
 #[allow(clippy::too_many_arguments)]
 pub fn run_trial<'py>(
     py: Python<'py>,
@@ -49,7 +49,7 @@ pub fn run_trial<'py>(
     seed: u64,
     record: Option<PathBuf>,
     noise: bool,
-    rate: Option<f64>,
+    sample_hz: Option<f64>,
     actuators: &str,
     state: &str,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
@@ -67,10 +67,10 @@ pub fn run_trial<'py>(
         config.noise = SensorNoise::TYPICAL;
     }
     let dt = config.sim.dt;
-    let every = match rate {
+    let every = match sample_hz {
         None => 1,
         Some(r) if r.is_finite() && r > 0.0 && r <= 1.0 / dt + 1e-9 => ((1.0 / (r * dt)).round() as u64).max(1),
-        Some(r) => return Err(value_error(format!("rate: {r} Hz is outside (0, {}] (the control rate)", 1.0 / dt))),
+        Some(r) => return Err(value_error(format!("sample_hz: {r} Hz is outside (0, {}] (the control loop's frequency)", 1.0 / dt))),
     };
     let model = RobotModel::go2();
     let mut recorder = match &record {

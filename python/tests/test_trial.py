@@ -46,8 +46,8 @@ def test_a_trot_gives_arrays_of_the_documented_shapes_consistent_with_its_summar
     assert (np.abs(ts["tau"]) <= quadgait.Sim().effort_limits + 1e-9).all()
 
 
-def test_the_same_arguments_repeat_bit_for_bit_and_rate_samples(trot):
-    again = quadgait.run_trial(gait="trot", speed=1.0, terrain="flat", duration=2.0, seed=3, rate=100)
+def test_the_same_arguments_repeat_bit_for_bit_and_sample_hz_samples(trot):
+    again = quadgait.run_trial(gait="trot", speed=1.0, terrain="flat", duration=2.0, seed=3, sample_hz=100)
     assert again.cot == trot.cot and again.distance == trot.distance
     t = again.timeseries["time"]
     assert len(t) == pytest.approx(trot.sim_time * 100, abs=1)
@@ -59,8 +59,8 @@ def test_bad_arguments_raise_value_error():
         quadgait.run_trial(gait="gallop")
     with pytest.raises(ValueError, match="terrain"):
         quadgait.run_trial(terrain="moon")
-    with pytest.raises(ValueError, match="rate"):
-        quadgait.run_trial(rate=0.0)
+    with pytest.raises(ValueError, match="sample_hz"):
+        quadgait.run_trial(sample_hz=0.0)
     with pytest.raises(ValueError, match="seed"):
         quadgait.run_trial(seed=-1)
     with pytest.raises(ValueError, match="duration"):

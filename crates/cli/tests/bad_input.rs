@@ -191,7 +191,7 @@ fn the_robot_commands_refuse_bad_input_before_joining_a_network() {
     let cases: &[(&[&str], &[&str])] = &[
         (&["daemon", "--speed", "3.5"], &["forward", "3.5 m/s is outside [0, 2.7] m/s"]),
         (&["daemon", "--speed", "1", "--yaw-rate", "4"], &["yaw_rate", "4 rad/s is outside [-1, 1]"]),
-        (&["daemon", "--rate", "5"], &["--rate", "5 Hz is outside [50, 2000]"]),
+        (&["daemon", "--loop-hz", "5"], &["--loop-hz", "5 Hz is outside [50, 2000]"]),
         (&["daemon", "--body-height", "0.4"], &["--body-height", "0.4 m is outside [0.25, 0.34] m (refused, not clamped)"]),
         (&["daemon", "--network", "nosuch0"], &["--network nosuch0", "no IPv4 address"]),
         (&["daemon", "--listen", "10.1.2.3:7447"], &["--listen 10.1.2.3:7447", "127.0.0.1 only"]),
@@ -200,7 +200,7 @@ fn the_robot_commands_refuse_bad_input_before_joining_a_network() {
         (&["daemon", "--lockstep", "--time-scale", "0.5"], &["--time-scale", "lock-step runs take the simulator's time"]),
         (&["daemon", "--sequence", "trot:soon"], &["--sequence", "'soon' in 'trot:soon' is not a time"]),
         (&["daemon", "--strategy", missing.to_str().unwrap()], &["--strategy", "missing.json"]),
-        (&["sim-serve", "--rate", "0"], &["--rate", "0 is not a positive real-time factor"]),
+        (&["sim-serve", "--time-scale", "0"], &["--time-scale", "0 is not a positive number of simulated seconds per second"]),
         (&["drive", "--to", "10.0.0.1:7447", "--stop"], &["--to 10.0.0.1:7447", "127.0.0.1 only"]),
         (&["drive", "--walk", "--stop"], &["at most one"]),
     ];

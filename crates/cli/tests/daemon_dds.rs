@@ -447,7 +447,7 @@ const UNFIT_STATE_AGE_P99_MS: f64 = 4.0;
 /// The loop rate of the real-time run (Hz): unitree_mujoco's bridge decodes every LowCmd in Python
 /// (about 0.5 ms each); at 500 Hz it takes most of a core and its physics stalls, at 333 Hz about
 /// two thirds (docs/daemon.md).
-const REAL_TIME_RATE: f64 = 333.33333;
+const REAL_TIME_LOOP_HZ: f64 = 333.33333;
 
 /// What the real-time run must show of the loop: the share of the daemon's LowCmds the simulator
 /// took, the loop period's 99th percentile over the nominal period and the jitter's 99th percentile
@@ -492,7 +492,7 @@ fn holds_its_loop_in_real_time_against_unitree_mujoco_trotting_0_5_m_s() {
     let pre = format!(
         "export PYTHONPATH={tp}/unitree_sdk2_python\n{pins}\n\
          $SIM_PIN {py} {tp}/unitree_mujoco/headless.py --duration 20 > headless.out 2> headless.err &\nHP=$!\nsleep 1\n\
-         $DAEMON_PIN $Q daemon --rate {REAL_TIME_RATE} --state-timeout {TIMEOUT} --summary pre.json > /dev/null 2> daemon.err &\nDP=$!\n\
+         $DAEMON_PIN $Q daemon --loop-hz {REAL_TIME_LOOP_HZ} --state-timeout {TIMEOUT} --summary pre.json > /dev/null 2> daemon.err &\nDP=$!\n\
          sleep 4\nkill -INT $DP\nwait $DP\nkill $HP\nwait $HP",
         tp = third_party.display(),
         pins = pin_cores(&python),
@@ -508,7 +508,7 @@ fn holds_its_loop_in_real_time_against_unitree_mujoco_trotting_0_5_m_s() {
         return;
     }
     let told = 0.5 * breakage().1;
-    let args = format!("--rate {REAL_TIME_RATE} --speed {told} --gait trot --duration 10 --rest 60");
+    let args = format!("--loop-hz {REAL_TIME_LOOP_HZ} --speed {told} --gait trot --duration 10 --rest 60");
     // headless.py for 24 s of real time (stand-up, 10 s of trot, the stop and lie-down by 19 s); the
     // daemon holds the crouch until then: a SIGINT at 21 s (a stop, when lying already) and one when
     // headless.py is done end its rest.
@@ -522,7 +522,7 @@ fn holds_its_loop_in_real_time_against_unitree_mujoco_trotting_0_5_m_s() {
         if delivered < MIN_DELIVERED {
             return Err(format!("the simulator took {:.1} % of the LowCmds (at least {:.0} %)", 100.0 * delivered, 100.0 * MIN_DELIVERED));
         }
-        let nominal = 1e3 / REAL_TIME_RATE;
+        let nominal = 1e3 / REAL_TIME_LOOP_HZ;
         let (p99, jitter) = (d["period"]["p99"].as_f64().unwrap(), d["jitter"]["p99"].as_f64().unwrap());
         if p99 > nominal + MAX_PERIOD_P99_OVER_MS || jitter > MAX_JITTER_P99_MS {
             return Err(format!("loop period p99 {p99:.3} ms (nominal {nominal:.3}), jitter p99 {jitter:.3} ms"));

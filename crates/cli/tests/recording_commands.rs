@@ -153,7 +153,7 @@ fn live_transforms(port: u16, n: usize) -> Vec<(u64, FrameTransforms)> {
 #[test]
 fn the_live_server_streams_transforms_on_localhost() {
     let mut child = Command::new(env!("CARGO_BIN_EXE_quadgait"))
-        .args(["run", "--duration", "5", "--live", "--port", "0", "--rate", "2"])
+        .args(["run", "--duration", "5", "--live", "--port", "0", "--time-scale", "2"])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()

@@ -47,21 +47,21 @@ impl Drop for LiveServer {
     }
 }
 
-/// Keeps simulated time at `rate` × wall time by sleeping.
+/// Keeps simulated time at `time_scale` × wall time by sleeping.
 pub struct Pacer {
     start: Instant,
-    rate: f64,
+    time_scale: f64,
 }
 
 impl Pacer {
-    /// A pacer at `rate` (1 = real time).
-    pub fn new(rate: f64) -> Pacer {
-        Pacer { start: Instant::now(), rate }
+    /// A pacer at `time_scale` simulated seconds per wall second (1 = real time).
+    pub fn new(time_scale: f64) -> Pacer {
+        Pacer { start: Instant::now(), time_scale }
     }
 
     /// Sleeps until the wall clock has caught up with simulated time `t`.
     pub fn wait(&self, t: f64) {
-        let due = Duration::from_secs_f64(t / self.rate);
+        let due = Duration::from_secs_f64(t / self.time_scale);
         let now = self.start.elapsed();
         if due > now + Duration::from_millis(2) {
             std::thread::sleep(due - now);

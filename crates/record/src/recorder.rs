@@ -16,13 +16,14 @@ use quadgait_harness::TrialRun;
 /// How a recording samples.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RecorderOptions {
-    /// Samples per second of simulated time (the MPC and events are logged as they happen). Default 100.
-    pub rate: f64,
+    /// Samples per second of simulated time (Hz; the MPC and events are logged as they happen).
+    /// Default 100.
+    pub sample_hz: f64,
 }
 
 impl Default for RecorderOptions {
     fn default() -> Self {
-        RecorderOptions { rate: 100.0 }
+        RecorderOptions { sample_hz: 100.0 }
     }
 }
 
@@ -96,8 +97,8 @@ pub struct Recorder {
 impl Recorder {
     /// A recorder on `ctx` (whose sinks receive everything) for `model` on `terrain`.
     pub fn new(ctx: Arc<Context>, model: &RobotModel, options: RecorderOptions, time_offset: u64) -> Result<Recorder, RecordError> {
-        if !(options.rate.is_finite() && options.rate > 0.0 && options.rate <= 1000.0) {
-            return Err(RecordError::Options(format!("recording rate {} Hz is outside (0, 1000]", options.rate)));
+        if !(options.sample_hz.is_finite() && options.sample_hz > 0.0 && options.sample_hz <= 1000.0) {
+            return Err(RecordError::Options(format!("sample_hz: {} Hz is outside (0, 1000]", options.sample_hz)));
         }
         let raw = |topic: &str, name: &str| {
             ctx.channel_builder(topic).message_encoding("json").schema(schema_for(name)).build_raw().map_err(|e| RecordError::Options(e.to_string()))
@@ -122,7 +123,7 @@ impl Recorder {
             links,
             base_link: model.bodies[0].name.clone(),
             joint_names: model.joints.iter().map(|j| j.name.clone()).collect(),
-            every: ((1.0 / options.rate) / 0.001).round().max(1.0) as u64,
+            every: ((1.0 / options.sample_hz) / 0.001).round().max(1.0) as u64,
             ticks: 0,
             time_offset,
             last_action: None,

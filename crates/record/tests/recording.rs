@@ -19,7 +19,7 @@ fn a_recorded_trot_reads_back_as_documented() {
     let model = RobotModel::go2();
     let mut config = TrialConfig::new(GaitId::Trot, 1.0, "flat".parse().unwrap());
     config.duration = 1.0;
-    let mut recorder = Recorder::to_file(&path, &model, RecorderOptions { rate: 100.0 }).unwrap();
+    let mut recorder = Recorder::to_file(&path, &model, RecorderOptions { sample_hz: 100.0 }).unwrap();
     assert!(Recorder::to_file(&path, &model, RecorderOptions::default()).is_err(), "an existing file is never overwritten");
     let run = TrialRun::new(&model, config).unwrap();
     let (outcome, stopped) = run.run_observed(&AtomicBool::new(false), &mut |r, last| recorder.tick(r, last)).unwrap();

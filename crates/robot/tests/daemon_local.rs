@@ -52,7 +52,7 @@ fn runs_the_gait_transition_sequence_of_fig_5a() {
 fn lost_low_state_means_damping_within_50_ms_and_a_fault_exit() {
     let mut config = local::scripted(GaitId::Trot, 0.5, 30.0);
     config.lockstep = false;
-    let serve = ServeConfig { pacing: Pacing::WallClock { rate: 1.0 }, pause_at: Some(6.0), pause_for: 1.0, ..ServeConfig::default() };
+    let serve = ServeConfig { pacing: Pacing::WallClock { time_scale: 1.0 }, pause_at: Some(6.0), pause_for: 1.0, ..ServeConfig::default() };
     let (daemon, served) = local::run(config, serve);
     assert!(daemon.fault, "the daemon reports a fault");
     assert!(daemon.exit.starts_with("no LowState for"), "{}", daemon.exit);

@@ -22,7 +22,7 @@ fn drive(pilot: &mut Pilot, server: &mut SimServer, mpc: &mut ThreadedMpc, secon
 #[test]
 fn the_remote_starts_steers_and_stops_the_robot() {
     let model = RobotModel::go2();
-    let config = PilotConfig::at_rate(500.0);
+    let config = PilotConfig::at_loop_hz(500.0);
     let mut mpc = ThreadedMpc::start(config.controller.mpc, true, None).unwrap();
     let mut pilot = Pilot::new(&model, config, None).unwrap();
     let mut server = SimServer::new(&model, ServeConfig::default()).unwrap();
@@ -53,7 +53,7 @@ fn the_remote_starts_steers_and_stops_the_robot() {
 #[test]
 fn l2_and_b_on_the_remote_is_damping_and_out_of_range_commands_are_refused() {
     let model = RobotModel::go2();
-    let config = PilotConfig::at_rate(500.0);
+    let config = PilotConfig::at_loop_hz(500.0);
     let mut mpc = ThreadedMpc::start(config.controller.mpc, true, None).unwrap();
     let mut pilot = Pilot::new(&model, config, None).unwrap();
     let mut server = SimServer::new(&model, ServeConfig::default()).unwrap();

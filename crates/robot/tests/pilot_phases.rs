@@ -16,7 +16,7 @@ use lockstep::PERIOD as DT;
 #[test]
 fn the_body_rises_smoothly_after_the_take_over_and_lies_down_to_the_crouch_under_the_controller() {
     let model = RobotModel::go2();
-    let config = PilotConfig::at_rate(1.0 / DT);
+    let config = PilotConfig::at_loop_hz(1.0 / DT);
     // The controller's heights are the COM's; the base sits com_in_base.z lower.
     let com_in_base = quadgait_control::ControllerModel::new(&model, config.controller).unwrap().com_in_base.z;
     let stand_base = config.body_height.at(0.0) - com_in_base;

@@ -31,10 +31,11 @@ const LYING_LEG: [f64; 3] = [0.0473455, 1.22187, -2.44375];
 pub enum Pacing {
     /// One LowState period of physics per LowCmd received, then the new LowState: bit-identical runs.
     LockStep,
-    /// Physics paced by the wall clock at `rate` × real time; the latest LowCmd holds.
+    /// Physics paced by the wall clock, `time_scale` simulated seconds per wall second; the latest
+    /// LowCmd holds.
     WallClock {
         /// Real-time factor.
-        rate: f64,
+        time_scale: f64,
     },
 }
 
@@ -304,8 +305,8 @@ fn serve_until(server: &mut SimServer, mut link: ServerLink, stop: &AtomicBool) 
                 }
             }
         }
-        Pacing::WallClock { rate } => {
-            let dt_ns = (server.sim.config().dt / rate * 1e9) as u64;
+        Pacing::WallClock { time_scale } => {
+            let dt_ns = (server.sim.config().dt / time_scale * 1e9) as u64;
             let start = now_ns();
             let mut k = 0u64;
             let mut pause_until = None;

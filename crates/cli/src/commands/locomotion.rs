@@ -61,7 +61,7 @@ pub struct RunArgs {
     #[arg(long)]
     record: Option<PathBuf>,
     /// Serve the channels live over the Foxglove WebSocket protocol on 127.0.0.1 while the run is paced
-    /// to real time (or --rate).
+    /// to real time (or --time-scale).
     #[arg(long)]
     live: bool,
     /// Port of the live server.
@@ -69,7 +69,7 @@ pub struct RunArgs {
     port: u16,
     /// Pace of the live run: simulated seconds per wall second.
     #[arg(long, default_value_t = 1.0, requires = "live", allow_negative_numbers = true)]
-    rate: f64,
+    time_scale: f64,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -112,8 +112,8 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         }
         config.sensors.foot_forces = true;
     }
-    if args.live && !(args.rate.is_finite() && args.rate > 0.0) {
-        return Err(CliError::Input(format!("--rate: {} is not a positive number", args.rate)));
+    if args.live && !(args.time_scale.is_finite() && args.time_scale > 0.0) {
+        return Err(CliError::Input(format!("--time-scale: {} is not a positive number", args.time_scale)));
     }
     let model = RobotModel::go2();
     let mut recorder = recorder_for(args.record.as_deref(), args.live, &model)?;
@@ -124,7 +124,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     if let Some(s) = &server {
         eprintln!("live: ws://127.0.0.1:{} (Foxglove: Open connection → Foxglove WebSocket)", s.port());
     }
-    let pacer = args.live.then(|| Pacer::new(args.rate));
+    let pacer = args.live.then(|| Pacer::new(args.time_scale));
     let stop = super::sweep::stop_flag();
     let run = TrialRun::new(&model, config).map_err(trial_error)?;
     let (outcome, stopped) = run

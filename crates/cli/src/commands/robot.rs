@@ -36,10 +36,10 @@ pub struct NetworkArgs {
 pub struct DaemonArgs {
     #[command(flatten)]
     net: NetworkArgs,
-    /// Control loop rate (Hz); its period divides the MPC's 30 ms step: 500, 333.33333, 200, ...
+    /// Control loop frequency (Hz); its period divides the MPC's 30 ms step: 500, 333.33333, 200, ...
     /// (against unitree_mujoco on a 2-core machine: 333.33333, see docs/daemon.md).
     #[arg(long, default_value_t = 500.0)]
-    rate: f64,
+    loop_hz: f64,
     /// The gait to walk in (without --strategy; a remote's or a client's command changes it).
     #[arg(long, value_parser = parse_gait)]
     gait: Option<GaitId>,
@@ -143,13 +143,13 @@ fn interrupt_flag() -> Arc<AtomicBool> {
 }
 
 pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
-    if !(args.rate.is_finite() && (50.0..=2000.0).contains(&args.rate)) {
-        return Err(input(format!("--rate: {} Hz is outside [50, 2000] Hz", args.rate)));
+    if !(args.loop_hz.is_finite() && (50.0..=2000.0).contains(&args.loop_hz)) {
+        return Err(input(format!("--loop-hz: {} Hz is outside [50, 2000] Hz", args.loop_hz)));
     }
     if args.duration.is_some_and(|d| !(d.is_finite() && d > 0.0)) {
         return Err(input("--duration: must be a positive number of seconds"));
     }
-    let mut pilot = PilotConfig::at_rate(args.rate);
+    let mut pilot = PilotConfig::at_loop_hz(args.loop_hz);
     pilot.start = Motion { forward: args.speed.unwrap_or(0.0), lateral: args.lateral, yaw_rate: args.yaw_rate, gait: args.gait.or(if args.strategy.is_some() { None } else { Some(GaitId::Trot) }) };
     pilot.walk_at_start = args.speed.is_some();
     // Refused before anything joins a network.
@@ -250,9 +250,9 @@ pub struct SimServeArgs {
     /// One LowState period of physics per LowCmd (deterministic, for tests), instead of the wall clock.
     #[arg(long)]
     lockstep: bool,
-    /// Real-time factor of the wall-clock pacing.
+    /// Simulated seconds per wall-clock second of the wall-clock pacing (1: real time).
     #[arg(long, default_value_t = 1.0)]
-    rate: f64,
+    time_scale: f64,
     /// Terrain: flat, slope:DEG, flat-slope, continuous-slope, up-down, friction-change[:at=3,mu=0.4].
     #[arg(long, default_value = "flat")]
     terrain: TerrainSpec,
@@ -280,13 +280,13 @@ pub struct SimServeArgs {
 }
 
 pub fn sim_serve(args: &SimServeArgs) -> Result<(), CliError> {
-    if !(args.rate.is_finite() && args.rate > 0.0) {
-        return Err(input(format!("--rate: {} is not a positive real-time factor", args.rate)));
+    if !(args.time_scale.is_finite() && args.time_scale > 0.0) {
+        return Err(input(format!("--time-scale: {} is not a positive number of simulated seconds per second", args.time_scale)));
     }
     if let Some(p) = &args.log {
         super::check_output_file("--log", p)?;
     }
-    let mut config = ServeConfig { pacing: if args.lockstep { Pacing::LockStep } else { Pacing::WallClock { rate: args.rate } }, terrain: args.terrain, seed: args.seed, duration: args.duration, pause_at: args.pause_at, pause_for: args.pause_for, fall_grace: args.grace, ..ServeConfig::default() };
+    let mut config = ServeConfig { pacing: if args.lockstep { Pacing::LockStep } else { Pacing::WallClock { time_scale: args.time_scale } }, terrain: args.terrain, seed: args.seed, duration: args.duration, pause_at: args.pause_at, pause_for: args.pause_for, fall_grace: args.grace, ..ServeConfig::default() };
     config.sensors.foot_forces = args.foot_forces;
     // The LowCmd's way over DDS is the command's delay now: the motors' own 2 ms is not added again.
     config.sim.actuators.command_delay = 0.0;

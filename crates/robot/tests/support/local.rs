@@ -13,7 +13,7 @@ use quadgait_runtime::{Motion, PilotConfig};
 
 /// A scripted daemon: `gait` at `speed` for `walk` seconds, lock-step unless `config` says otherwise.
 pub fn scripted(gait: GaitId, speed: f64, walk: f64) -> DaemonConfig {
-    let mut pilot = PilotConfig::at_rate(500.0);
+    let mut pilot = PilotConfig::at_loop_hz(500.0);
     pilot.start = Motion { forward: speed, lateral: 0.0, yaw_rate: 0.0, gait: Some(gait) };
     pilot.walk_at_start = true;
     pilot.walk_duration = Some(walk);

@@ -56,8 +56,8 @@ pub struct PilotConfig {
 }
 
 impl PilotConfig {
-    /// The defaults at `rate` Hz.
-    pub fn at_rate(rate: f64) -> PilotConfig {
+    /// The defaults at a loop of `loop_hz` Hz.
+    pub fn at_loop_hz(loop_hz: f64) -> PilotConfig {
         // The MPC solves on its own thread (see `mpc_thread`), so it keeps the faster solver cache per
         // contact pattern (its setups allocate, off the loop).
         // Every swing leg under the joint law, closed in the motor drivers: the loop's reading may be a
@@ -68,9 +68,9 @@ impl PilotConfig {
         let mut laws = [SwingLaw::JOINT; 5];
         laws[quadgait_gait_core::GaitId::Walk.index()] = SwingLaw::Joint { stiffness: 1.0, damping: 1.0 };
         let swing = SwingConfig { laws, on_motors: true, ..defaults.swing };
-        let controller = ControllerConfig { dt: 1.0 / rate, stand_over_feet: true, swing, ..defaults };
+        let controller = ControllerConfig { dt: 1.0 / loop_hz, stand_over_feet: true, swing, ..defaults };
         PilotConfig {
-            period: 1.0 / rate,
+            period: 1.0 / loop_hz,
             stand_up_time: 2.0,
             settle_time: 0.5,
             balance_time: 1.0,
