@@ -33,7 +33,7 @@ impl SdkPilot {
             self.read_remote(state);
         }
         let commands = self.pilot.step(&sensor_frame(state), dt, age, sample, mpc);
-        fill(&mut self.cmd, commands);
+        fill_motor_cmds(&mut self.cmd, commands);
         self.cmd.crc = crc32_of_cmd(&self.cmd);
         &self.cmd
     }
@@ -106,7 +106,7 @@ pub fn sensor_frame(state: &LowState) -> SensorFrame {
 }
 
 /// The twelve motors of `cmd` from the runtime's commands (servo mode).
-pub fn fill(cmd: &mut LowCmd, commands: &[MotorCommand; JOINT_COUNT]) {
+fn fill_motor_cmds(cmd: &mut LowCmd, commands: &[MotorCommand; JOINT_COUNT]) {
     for (m, c) in cmd.motor_cmd.iter_mut().zip(commands) {
         *m = MotorCmd { mode: MOTOR_SERVO, q: c.q as f32, dq: c.qd as f32, tau: c.tau as f32, kp: c.kp as f32, kd: c.kd as f32, reserve: [0; 3] };
     }
