@@ -5,7 +5,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use quadgait_estimation::{ImuReading, JointReading};
-use quadgait_harness::{EstimatorConfig, SensorFrame};
+use quadgait_harness::{EstimatorConfig, SensorReadings};
 use quadgait_model::{Ground, RobotModel, JOINT_COUNT, LEG_COUNT};
 
 use crate::arrays::{column, rows};
@@ -14,7 +14,7 @@ use crate::errors::{model_error, value_error};
 /// Readings as a dict: `time`, `imu_orientation` (qx, qy, qz, qw; None for a lost sample), `gyroscope`
 /// (3, rad/s, IMU frame), `accelerometer` (3, m/s², specific force), `q` and `qd` (12), `foot_force`
 /// (4, N; None without foot sensors).
-pub fn readings_dict<'py>(py: Python<'py>, frame: &SensorFrame) -> PyResult<Bound<'py, PyDict>> {
+pub fn readings_dict<'py>(py: Python<'py>, frame: &SensorReadings) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("time", frame.time)?;
     match &frame.imu {
@@ -49,7 +49,7 @@ fn vector<const N: usize>(d: &Bound<'_, PyDict>, key: &str) -> PyResult<Option<[
 }
 
 /// The readings of a dict (see [`readings_dict`]).
-fn frame_of(d: &Bound<'_, PyDict>) -> PyResult<SensorFrame> {
+fn frame_of(d: &Bound<'_, PyDict>) -> PyResult<SensorReadings> {
     let q = vector::<JOINT_COUNT>(d, "q")?.ok_or_else(|| value_error("readings: 'q' is None"))?;
     let qd = vector::<JOINT_COUNT>(d, "qd")?.ok_or_else(|| value_error("readings: 'qd' is None"))?;
     let imu = match (vector::<4>(d, "imu_orientation")?, vector::<3>(d, "gyroscope")?, vector::<3>(d, "accelerometer")?) {
@@ -65,7 +65,7 @@ fn frame_of(d: &Bound<'_, PyDict>) -> PyResult<SensorFrame> {
     };
     let time = d.get_item("time")?.map(|t| t.extract::<f64>()).transpose()?.unwrap_or(0.0);
     let foot_forces = if d.contains("foot_force")? { vector::<LEG_COUNT>(d, "foot_force")? } else { None };
-    Ok(SensorFrame { time, imu, joints: JointReading { q, qd }, foot_forces })
+    Ok(SensorReadings { time, imu, joints: JointReading { q, qd }, foot_forces })
 }
 
 /// The Go2's state estimator (docs/estimation.md): a linear Kalman filter of base position, velocity

@@ -38,3 +38,33 @@ impl MpcExecutor for InlineMpc {
         self.result.take()
     }
 }
+
+/// Solves in the calling thread, and hands each solution over one poll later: at the tick after the
+/// submitting one, as a solver thread does whose answer the next tick waits for (the robot daemon's
+/// in lock-step). A closed loop run in process with it gives the daemon's forces bit for bit.
+pub struct DelayedMpc {
+    mpc: ConvexMpc,
+    result: Option<Result<MpcSolution, MpcError>>,
+    polls: u32,
+}
+
+impl DelayedMpc {
+    /// A delayed executor of its own solver of `config`.
+    pub fn new(config: quadgait_mpc::MpcConfig) -> Result<DelayedMpc, MpcError> {
+        Ok(DelayedMpc { mpc: ConvexMpc::new(config)?, result: None, polls: 0 })
+    }
+}
+
+impl MpcExecutor for DelayedMpc {
+    fn submit(&mut self, input: &MpcInput<'_>) -> Result<(), MpcError> {
+        self.result = Some(self.mpc.solve(input));
+        self.polls = 0;
+        Ok(())
+    }
+
+    fn poll(&mut self) -> Option<Result<MpcSolution, MpcError>> {
+        self.polls += 1;
+        // The submitting tick's own poll: the solution is taken from the next tick on.
+        if self.polls == 1 { None } else { self.result.take() }
+    }
+}

@@ -13,7 +13,7 @@ use quadgait_sim_rapier::Simulator;
 use serde::{Deserialize, Serialize};
 
 use crate::error::TrialError;
-use crate::robot_sensors::{SensorConfig, SensorFrame, SimulatedSensors};
+use crate::robot_sensors::{SensorConfig, SensorReadings, SimulatedSensors};
 
 /// Where the controller's state comes from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -167,7 +167,7 @@ pub struct EstimationErrors {
 pub(crate) struct Estimation {
     sensors: SimulatedSensors,
     pub(crate) estimator: StateEstimator,
-    history: VecDeque<SensorFrame>,
+    history: VecDeque<SensorReadings>,
     delay: usize,
     faults: Faults,
     imu_lost_left: u32,
@@ -275,7 +275,7 @@ impl Estimation {
         Ok(self.estimator.robot_state(frame.time, &frame.joints))
     }
 
-    fn trust(&mut self, frame: &SensorFrame, controller: &LocomotionController, t: f64) -> [f64; LEG_COUNT] {
+    fn trust(&mut self, frame: &SensorReadings, controller: &LocomotionController, t: f64) -> [f64; LEG_COUNT] {
         let c = self.sensors.config();
         let mut trust = match frame.foot_forces {
             Some(f) => f.map(|f| force_trust(f, c.contact_force_low, c.contact_force_high)),

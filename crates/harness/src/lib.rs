@@ -22,9 +22,11 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+mod closed_loop;
 mod error;
 mod estimated;
 mod falls;
+mod plant;
 mod rng;
 mod robot_sensors;
 mod sensors;
@@ -33,9 +35,11 @@ mod terrain_scan;
 mod timeseries;
 mod trial;
 
+pub use closed_loop::ClosedLoop;
 pub use error::{TrialConfigError, TrialError};
+pub use plant::{lying_pose, Plant, RapierPlant, RapierPlantConfig, Spawn};
 pub use estimated::{EncoderSpike, EstimationErrors, Faults, FootSlip, ImuDropout, LateContact, StateSource};
-pub use robot_sensors::{SensorConfig, SensorFrame, SimulatedSensors};
+pub use robot_sensors::{SensorConfig, SensorReadings, SimulatedSensors};
 /// The state estimator's settings and its types (from quadgait-estimation), for studies and front ends.
 pub use quadgait_estimation::{Estimate, EstimatorConfig, EstimatorStats, GroundEstimator};
 pub use falls::{fall_check, FallThresholds};

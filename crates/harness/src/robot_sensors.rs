@@ -139,7 +139,7 @@ impl SensorConfig {
 
 /// One tick's readings.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SensorFrame {
+pub struct SensorReadings {
     /// Simulated time of the readings (s).
     pub time: f64,
     /// The IMU sample (`None`: lost).
@@ -186,7 +186,7 @@ impl SimulatedSensors {
     /// IMU samples at its rate and holds its sample in between; its accelerometer reads the mean
     /// acceleration of the IMU point since its last sample (the velocity change over the sample period:
     /// an ideal anti-aliasing filter; the first reading is at rest).
-    pub fn read(&mut self, truth: &RobotState, forces: &[f64; LEG_COUNT], gravity: f64) -> SensorFrame {
+    pub fn read(&mut self, truth: &RobotState, forces: &[f64; LEG_COUNT], gravity: f64) -> SensorReadings {
         let c = self.config;
         let r = truth.base_orientation;
         let omega = truth.base_angular_velocity;
@@ -215,7 +215,7 @@ impl SimulatedSensors {
             joints.qd[i] += c.joint_velocity_noise * self.rng.normal();
         }
         let foot_forces = c.foot_forces.then(|| std::array::from_fn(|leg| (forces[leg] * self.force_gain[leg] + c.foot_force_noise * self.rng.normal()).max(0.0)));
-        SensorFrame { time: truth.time, imu: self.held, joints, foot_forces }
+        SensorReadings { time: truth.time, imu: self.held, joints, foot_forces }
     }
 }
 

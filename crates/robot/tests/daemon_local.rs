@@ -5,7 +5,11 @@
 #[path = "support/local.rs"]
 mod local;
 
+use quadgait_control::DelayedMpc;
 use quadgait_gait_core::GaitId;
+use quadgait_harness::{ClosedLoop, RapierPlant, Spawn};
+use quadgait_model::RobotModel;
+use quadgait_runtime::Pilot;
 use quadgait_sim_serve::{Pacing, ServeConfig};
 
 /// Stand-up (2 s), settle (0.5 s) and balance (1 s) before walking starts.
@@ -27,6 +31,38 @@ fn trots_at_1_m_s_for_20_s_and_is_bit_identical_in_lock_step() {
     // The same run again: the same physics, bit for bit.
     let (_, again) = local::run(local::scripted(GaitId::Trot, 1.0, 20.0), ServeConfig::default());
     assert_eq!(again.log, served.log, "lock-step runs are bit-identical");
+}
+
+/// One robot: the daemon in lock-step against sim-serve, and beside it the same runtime driving the
+/// same plant in process (a study's closed loop), with the same seed and script, send the motors the
+/// same commands in every period, bit for bit.
+#[test]
+fn the_daemon_and_a_study_on_the_same_plant_command_the_motors_bit_for_bit() {
+    let mut config = local::scripted(GaitId::Trot, 1.0, 6.0);
+    config.pilot.sequence = vec![(0.0, GaitId::Trot), (3.0, GaitId::TrotRun)];
+    let serve = ServeConfig::default();
+    let (daemon, served, sent) = local::run_keeping_commands(config.clone(), serve.clone());
+    assert!(!daemon.fault, "{}", daemon.exit);
+    assert!(!served.fell, "{:?}", served.fall);
+    let gaits: Vec<&str> = daemon.gaits_walked.iter().map(|w| w.gait.as_str()).collect();
+    assert_eq!(gaits, ["trot", "trot-run"], "a trot, then the trot-run");
+    let period = config.pilot.period;
+    assert!(sent.len() as f64 * period >= 10.0, "{} periods compared", sent.len());
+
+    let model = RobotModel::go2();
+    let plant = RapierPlant::new(&model, &serve.terrain, &serve.plant(), Spawn::Lying).expect("the plant");
+    let pilot = Pilot::new(&model, config.pilot.clone(), None).expect("the runtime");
+    let mpc = DelayedMpc::new(config.pilot.controller.mpc).expect("the MPC");
+    let mut study = ClosedLoop::new(plant, pilot, Box::new(mpc)).expect("the closed loop");
+    for (k, cmd) in sent.iter().enumerate() {
+        let commands = study.step().expect("a period");
+        for (i, (m, c)) in cmd.motor_cmd.iter().zip(&commands).enumerate() {
+            let same = [(m.tau, c.tau), (m.q, c.q), (m.dq, c.qd), (m.kp, c.kp), (m.kd, c.kd)].iter().all(|(a, b)| a.to_bits() == (*b as f32).to_bits());
+            assert!(same, "period {k} (t = {:.3} s, {:?}), motor {i}: the daemon sent {m:?}, the study {c:?}", k as f64 * period, study.pilot().phase());
+        }
+    }
+    assert!(study.pilot().finished(), "the study ends with the daemon, in {:?}", study.pilot().phase());
+    eprintln!("{} periods ({:.1} s) bit-identical; gaits {gaits:?}", sent.len(), sent.len() as f64 * period);
 }
 
 #[test]

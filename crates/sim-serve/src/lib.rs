@@ -13,18 +13,14 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-use nalgebra::Vector3;
-use quadgait_harness::{fall_check, FallThresholds, SensorConfig, SimulatedSensors};
-use quadgait_model::{MotorCommand, RobotModel, RobotState, Terrain, TerrainSpec, JOINT_COUNT, LEG_COUNT};
-use quadgait_sim_rapier::{ActuatorConfig, SimConfig, Simulator};
+use quadgait_harness::{fall_check, FallThresholds, Plant, RapierPlant, RapierPlantConfig, SensorConfig, Spawn};
+use quadgait_model::{MotorCommand, RobotModel, RobotState, TerrainSpec, JOINT_COUNT};
+use quadgait_sim_rapier::{ActuatorConfig, SimConfig};
 use serde::Serialize;
 
 use quadgait_robot::rt::{now_ns, sleep_until};
 use quadgait_robot::transport::{ServerLink, TransportError};
 use quadgait_robot::{crc32_of_cmd, crc32_of_state, LowCmd, LowState, GO2_MOTORS, MOTOR_SERVO};
-
-/// The pose the robot starts in, lying (unitree_mujoco's `stand_go2.py` stand-down pose, hip, thigh, calf).
-const LYING_LEG: [f64; 3] = [0.0473455, 1.22187, -2.44375];
 
 /// How the server advances.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -83,6 +79,13 @@ impl Default for ServeConfig {
     }
 }
 
+impl ServeConfig {
+    /// The plant it serves: its simulator, sensors and seed, the IMU where the Go2 has it.
+    pub fn plant(&self) -> RapierPlantConfig {
+        RapierPlantConfig { sim: self.sim, sensors: self.sensors, seed: self.seed, imu_position: quadgait_harness::EstimatorConfig::default().imu_position }
+    }
+}
+
 /// One line of the server's state log (50 Hz): the true base state.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct TruthSample {
@@ -125,9 +128,7 @@ pub struct ServeSummary {
 
 /// The simulated Go2 behind the interface.
 pub struct SimServer {
-    sim: Simulator,
-    sensors: SimulatedSensors,
-    commands: [MotorCommand; JOINT_COUNT],
+    plant: RapierPlant,
     config: ServeConfig,
     summary: ServeSummary,
     start_x: f64,
@@ -141,21 +142,17 @@ pub struct SimServer {
 impl SimServer {
     /// The Go2 of `model` lying on the ground (the crouch of unitree_mujoco's stand-down pose).
     pub fn new(model: &RobotModel, config: ServeConfig) -> Result<SimServer, String> {
-        let terrain = Terrain::new(&config.terrain);
-        let mut sim = Simulator::new(model, &terrain, config.sim).map_err(|e| format!("simulator: {e}"))?;
         if !(config.state_period > 0.0 && ((config.state_period / config.sim.dt).round() * config.sim.dt - config.state_period).abs() < 1e-9) {
             return Err(format!("state_period: {} s is not a whole number of physics steps of {} s", config.state_period, config.sim.dt));
         }
-        let lying: [f64; JOINT_COUNT] = std::array::from_fn(|i| if (i / 3) % 2 == 0 && i % 3 == 0 { -LYING_LEG[0] } else { LYING_LEG[i % 3] });
-        sim.spawn_standing(&lying, 0.0, 0.0).map_err(|e| format!("spawn: {e}"))?;
-        let sensors = SimulatedSensors::new(config.sensors, config.seed, Vector3::from(quadgait_harness::EstimatorConfig::default().imu_position));
-        let start_x = sim.state().base_position.x;
-        Ok(SimServer { sim, sensors, commands: [MotorCommand::torque(0.0); JOINT_COUNT], config, summary: ServeSummary::default(), start_x, half_sum: 0.0, half_n: 0, tick_ms: 0, last_published_ns: 0, pause_started_ns: None })
+        let plant = RapierPlant::new(model, &config.terrain, &config.plant(), Spawn::Lying).map_err(|e| format!("simulator: {e}"))?;
+        let start_x = plant.truth().base_position.x;
+        Ok(SimServer { plant, config, summary: ServeSummary::default(), start_x, half_sum: 0.0, half_n: 0, tick_ms: 0, last_published_ns: 0, pause_started_ns: None })
     }
 
     /// The true state.
     pub fn truth(&self) -> &RobotState {
-        self.sim.state()
+        self.plant.truth()
     }
 
     /// What the run did so far.
@@ -163,31 +160,29 @@ impl SimServer {
         &self.summary
     }
 
-    /// The LowState of now: the simulated sensors' readings.
+    /// The LowState of now: the plant's sensor frame, and the torques the motors applied.
     pub fn low_state(&mut self) -> LowState {
-        let truth = *self.sim.state();
-        let forces = if self.sensors.config().foot_forces { self.sim.foot_contacts().map(|c| c.normal_force) } else { [0.0; LEG_COUNT] };
-        let frame = self.sensors.read(&truth, &forces, self.sim.config().gravity);
+        let frame = self.plant.read();
         let mut s = LowState { head: [0xFE, 0xEF], tick: self.tick_ms, ..LowState::default() };
-        if let Some(imu) = frame.imu {
-            let q = imu.orientation.quaternion();
-            s.imu_state.quaternion = [q.w as f32, q.i as f32, q.j as f32, q.k as f32];
-            s.imu_state.gyroscope = [imu.gyroscope.x as f32, imu.gyroscope.y as f32, imu.gyroscope.z as f32];
-            s.imu_state.accelerometer = [imu.accelerometer.x as f32, imu.accelerometer.y as f32, imu.accelerometer.z as f32];
+        let f32s = |a: [f64; 3]| a.map(|v| v as f32);
+        s.imu_state.quaternion = frame.quaternion.map(|v| v as f32);
+        s.imu_state.gyroscope = f32s(frame.gyroscope);
+        s.imu_state.accelerometer = f32s(frame.accelerometer);
+        if frame.quaternion_norm() > 0.0 {
+            let (imu, _) = frame.readings();
             let (r, p, y) = imu.orientation.euler_angles();
-            s.imu_state.rpy = [r as f32, p as f32, y as f32];
+            s.imu_state.rpy = f32s([r, p, y]);
         }
-        let applied = self.sim.applied_torques();
+        let applied = self.plant.simulator().applied_torques();
         for i in 0..GO2_MOTORS {
             let m = &mut s.motor_state[i];
             m.mode = MOTOR_SERVO;
-            m.q = frame.joints.q[i] as f32;
-            m.dq = frame.joints.qd[i] as f32;
+            m.q = frame.q[i] as f32;
+            m.dq = frame.qd[i] as f32;
             m.tau_est = applied[i] as f32;
         }
-        if let Some(f) = frame.foot_forces {
-            s.foot_force = f.map(|n| n.round().clamp(0.0, f64::from(i16::MAX)) as i16);
-        }
+        // The plant's forces are whole and within i16's range.
+        s.foot_force = frame.foot_force.map(|n| n as i16);
         s.crc = crc32_of_state(&s);
         s
     }
@@ -206,24 +201,26 @@ impl SimServer {
         {
             self.summary.pause_to_damping_ms = Some((now_ns() - paused) as f64 * 1e-6);
         }
-        for i in 0..GO2_MOTORS {
+        let commands: [MotorCommand; JOINT_COUNT] = std::array::from_fn(|i| {
             let m = &cmd.motor_cmd[i];
-            self.commands[i] = if m.mode == MOTOR_SERVO {
+            if m.mode == MOTOR_SERVO {
                 MotorCommand { tau: f64::from(m.tau), q: f64::from(m.q), qd: f64::from(m.dq), kp: f64::from(m.kp).max(0.0), kd: f64::from(m.kd).max(0.0) }
             } else {
                 MotorCommand::torque(0.0)
-            };
-        }
+            }
+        });
+        self.plant.actuate(&commands);
     }
 
     /// One physics step with the commands held.
     pub fn step(&mut self) -> Result<(), String> {
-        self.sim.step_commands(&self.commands).map_err(|e| format!("simulator: {e}"))?;
-        let t = self.sim.state().time;
+        self.plant.step().map_err(|e| format!("simulator: {e}"))?;
+        let s = *self.plant.truth();
+        let t = s.time;
         self.tick_ms = (t * 1000.0).round() as u32;
-        let s = *self.sim.state();
-        let steps_per_log = (0.02 / self.sim.config().dt).round().max(1.0) as u64;
-        if ((t / self.sim.config().dt).round() as u64) % steps_per_log == 0 {
+        let dt = self.plant.dt();
+        let steps_per_log = (0.02 / dt).round().max(1.0) as u64;
+        if ((t / dt).round() as u64) % steps_per_log == 0 {
             self.summary.log.push(TruthSample { t, pos: s.base_position.into(), vel: s.base_linear_velocity.into() });
         }
         self.summary.sim_time = t;
@@ -237,7 +234,7 @@ impl SimServer {
         }
         if t > self.config.fall_grace
             && !self.summary.fell
-            && let Some(why) = fall_check(&self.sim, &FallThresholds::default())
+            && let Some(why) = fall_check(self.plant.simulator(), &FallThresholds::default())
         {
             self.summary.fell = true;
             self.summary.fall = Some(format!("{why} at t = {t:.2} s"));
@@ -246,15 +243,15 @@ impl SimServer {
     }
 
     fn steps_per_state(&self) -> usize {
-        (self.config.state_period / self.sim.config().dt).round() as usize
+        (self.config.state_period / self.plant.dt()).round() as usize
     }
 
     fn done(&self) -> bool {
-        self.config.duration.is_some_and(|d| self.sim.state().time >= d - 1e-9)
+        self.config.duration.is_some_and(|d| self.plant.truth().time >= d - 1e-9)
     }
 
     fn paused(&self) -> bool {
-        self.config.pause_at.is_some_and(|t| self.sim.state().time >= t)
+        self.config.pause_at.is_some_and(|t| self.plant.truth().time >= t)
     }
 }
 
@@ -306,7 +303,7 @@ fn serve_until(server: &mut SimServer, mut link: ServerLink, stop: &AtomicBool) 
             }
         }
         Pacing::WallClock { time_scale } => {
-            let dt_ns = (server.sim.config().dt / time_scale * 1e9) as u64;
+            let dt_ns = (server.plant.dt() / time_scale * 1e9) as u64;
             let start = now_ns();
             let mut k = 0u64;
             let mut pause_until = None;

@@ -2,12 +2,14 @@
 #![allow(dead_code)]
 
 use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
 
 use quadgait_gait_core::GaitId;
 use quadgait_model::RobotModel;
 use quadgait_robot::daemon::{Daemon, DaemonConfig, DaemonSummary};
-use quadgait_robot::local_link;
+use quadgait_robot::transport::{Receiver, ServerLink, TransportError};
+use quadgait_robot::{local_link, LowCmd};
 use quadgait_sim_serve::{serve, ServeConfig, ServeSummary, SimServer, TruthSample};
 use quadgait_runtime::{Motion, PilotConfig};
 
@@ -41,6 +43,43 @@ pub fn run(daemon: DaemonConfig, serve_config: ServeConfig) -> (DaemonSummary, S
     server_stop.store(true, std::sync::atomic::Ordering::SeqCst);
     let served = server_thread.join().expect("the server thread").expect("the server runs");
     (summary, served)
+}
+
+/// The server's side of `link`, every LowCmd it receives also kept in `kept`.
+pub fn keeping_commands(link: ServerLink, kept: Arc<Mutex<Vec<LowCmd>>>) -> ServerLink {
+    struct Keeping(Box<dyn Receiver<LowCmd>>, Arc<Mutex<Vec<LowCmd>>>);
+    impl Receiver<LowCmd> for Keeping {
+        fn recv(&mut self, timeout: Duration) -> Result<Option<LowCmd>, TransportError> {
+            let cmd = self.0.recv(timeout)?;
+            if let Some(c) = &cmd {
+                self.1.lock().unwrap_or_else(|e| e.into_inner()).push(*c);
+            }
+            Ok(cmd)
+        }
+    }
+    ServerLink { receiver: Box::new(Keeping(link.receiver, kept)), sender: link.sender }
+}
+
+/// Runs `daemon` against a server of `serve_config` until the daemon exits; both summaries and the
+/// commands the server received, one per LowState answered (resent copies left out), in order.
+pub fn run_keeping_commands(daemon: DaemonConfig, serve_config: ServeConfig) -> (DaemonSummary, ServeSummary, Vec<LowCmd>) {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let model = RobotModel::go2();
+    let (robot, server_link) = local_link();
+    let kept = Arc::new(Mutex::new(Vec::new()));
+    let server_link = keeping_commands(server_link, kept.clone());
+    let server = SimServer::new(&model, serve_config).expect("a server");
+    let server_stop = Arc::new(AtomicBool::new(false));
+    let stop = server_stop.clone();
+    let server_thread = std::thread::spawn(move || serve(server, server_link, &stop));
+    let daemon = Daemon::start(&model, daemon, robot, None, Arc::new(AtomicBool::new(false))).expect("the daemon starts");
+    let summary = daemon.join().expect("the daemon runs");
+    server_stop.store(true, std::sync::atomic::Ordering::SeqCst);
+    let served = server_thread.join().expect("the server thread").expect("the server runs");
+    let mut commands: Vec<LowCmd> = std::mem::take(&mut *kept.lock().unwrap_or_else(|e| e.into_inner()));
+    // A resend repeats the command of the same LowState (its tick in `reserve`): the first is the one.
+    commands.dedup_by_key(|c| c.reserve);
+    (summary, served, commands)
 }
 
 /// Mean of `value` over the samples in [from, to] (s) of the server's log.

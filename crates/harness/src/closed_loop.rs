@@ -1,0 +1,77 @@
+//! The runtime driving a plant in process: each control period the plant's sensor frame goes to the
+//! runtime's [`Pilot`], its twelve motor commands to the plant's motors, and the plant steps one
+//! period of physics. It is the robot daemon's lock-step loop without the transport: the frame of
+//! each period is the one the last period's commands led to, every reading is new and one LowState
+//! period after the one before, and the MPC's solution comes one period after its submission (as
+//! the daemon's solver thread gives it in lock-step). The same plant, seed and script give the
+//! daemon's commands bit for bit.
+
+use quadgait_control::MpcExecutor;
+use quadgait_model::{MotorCommand, JOINT_COUNT};
+use quadgait_runtime::Pilot;
+use quadgait_sim_rapier::SimError;
+
+use crate::plant::Plant;
+
+/// A plant and the runtime driving it.
+pub struct ClosedLoop<P: Plant> {
+    plant: P,
+    pilot: Pilot,
+    mpc: Box<dyn MpcExecutor>,
+    steps_per_period: usize,
+    periods: u64,
+}
+
+impl<P: Plant> ClosedLoop<P> {
+    /// `pilot` driving `plant`, its MPC solved by `mpc`. The pilot's period must be a whole number of
+    /// the plant's physics steps.
+    pub fn new(plant: P, pilot: Pilot, mpc: Box<dyn MpcExecutor>) -> Result<ClosedLoop<P>, String> {
+        let period = pilot.config().period;
+        let steps = (period / plant.dt()).round();
+        if !(steps >= 1.0 && (steps * plant.dt() - period).abs() < 1e-9) {
+            return Err(format!("period: {period} s is not a whole number of the plant's {} s physics steps", plant.dt()));
+        }
+        Ok(ClosedLoop { plant, pilot, mpc, steps_per_period: steps as usize, periods: 0 })
+    }
+
+    /// One control period: the frame, the pilot's commands, a period of physics under them. Returns
+    /// the commands the motors were given.
+    pub fn step(&mut self) -> Result<[MotorCommand; JOINT_COUNT], SimError> {
+        let frame = self.plant.read();
+        let period = self.pilot.config().period;
+        // The first reading is the one before the first counted (as the daemon's): no interval yet.
+        let sample = (self.periods > 0).then_some(period);
+        let commands = *self.pilot.step(&frame, period, 0.0, sample, self.mpc.as_mut());
+        self.plant.actuate(&commands);
+        for _ in 0..self.steps_per_period {
+            self.plant.step()?;
+        }
+        self.periods += 1;
+        Ok(commands)
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &P {
+        &self.plant
+    }
+
+    /// The plant, for what happens to the robot from outside.
+    pub fn plant_mut(&mut self) -> &mut P {
+        &mut self.plant
+    }
+
+    /// The runtime.
+    pub fn pilot(&self) -> &Pilot {
+        &self.pilot
+    }
+
+    /// The runtime, for operator commands.
+    pub fn pilot_mut(&mut self) -> &mut Pilot {
+        &mut self.pilot
+    }
+
+    /// Control periods run.
+    pub fn periods(&self) -> u64 {
+        self.periods
+    }
+}
