@@ -15,7 +15,7 @@ fn trotting(model: &RobotModel) -> TrialRun {
     let mut config = TrialConfig::new(GaitId::Trot, 1.0, TerrainSpec::Flat);
     config.duration = 1000.0;
     let mut run = TrialRun::new(model, config).unwrap();
-    while run.sim.state().time < 3.0 {
+    while run.sim().state().time < 3.0 {
         assert!(run.step().unwrap());
     }
     run
@@ -42,7 +42,7 @@ fn stages(c: &mut Criterion) {
             let mut timed = std::time::Duration::ZERO;
             let mut left = ticks;
             while left > 0 {
-                if run.sim.state().time > 150.0 {
+                if run.sim().state().time > 150.0 {
                     run = trotting(&model);
                 }
                 let batch = left.min(10_000);

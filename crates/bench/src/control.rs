@@ -2,12 +2,13 @@
 
 use std::time::Instant;
 
+use quadgait_control::{Command, LocomotionController, Mode};
 use quadgait_gait_core::GaitId;
-use quadgait_model::RobotModel;
-use quadgait_sim_rapier::SimConfig;
+use quadgait_model::{home_pose, RobotModel};
+use quadgait_sim_rapier::{SimConfig, Simulator};
 use serde::Serialize;
 
-use quadgait_harness::{run_trial, StateSource, TrialConfig, TrialError, TrialRun};
+use quadgait_harness::{run_trial, StateSource, TrialConfig, TrialError};
 use quadgait_metrics::{median, quantile};
 
 use crate::BenchError;
@@ -52,29 +53,41 @@ pub struct ControlBench {
 
 /// Times `ticks` ticks of a 1 m/s trot after a 3 s start (stand, speed ramp, settling).
 pub fn bench_control(model: &RobotModel, ticks: usize) -> Result<ControlBench, BenchError> {
-    let mut config = TrialConfig::new(GaitId::Trot, 1.0, quadgait_model::TerrainSpec::Flat);
-    config.duration = ticks as f64 * config.sim.dt + 1.0;
-    let mut run = TrialRun::new(model, config)?;
-    while run.sim.state().time < 3.0 {
-        if !run.step()? {
-            return Err(BenchError::Fell("the trot fell during the benchmark's start".into()));
+    // The controller alone on the simulator's true state and terrain (no estimator, no runtime).
+    let config = TrialConfig::new(GaitId::Trot, 1.0, quadgait_model::TerrainSpec::Flat);
+    let terrain = quadgait_model::Terrain::new(&config.terrain);
+    let mut sim = Simulator::new(model, &terrain, config.sim).map_err(TrialError::from)?;
+    sim.spawn_standing(&home_pose(), 0.0, 0.0).map_err(TrialError::from)?;
+    let mut controller = LocomotionController::new(model, config.controller, GaitId::Trot).map_err(TrialError::from)?;
+    let tick = |sim: &mut Simulator, controller: &mut LocomotionController| -> Result<(std::time::Duration, std::time::Duration), BenchError> {
+        let m = *sim.state();
+        let t0 = Instant::now();
+        let tau = controller.tick(&m, &terrain).map_err(TrialError::from)?;
+        let tick = t0.elapsed();
+        let t1 = Instant::now();
+        sim.step(&tau).map_err(TrialError::from)?;
+        Ok((tick, t1.elapsed()))
+    };
+    while sim.state().time < 3.0 {
+        if sim.state().time >= config.stand_time && controller.mode() == Mode::Stand {
+            controller.set_mode(Mode::Locomote);
+            controller.set_command(Command::forward(config.speed));
         }
+        tick(&mut sim, &mut controller)?;
+    }
+    if sim.state().base_position.z < 0.2 {
+        return Err(BenchError::Fell("the trot fell during the benchmark's start".into()));
     }
     let (mut without, mut with, mut steps) = (Vec::with_capacity(ticks), Vec::new(), Vec::with_capacity(ticks));
     for _ in 0..ticks {
-        let m = *run.sim.state();
-        let (solves, mpc_time) = (run.controller.stats().mpc_solves, run.controller.stats().mpc_time);
-        let t0 = Instant::now();
-        let tau = run.controller.tick(&m, run.sim.terrain()).map_err(TrialError::from)?;
-        let tick = t0.elapsed();
-        let stats = run.controller.stats();
+        let (solves, mpc_time) = (controller.stats().mpc_solves, controller.stats().mpc_time);
+        let (tick, step) = tick(&mut sim, &mut controller)?;
+        let stats = controller.stats();
         if stats.mpc_solves > solves {
             with.push(tick.as_secs_f64() * 1e6);
         }
         without.push((tick.saturating_sub(stats.mpc_time - mpc_time)).as_secs_f64() * 1e6);
-        let t1 = Instant::now();
-        run.sim.step(&tau).map_err(TrialError::from)?;
-        steps.push(t1.elapsed().as_secs_f64() * 1e6);
+        steps.push(step.as_secs_f64() * 1e6);
     }
     let sim_step = TimeStats::of(&mut steps);
     Ok(ControlBench {

@@ -32,18 +32,18 @@ pub fn bench_estimator(model: &RobotModel, updates: usize) -> Result<EstimatorBe
     let estimator_config = EstimatorConfig::default();
     let mut run = TrialRun::new(model, config.clone())?;
     let mut sensors = SimulatedSensors::new(SensorConfig::default(), 0, estimator_config.imu_offset());
-    let forces = |run: &TrialRun| run.sim.foot_contacts().map(|c| c.normal_force);
-    let first = sensors.read(run.sim.state(), &forces(&run), config.sim.gravity);
+    let forces = |run: &TrialRun| run.sim().foot_contacts().map(|c| c.normal_force);
+    let first = sensors.read(run.sim().state(), &forces(&run), config.sim.gravity);
     let imu = first.imu.expect("a first IMU sample");
-    let start = StartPose { position: run.sim.state().base_position, imu, joints: first.joints };
+    let start = StartPose { position: run.sim().state().base_position, imu, joints: first.joints };
     let mut estimator = StateEstimator::new(model, estimator_config, &start).map_err(|e| BenchError::Fell(e.to_string()))?;
     let mut times = Vec::with_capacity(updates);
     while times.len() < updates {
         if !run.step()? {
             return Err(BenchError::Fell(run.fall().unwrap_or("fell").to_string()));
         }
-        let frame = sensors.read(run.sim.state(), &forces(&run), config.sim.gravity);
-        let trust = run.controller.schedule_contact_trust();
+        let frame = sensors.read(run.sim().state(), &forces(&run), config.sim.gravity);
+        let trust = run.controller().schedule_contact_trust();
         let input = EstimatorInput { dt: config.sim.dt, imu: frame.imu, joints: frame.joints, contact_trust: trust };
         let t0 = Instant::now();
         std::hint::black_box(estimator.update(&input).map_err(|e| BenchError::Fell(e.to_string()))?);

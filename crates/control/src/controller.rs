@@ -101,7 +101,7 @@ impl LocomotionController {
         let mpc = ConvexMpc::new(config.mpc)?;
         let plan = PlanWorkspace::new(config.mpc.horizon);
         let state = ControllerState::initial(scheduler, model.mass * config.gravity);
-        Ok(LocomotionController { model, state, mpc: Some(InlineMpc::new(mpc)), plan })
+        Ok(LocomotionController { model, state, mpc: Some(InlineMpc::of(mpc)), plan })
     }
 
     /// The settings.

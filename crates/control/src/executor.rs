@@ -17,14 +17,19 @@ pub trait MpcExecutor {
     fn poll(&mut self) -> Option<Result<MpcSolution, MpcError>>;
 }
 
-/// Solves in the calling thread: `submit` solves, `poll` returns the solution.
-pub(crate) struct InlineMpc {
+/// Solves in the calling thread: `submit` solves, `poll` returns the solution (the tick's own).
+pub struct InlineMpc {
     pub(crate) mpc: ConvexMpc,
     result: Option<Result<MpcSolution, MpcError>>,
 }
 
 impl InlineMpc {
-    pub(crate) fn new(mpc: ConvexMpc) -> InlineMpc {
+    /// An inline executor of its own solver of `config`.
+    pub fn new(config: quadgait_mpc::MpcConfig) -> Result<InlineMpc, MpcError> {
+        Ok(InlineMpc::of(ConvexMpc::new(config)?))
+    }
+
+    pub(crate) fn of(mpc: ConvexMpc) -> InlineMpc {
         InlineMpc { mpc, result: None }
     }
 }

@@ -32,7 +32,7 @@ mod workspace;
 
 pub use config::{ConfigError, ControllerConfig, InertiaModel, PeriodRule, SwingConfig, SwingLaw};
 pub use controller::{ControlError, LocomotionController, Telemetry, CONTACT_TRUST_WINDOW};
-pub use executor::{DelayedMpc, MpcExecutor};
+pub use executor::{DelayedMpc, InlineMpc, MpcExecutor};
 pub use model::ControllerModel;
 pub use state::{Command, ControllerSnapshot, ControllerState, ControllerStats, Mode};
 pub use swing::{foothold, swing_point, FootholdInput, SwingPoint};

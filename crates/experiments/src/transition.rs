@@ -129,14 +129,14 @@ pub fn run_transition_observed(model: &RobotModel, config: &TransitionConfig, ob
     let dt = trial.sim.dt;
     let mut ticks = 0u64;
     loop {
-        let t = run.sim.state().time;
-        let scheduler = run.controller.scheduler();
+        let t = run.sim().state().time;
+        let scheduler = run.controller().scheduler();
         let idle = scheduler.action().is_none();
         if idle && t >= hold_from + config.hold {
             if next == config.sequence.len() {
                 break;
             }
-            run.controller.request_gait(config.sequence[next]).map_err(quadgait_harness::TrialError::from)?;
+            run.request_gait(config.sequence[next]);
             next += 1;
             hold_from = f64::INFINITY;
         }
@@ -145,8 +145,8 @@ pub fn run_transition_observed(model: &RobotModel, config: &TransitionConfig, ob
             break;
         }
         ticks += 1;
-        let scheduler = run.controller.scheduler();
-        let t = run.sim.state().time;
+        let scheduler = run.controller().scheduler();
+        let t = run.sim().state().time;
         // Transition intervals and the gaits reached.
         match (scheduler.action(), &open) {
             (Some(a), None) => open = Some((t, a.to_string())),
@@ -166,14 +166,14 @@ pub fn run_transition_observed(model: &RobotModel, config: &TransitionConfig, ob
             _ => {}
         }
         if t > ramp_end {
-            distance += forward_speed(&run.sim) * dt;
+            distance += forward_speed(run.sim()) * dt;
             moving_time += dt;
         }
         if ticks.is_multiple_of(SAMPLE_EVERY) {
-            let s = run.sim.state();
+            let s = run.sim().state();
             let (roll, pitch, _) = s.roll_pitch_yaw();
-            let feet = run.sim.foot_positions();
-            let terrain = run.sim.terrain();
+            let feet = run.sim().foot_positions();
+            let terrain = run.sim().terrain();
             let foot_height = std::array::from_fn(|leg| terrain.foot_clearance(&feet[leg], model.legs[leg].foot_radius));
             samples.push(TransitionSample {
                 t,
@@ -182,15 +182,15 @@ pub fn run_transition_observed(model: &RobotModel, config: &TransitionConfig, ob
                 pitch,
                 gait: scheduler.gait().name(),
                 transition: scheduler.action().is_some(),
-                speed: forward_speed(&run.sim),
+                speed: forward_speed(run.sim()),
             });
         }
         // The loop ends at the top of the next pass exactly when this holds.
-        let finished = next == config.sequence.len() && run.controller.scheduler().action().is_none() && t >= hold_from + config.hold;
+        let finished = next == config.sequence.len() && run.controller().scheduler().action().is_none() && t >= hold_from + config.hold;
         observe(&run, finished);
     }
     let fall_reason = run.fall().map(str::to_string);
-    let all_reached = next == config.sequence.len() && run.controller.scheduler().gait() == *config.sequence.last().expect("non-empty");
+    let all_reached = next == config.sequence.len() && run.controller().scheduler().gait() == *config.sequence.last().expect("non-empty");
     Ok(TransitionOutcome {
         actuators: Some(config.trial.sim.actuators.kind),
         state: Some(config.trial.state),
@@ -199,7 +199,7 @@ pub fn run_transition_observed(model: &RobotModel, config: &TransitionConfig, ob
         reached,
         intervals,
         mean_speed: if moving_time > 0.0 { distance / moving_time } else { 0.0 },
-        sim_time: run.sim.state().time,
+        sim_time: run.sim().state().time,
         wall_time: started.elapsed().as_secs_f64(),
         samples,
     })

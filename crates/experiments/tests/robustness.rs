@@ -20,7 +20,7 @@ fn a_trot_at_1_m_s_recovers_from_a_10_n_s_lateral_push() {
     let run = TrialRun::new(&model, config).unwrap();
     let (outcome, _) = run
         .run_observed(&AtomicBool::new(false), &mut |r, last| {
-            let s = r.sim.state();
+            let s = r.sim().state();
             if s.time >= push_time && s.time < push_time + 0.1 {
                 peak = peak.max(s.base_linear_velocity.y);
             }

@@ -7,8 +7,8 @@
 //! daemon's commands bit for bit.
 
 use quadgait_control::MpcExecutor;
-use quadgait_model::{MotorCommand, JOINT_COUNT};
-use quadgait_runtime::Pilot;
+use quadgait_model::{Ground, MotorCommand, RobotState, JOINT_COUNT};
+use quadgait_runtime::{Perception, Pilot};
 use quadgait_sim_rapier::SimError;
 
 use crate::plant::Plant;
@@ -17,7 +17,7 @@ use crate::plant::Plant;
 pub struct ClosedLoop<P: Plant> {
     plant: P,
     pilot: Pilot,
-    mpc: Box<dyn MpcExecutor>,
+    mpc: Box<dyn MpcExecutor + Send>,
     steps_per_period: usize,
     periods: u64,
 }
@@ -25,7 +25,7 @@ pub struct ClosedLoop<P: Plant> {
 impl<P: Plant> ClosedLoop<P> {
     /// `pilot` driving `plant`, its MPC solved by `mpc`. The pilot's period must be a whole number of
     /// the plant's physics steps.
-    pub fn new(plant: P, pilot: Pilot, mpc: Box<dyn MpcExecutor>) -> Result<ClosedLoop<P>, String> {
+    pub fn new(plant: P, pilot: Pilot, mpc: Box<dyn MpcExecutor + Send>) -> Result<ClosedLoop<P>, String> {
         let period = pilot.config().period;
         let steps = (period / plant.dt()).round();
         if !(steps >= 1.0 && (steps * plant.dt() - period).abs() < 1e-9) {
@@ -37,17 +37,31 @@ impl<P: Plant> ClosedLoop<P> {
     /// One control period: the frame, the pilot's commands, a period of physics under them. Returns
     /// the commands the motors were given.
     pub fn step(&mut self) -> Result<[MotorCommand; JOINT_COUNT], SimError> {
+        self.step_observed(None, &mut |_, _| {})
+    }
+
+    /// [`ClosedLoop::step`], the controller given `given` (a state and a ground, e.g. the plant's
+    /// truth) instead of the estimator's ([`Perception::Given`]) if set, and `observe` called after
+    /// every physics step of the period with the plant and the runtime.
+    pub fn step_observed(&mut self, given: Option<(&RobotState, &dyn Ground)>, observe: &mut dyn FnMut(&P, &Pilot)) -> Result<[MotorCommand; JOINT_COUNT], SimError> {
         let frame = self.plant.read();
         let period = self.pilot.config().period;
         // The first reading is the one before the first counted (as the daemon's): no interval yet.
         let sample = (self.periods > 0).then_some(period);
-        let commands = *self.pilot.step(&frame, period, 0.0, sample, self.mpc.as_mut());
+        let perception = given.map_or(Perception::Estimated, |(state, ground)| Perception::Given(state, ground));
+        let commands = *self.pilot.step_perceiving(&frame, period, 0.0, sample, self.mpc.as_mut(), perception);
         self.plant.actuate(&commands);
         for _ in 0..self.steps_per_period {
             self.plant.step()?;
+            observe(&self.plant, &self.pilot);
         }
         self.periods += 1;
         Ok(commands)
+    }
+
+    /// Physics steps per control period.
+    pub fn steps_per_period(&self) -> usize {
+        self.steps_per_period
     }
 
     /// The plant.

@@ -1,19 +1,21 @@
-//! The controller on estimated state: the simulated sensors' readings (with their latency and any
-//! injected faults) through the state estimator, its estimate and its ground plane given to the
-//! controller, and the estimate's errors against the simulator's truth.
+//! The controller on estimated state: where its state comes from, the faults a trial injects into the
+//! sensors ([`Faults`]: their latency, lost IMU samples, an encoder spike) and into the runtime's
+//! contact detector (a late contact), and the referee's account of the estimate against the
+//! simulator's truth.
 
 use std::collections::VecDeque;
 use std::fmt;
 use std::str::FromStr;
 
 use quadgait_control::{LocomotionController, Mode};
-use quadgait_estimation::{force_trust, EstimatorInput, EstimatorStats, StartPose, StateEstimator};
-use quadgait_model::{Ground, GroundPlane, RobotModel, RobotState, Terrain, LEG_COUNT};
-use quadgait_sim_rapier::Simulator;
+use quadgait_estimation::{EstimatorStats, StateEstimator};
+use quadgait_model::{Ground, MotorCommand, RobotState, Terrain, JOINT_COUNT, LEG_COUNT};
+use quadgait_runtime::SensorFrame;
+use quadgait_sim_rapier::SimError;
 use serde::{Deserialize, Serialize};
 
 use crate::error::TrialError;
-use crate::robot_sensors::{SensorConfig, SensorReadings, SimulatedSensors};
+use crate::plant::Plant;
 
 /// Where the controller's state comes from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -162,89 +164,39 @@ pub struct EstimationErrors {
     pub stats: EstimatorStats,
 }
 
-/// The estimated-state side of a trial.
-#[derive(Clone, Debug)]
-pub(crate) struct Estimation {
-    sensors: SimulatedSensors,
-    pub(crate) estimator: StateEstimator,
-    history: VecDeque<SensorReadings>,
-    delay: usize,
+/// A plant whose sensor frames come `delay` reads late and carry the sensor faults of [`Faults`]: lost
+/// IMU samples and an encoder spike (the foot slip and the late contact are not the sensors': the
+/// trial applies them to the simulator and to the runtime's contact detector).
+pub(crate) struct FaultySensors<P: Plant> {
+    inner: P,
     faults: Faults,
+    history: VecDeque<SensorFrame>,
+    delay: usize,
     imu_lost_left: u32,
     spiked: bool,
-    slipping: Option<bool>,
-    late_active: Option<bool>,
-    // Error accumulators over the window.
-    n: f64,
-    sum_v2: f64,
-    sum_h2: f64,
-    sum_att2: f64,
-    sum_incl2: f64,
-    v_max: f64,
-    travelled: f64,
-    last_true_xy: [f64; 2],
-    drift: f64,
 }
 
-/// The true normal forces under the feet, for robots with foot sensors (zeros without: the contact
-/// query is not free).
-fn foot_forces(sim: &Simulator, sensors: &SimulatedSensors) -> [f64; LEG_COUNT] {
-    if sensors.config().foot_forces { sim.foot_contacts().map(|c| c.normal_force) } else { [0.0; LEG_COUNT] }
+impl<P: Plant> FaultySensors<P> {
+    /// `inner`'s sensors `delay` reads late, with `faults`.
+    pub(crate) fn new(inner: P, faults: Faults, delay: usize) -> FaultySensors<P> {
+        FaultySensors { inner, faults, history: VecDeque::with_capacity(delay + 2), delay, imu_lost_left: 0, spiked: false }
+    }
+
+    /// The plant behind the sensors.
+    pub(crate) fn inner(&self) -> &P {
+        &self.inner
+    }
+
+    /// The plant behind the sensors.
+    pub(crate) fn inner_mut(&mut self) -> &mut P {
+        &mut self.inner
+    }
 }
 
-impl Estimation {
-    /// The sensors of `sensors` (noise from `seed`) and the estimator of `estimator` on `sim`'s robot
-    /// as it stands now, the readings `delay` ticks old, with `faults` (all validated by the trial).
-    pub(crate) fn new(model: &RobotModel, sensors: SensorConfig, estimator: quadgait_estimation::EstimatorConfig, faults: Faults, seed: u64, delay: usize, sim: &Simulator) -> Result<Estimation, TrialError> {
-        let mut sensors = SimulatedSensors::new(sensors, seed, estimator.imu_offset());
-        let truth = *sim.state();
-        let first = sensors.read(&truth, &foot_forces(sim, &sensors), sim.config().gravity);
-        let imu = first.imu.expect("the first sample is taken");
-        let start = StartPose { position: truth.base_position, imu, joints: first.joints };
-        let estimator = StateEstimator::new(model, estimator, &start).map_err(|e| TrialError::config("estimator", e.to_string()))?;
-        let mut history = VecDeque::with_capacity(delay + 2);
-        history.push_back(first);
-        let p = truth.base_position;
-        Ok(Estimation {
-            sensors,
-            estimator,
-            history,
-            delay,
-            faults,
-            imu_lost_left: 0,
-            spiked: false,
-            slipping: None,
-            late_active: None,
-            n: 0.0,
-            sum_v2: 0.0,
-            sum_h2: 0.0,
-            sum_att2: 0.0,
-            sum_incl2: 0.0,
-            v_max: 0.0,
-            travelled: 0.0,
-            last_true_xy: [p.x, p.y],
-            drift: 0.0,
-        })
-    }
-
-    /// The foot slip's friction changes due at the simulator's time.
-    pub(crate) fn apply_slip(&mut self, sim: &mut Simulator) -> Result<(), TrialError> {
-        let Some(slip) = self.faults.foot_slip else { return Ok(()) };
-        let t = sim.state().time;
-        let on = t >= slip.time - 1e-9 && t < slip.time + slip.duration - 1e-9;
-        if self.slipping != Some(on) {
-            sim.set_foot_friction(slip.leg, on.then_some(slip.friction))?;
-            self.slipping = Some(on);
-        }
-        Ok(())
-    }
-
-    /// The readings of this tick through the estimator: the state the controller is given.
-    pub(crate) fn measure(&mut self, sim: &Simulator, controller: &LocomotionController, gravity: f64, dt: f64) -> Result<RobotState, TrialError> {
-        let truth = *sim.state();
-        let t = truth.time;
-        let forces = foot_forces(sim, &self.sensors);
-        let mut frame = self.sensors.read(&truth, &forces, gravity);
+impl<P: Plant> Plant for FaultySensors<P> {
+    fn read(&mut self) -> SensorFrame {
+        let t = self.inner.truth().time;
+        let mut frame = self.inner.read();
         if let Some(d) = self.faults.imu_dropout
             && t >= d.time - 1e-9
             && self.imu_lost_left == 0
@@ -254,64 +206,107 @@ impl Estimation {
             self.faults.imu_dropout = None;
         }
         if self.imu_lost_left > 0 {
-            frame.imu = None;
+            frame.imu_lost = true;
             self.imu_lost_left -= 1;
         }
         if let Some(s) = self.faults.encoder_spike
             && !self.spiked
             && t >= s.time - 1e-9
         {
-            frame.joints.q[s.joint] += s.size;
+            frame.q[s.joint] += s.size;
             self.spiked = true;
+        }
+        if self.delay == 0 {
+            return frame;
         }
         self.history.push_back(frame);
         while self.history.len() > self.delay + 1 {
             self.history.pop_front();
         }
-        let frame = self.history[0];
-        let trust = self.trust(&frame, controller, t);
-        let input = EstimatorInput { dt, imu: frame.imu, joints: frame.joints, contact_trust: trust };
-        self.estimator.update(&input).map_err(|e| TrialError::config("estimator", e.to_string()))?;
-        Ok(self.estimator.robot_state(frame.time, &frame.joints))
+        self.history[0]
     }
 
-    fn trust(&mut self, frame: &SensorReadings, controller: &LocomotionController, t: f64) -> [f64; LEG_COUNT] {
-        let c = self.sensors.config();
-        let mut trust = match frame.foot_forces {
-            Some(f) => f.map(|f| force_trust(f, c.contact_force_low, c.contact_force_high)),
-            None => controller.schedule_contact_trust(),
-        };
-        if let Some(late) = self.faults.late_contact
-            && t >= late.time
-            && controller.mode() == Mode::Locomote
-        {
+    fn actuate(&mut self, commands: &[MotorCommand; JOINT_COUNT]) {
+        self.inner.actuate(commands);
+    }
+
+    fn step(&mut self) -> Result<(), SimError> {
+        self.inner.step()
+    }
+
+    fn dt(&self) -> f64 {
+        self.inner.dt()
+    }
+
+    fn truth(&self) -> &RobotState {
+        self.inner.truth()
+    }
+}
+
+/// The late contact of [`Faults::late_contact`]: the contact detector's trust in one leg's contact
+/// put at 1 from `lead` seconds before that foot lands, at one swing after the fault's time.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LateContactFault {
+    fault: Option<LateContact>,
+    active: Option<bool>,
+}
+
+impl LateContactFault {
+    pub(crate) fn new(fault: Option<LateContact>) -> LateContactFault {
+        LateContactFault { fault, active: None }
+    }
+
+    /// The trust to put in place of the detector's at time `t`, given the controller's schedule.
+    pub(crate) fn trust_override(&mut self, controller: &LocomotionController, t: f64) -> [Option<f64>; LEG_COUNT] {
+        let mut out = [None; LEG_COUNT];
+        let Some(late) = self.fault else { return out };
+        if t >= late.time && controller.mode() == Mode::Locomote {
             let leg = controller.scheduler().legs()[late.leg];
             let remaining = (1.0 - leg.progress) * leg.swing_duration;
-            match (self.late_active, leg.contact.is_stance()) {
-                (None, false) if remaining <= late.lead => self.late_active = Some(true),
-                (Some(true), true) => self.late_active = Some(false),
+            match (self.active, leg.contact.is_stance()) {
+                (None, false) if remaining <= late.lead => self.active = Some(true),
+                (Some(true), true) => self.active = Some(false),
                 _ => {}
             }
-            if self.late_active == Some(true) {
-                trust[late.leg] = 1.0;
+            if self.active == Some(true) {
+                out[late.leg] = Some(1.0);
             }
         }
-        trust
+        out
     }
+}
 
-    /// The ground plane the estimator has under the feet.
-    pub(crate) fn ground(&self) -> &GroundPlane {
-        &self.estimator.estimate().ground
-    }
+/// The referee's account of the estimate against the simulator's truth. The estimator starts where
+/// the robot stands, at its own origin in x and y: positions are compared from there.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct EstimationReferee {
+    /// The truth's x, y less the estimate's at the first record.
+    offset: Option<[f64; 2]>,
+    n: f64,
+    sum_v2: f64,
+    sum_h2: f64,
+    sum_att2: f64,
+    sum_incl2: f64,
+    v_max: f64,
+    travelled: f64,
+    last_true_xy: Option<[f64; 2]>,
+    drift: f64,
+    stats: EstimatorStats,
+}
 
-    /// Adds this tick's errors (the estimate against the truth before the step), counting the window's
-    /// only when `in_window`.
-    pub(crate) fn record(&mut self, truth: &RobotState, terrain: &Terrain, in_window: bool) {
-        let e = self.estimator.estimate();
+impl EstimationReferee {
+    /// Adds a period's errors (the estimate `e` after the period's reading against the truth at the
+    /// reading), counting the window's only when `in_window`.
+    pub(crate) fn record(&mut self, truth: &RobotState, terrain: &Terrain, estimator: &StateEstimator, in_window: bool) {
+        let e = estimator.estimate();
+        self.stats = *estimator.stats();
         let p = truth.base_position;
-        self.travelled += (p.x - self.last_true_xy[0]).hypot(p.y - self.last_true_xy[1]);
-        self.last_true_xy = [p.x, p.y];
-        self.drift = (e.position.x - p.x).hypot(e.position.y - p.y);
+        let [ox, oy] = *self.offset.get_or_insert([p.x - e.position.x, p.y - e.position.y]);
+        if let Some([x, y]) = self.last_true_xy {
+            self.travelled += (p.x - x).hypot(p.y - y);
+        }
+        self.last_true_xy = Some([p.x, p.y]);
+        self.drift = (e.position.x + ox - p.x).hypot(e.position.y + oy - p.y);
         if !in_window {
             return;
         }
@@ -341,7 +336,7 @@ impl Estimation {
             attitude_rmse: rms(self.sum_att2 / 2.0).to_degrees(),
             incline_rmse: rms(self.sum_incl2).to_degrees(),
             velocity_max: self.v_max,
-            stats: *self.estimator.stats(),
+            stats: self.stats,
         }
     }
 }

@@ -50,4 +50,4 @@ pub use terrain_scan::{ScanConfig, TerrainScan, TerrainScanner};
 pub use timeseries::{TimeseriesCollector, TrialTimeseries};
 /// The actuator worlds and their settings (from the simulator), so that studies can choose one.
 pub use quadgait_sim_rapier::{ActuatorConfig, Actuators};
-pub use trial::{forward_speed, run_trial, Perturbations, Push, TrialConfig, TrialOutcome, TrialRun};
+pub use trial::{forward_speed, run_trial, study_pilot, Perturbations, Push, TrialConfig, TrialOutcome, TrialRun};

@@ -74,6 +74,7 @@ pub struct RapierPlant {
     sim: Simulator,
     sensors: SimulatedSensors,
     commands: [MotorCommand; JOINT_COUNT],
+    clamped: u16,
 }
 
 impl RapierPlant {
@@ -92,7 +93,7 @@ impl RapierPlant {
             }
         }
         let sensors = SimulatedSensors::new(config.sensors, config.seed, Vector3::from(config.imu_position));
-        Ok(RapierPlant { sim, sensors, commands: [MotorCommand::torque(0.0); JOINT_COUNT] })
+        Ok(RapierPlant { sim, sensors, commands: [MotorCommand::torque(0.0); JOINT_COUNT], clamped: 0 })
     }
 
     /// The simulator (the referee's truth, contacts, motor power).
@@ -103,6 +104,11 @@ impl RapierPlant {
     /// The simulator, for what happens to the robot from outside (pushes, slippery patches).
     pub fn simulator_mut(&mut self) -> &mut Simulator {
         &mut self.sim
+    }
+
+    /// The joints whose torque the motors limited in the last physics step (bit i: joint i).
+    pub fn clamped(&self) -> u16 {
+        self.clamped
     }
 
     /// The commands the motors hold.
@@ -142,7 +148,8 @@ impl Plant for RapierPlant {
     }
 
     fn step(&mut self) -> Result<(), SimError> {
-        self.sim.step_commands(&self.commands).map(|_| ())
+        self.clamped = self.sim.step_commands(&self.commands)?.clamped;
+        Ok(())
     }
 
     fn dt(&self) -> f64 {

@@ -65,7 +65,7 @@ impl TimeseriesCollector {
         if !(self.ticks - 1).is_multiple_of(self.every) && !last {
             return;
         }
-        let s = run.sim.state();
+        let s = run.sim().state();
         let ts = &mut self.series;
         let q = s.base_orientation;
         let (roll, pitch, yaw) = s.roll_pitch_yaw();
@@ -75,20 +75,20 @@ impl TimeseriesCollector {
         ts.base_linear_velocity.push(s.base_linear_velocity.into());
         ts.base_angular_velocity.push(s.base_angular_velocity.into());
         ts.rpy.push([roll, pitch, yaw]);
-        ts.forward_speed.push(forward_speed(&run.sim));
+        ts.forward_speed.push(forward_speed(run.sim()));
         ts.q.push(s.q);
         ts.qd.push(s.qd);
-        ts.tau.push(*run.sim.applied_torques());
-        let tel = run.controller.telemetry();
-        let model = run.sim.model();
-        let terrain = run.sim.terrain();
-        let feet = run.sim.foot_positions();
+        ts.tau.push(*run.sim().applied_torques());
+        let tel = run.controller().telemetry();
+        let model = run.sim().model();
+        let terrain = run.sim().terrain();
+        let feet = run.sim().foot_positions();
         ts.foot_height.push(std::array::from_fn(|l| terrain.foot_clearance(&feet[l], model.legs[l].foot_radius)));
-        let contacts = run.sim.foot_contacts();
+        let contacts = run.sim().foot_contacts();
         ts.contact.push(contacts.map(|c| c.in_contact));
         ts.foot_force.push(contacts.map(|c| c.normal_force));
         ts.scheduled_stance.push(tel.contacts.map(|c| c.is_stance()));
-        let scheduler = run.controller.scheduler();
+        let scheduler = run.controller().scheduler();
         ts.gait_id.push(scheduler.gait().index() as u8);
         ts.transition.push(scheduler.action().is_some());
         ts.stb.push(run.stability());

@@ -3,20 +3,23 @@
 
 use std::time::Instant;
 
-use nalgebra::{Isometry3, UnitQuaternion, Vector3};
-use quadgait_control::{Command, ControllerConfig, LocomotionController, Mode};
+use nalgebra::Vector3;
+use quadgait_control::{ControllerConfig, InlineMpc, LocomotionController};
+use quadgait_estimation::EstimatorConfig;
 use quadgait_gait_core::GaitId;
 use quadgait_metrics::{MeterSample, MotorMetrics, MotorSample, TrialMeter, TrialMetrics};
 use quadgait_model::{home_pose, Ground, RobotModel, Terrain, TerrainSpec, JOINT_COUNT};
+use quadgait_runtime::{CommandLimits, DriveCommand, GaitPolicy, HeightBySpeed, Motion, Pilot, PilotConfig};
 use quadgait_sim_rapier::{ActuatorConfig, Actuators, SimConfig, SimError, Simulator};
 use serde::Serialize;
 
+use crate::closed_loop::ClosedLoop;
 use crate::error::TrialError;
-use crate::estimated::{EstimationErrors, Estimation, Faults, StateSource};
+use crate::estimated::{EstimationErrors, EstimationReferee, FaultySensors, Faults, LateContactFault, StateSource};
 use crate::falls::{fall_check, FallThresholds};
-use crate::robot_sensors::SensorConfig;
-use quadgait_estimation::EstimatorConfig;
+use crate::plant::{RapierPlant, RapierPlantConfig, Spawn};
 use crate::rng::SeededRng;
+use crate::robot_sensors::SensorConfig;
 use crate::sensors::SensorNoise;
 
 /// Seeded perturbations that make repetitions differ (SPEC §6). Defaults: joint angles ±0.02 rad, base
@@ -274,136 +277,199 @@ pub fn forward_speed(sim: &Simulator) -> f64 {
     s.base_linear_velocity.dot(&along)
 }
 
-/// Everything a running trial holds, so that callers (recorders, transitions, strategies) can step it.
-pub struct TrialRun {
-    /// The simulator.
-    pub sim: Simulator,
-    /// The controller.
-    pub controller: LocomotionController,
-    /// The configuration.
-    pub config: TrialConfig,
-    /// The sensors' noise source (`None` without noise).
-    sensor_rng: Option<SeededRng>,
-    /// The last states, newest last, for the sensor delay (empty without one).
-    history: std::collections::VecDeque<quadgait_model::RobotState>,
-    /// The state the controller read in the last tick.
-    measured: quadgait_model::RobotState,
-    /// The sensors and the estimator (estimated state only).
-    estimation: Option<Box<Estimation>>,
-    started: Instant,
+/// The runtime's settings for a study of `config`: the pilot starts on its feet (the robot spawned
+/// standing) and balances for the stand time, then walks at the trial's speed in its gait from the
+/// start gait; one control period per physics step, the study's controller and estimator.
+pub fn study_pilot(config: &TrialConfig) -> PilotConfig {
+    let mut pilot = PilotConfig::at_loop_hz(1.0 / config.sim.dt);
+    pilot.period = config.sim.dt;
+    pilot.standing_start = true;
+    pilot.start_gait = config.start_gait;
+    pilot.walk_after = 0.0;
+    pilot.balance_time = config.stand_time;
+    pilot.walk_at_start = true;
+    pilot.start = Motion { forward: config.speed, lateral: 0.0, yaw_rate: 0.0, gait: Some(config.gait) };
+    pilot.limits = CommandLimits { forward: [0.0, MAX_SPEED], ..CommandLimits::default() };
+    pilot.remote = false;
+    pilot.body_height = HeightBySpeed::fixed(config.controller.body_height);
+    pilot.controller = config.controller;
+    pilot.estimator = config.estimator;
+    pilot.foot_force_trust = config.sensors.foot_forces.then_some([config.sensors.contact_force_low, config.sensors.contact_force_high]);
+    pilot
+}
+
+/// The fastest speed a trial may command (m/s).
+const MAX_SPEED: f64 = 5.0;
+
+/// What the referee keeps: the distance, the window's metrics, the fall.
+struct Referee {
+    window_start: f64,
+    falls: FallThresholds,
     distance: f64,
     window_distance: f64,
     fall: Option<String>,
     meter: TrialMeter,
     last_clock: f64,
+}
+
+impl Referee {
+    /// After a physics step of `plant` under `pilot`.
+    fn after_physics_step(&mut self, plant: &RapierPlant, pilot: &Pilot) {
+        if self.fall.is_some() {
+            return;
+        }
+        let sim = plant.simulator();
+        let dt = sim.config().dt;
+        let d = forward_speed(sim) * dt;
+        self.distance += d;
+        let clock = pilot.controller().scheduler().clock();
+        let stride_start = clock < self.last_clock;
+        self.last_clock = clock;
+        if sim.state().time > self.window_start {
+            self.window_distance += d;
+            self.meter.add(&meter_sample(sim, stride_start, plant.clamped()));
+        }
+        self.fall = fall_check(sim, &self.falls);
+    }
+}
+
+/// Everything a running trial holds, so that callers (recorders, transitions, strategies) can step
+/// it: the plant (the simulator, the Go2's sensors, the injected faults) driven by the runtime
+/// ([`Pilot`]) in a [`ClosedLoop`], and the referee (falls, metrics, estimation errors) on the
+/// plant's truth.
+pub struct TrialRun {
+    /// The configuration.
+    pub config: TrialConfig,
+    closed: ClosedLoop<FaultySensors<RapierPlant>>,
+    terrain: Terrain,
+    /// The noise source of the ground-truth state (`None` without noise).
+    sensor_rng: Option<SeededRng>,
+    /// The last true states, newest last, for the ground-truth state's delay (empty without one).
+    history: std::collections::VecDeque<quadgait_model::RobotState>,
+    late_contact: LateContactFault,
+    estimation: Option<EstimationReferee>,
+    referee: Referee,
+    started: Instant,
     pushed: bool,
-    /// A speed commanded during the run ([`TrialRun::set_forward_speed`]), instead of the trial's.
-    commanded: Option<f64>,
+    slipping: Option<bool>,
 }
 
 impl TrialRun {
-    /// Builds the simulator and controller of `config`, with the seed's perturbations, robot standing.
+    /// Builds the plant and the runtime of `config`, with the seed's perturbations, robot standing.
     pub fn new(model: &RobotModel, config: TrialConfig) -> Result<TrialRun, TrialError> {
+        TrialRun::with_policy(model, config, None)
+    }
+
+    /// [`TrialRun::new`] with `policy` picking the gaits while walking (the trial's gait is the
+    /// commanded one where it has none).
+    pub fn with_policy(model: &RobotModel, config: TrialConfig, policy: Option<Box<dyn GaitPolicy>>) -> Result<TrialRun, TrialError> {
         config.validate()?;
-        let terrain = Terrain::new(&config.terrain);
         let mut rng = SeededRng::new(config.seed);
         let p = config.perturbations;
         let mut sim_config = config.sim;
         sim_config.friction = (config.sim.friction + rng.uniform(-p.friction, p.friction)).max(0.0);
-        let mut sim = Simulator::new(model, &terrain, sim_config)?;
         let mut q: [f64; JOINT_COUNT] = home_pose();
         for v in &mut q {
             *v += rng.uniform(-p.joint_angle, p.joint_angle);
         }
         let (x, y) = (rng.uniform(-p.position, p.position), rng.uniform(-p.position, p.position));
-        sim.spawn_standing(&q, x, y)?;
         let yaw = rng.uniform(-p.yaw, p.yaw);
-        if yaw != 0.0 {
-            let mut base: Isometry3<f64> = sim.state().base_pose();
-            base.rotation = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw) * base.rotation;
-            sim.spawn(&base, &q)?;
-        }
-        let controller = LocomotionController::new(model, config.controller, config.start_gait)?;
+        let plant_config = RapierPlantConfig { sim: sim_config, sensors: config.sensors, seed: config.seed, imu_position: config.estimator.imu_position };
+        let plant = RapierPlant::new(model, &config.terrain, &plant_config, Spawn::Standing { q, x, y, yaw })?;
+        let delay = (config.sensor_delay / config.sim.dt).round() as usize;
+        let estimated = config.state == StateSource::Estimated;
+        let plant = FaultySensors::new(plant, config.faults, if estimated { delay } else { 0 });
+        let pilot_config = study_pilot(&config);
+        let mpc = InlineMpc::new(pilot_config.controller.mpc).map_err(|e| TrialError::config("controller.mpc", e.to_string()))?;
+        let pilot = Pilot::new(model, pilot_config, policy).map_err(|e| TrialError::config("runtime", e))?;
+        let closed = ClosedLoop::new(plant, pilot, Box::new(mpc)).map_err(|e| TrialError::config("sim.dt", e))?;
         let sensor_rng = (!config.noise.is_none()).then(|| SeededRng::new(config.seed ^ 0x5eed));
-        let meter = TrialMeter::new(model.total_mass(), config.sim.gravity);
-        let history = std::collections::VecDeque::with_capacity((config.sensor_delay / config.sim.dt).round() as usize + 1);
-        let measured = *sim.state();
-        let estimation = match config.state {
-            StateSource::Estimated => {
-                let delay = (config.sensor_delay / config.sim.dt).round() as usize;
-                Some(Box::new(Estimation::new(model, config.sensors, config.estimator, config.faults, config.seed, delay, &sim)?))
-            }
-            StateSource::GroundTruth => None,
-        };
-        Ok(TrialRun { sim, controller, config, sensor_rng, history, measured, estimation, started: Instant::now(), distance: 0.0, window_distance: 0.0, fall: None, meter, last_clock: 0.0, pushed: false, commanded: None })
+        let referee = Referee { window_start: config.window_start(), falls: config.falls, distance: 0.0, window_distance: 0.0, fall: None, meter: TrialMeter::new(model.total_mass(), config.sim.gravity), last_clock: 0.0 };
+        let history = std::collections::VecDeque::with_capacity(delay + 1);
+        Ok(TrialRun {
+            terrain: Terrain::new(&config.terrain),
+            late_contact: LateContactFault::new(config.faults.late_contact),
+            estimation: estimated.then(EstimationReferee::default),
+            config,
+            closed,
+            sensor_rng,
+            history,
+            referee,
+            started: Instant::now(),
+            pushed: false,
+            slipping: None,
+        })
     }
 
-    /// Advances one tick: stand, then locomote at the ramped speed. Returns false once the robot fell.
+    /// The simulator.
+    pub fn sim(&self) -> &Simulator {
+        self.closed.plant().inner().simulator()
+    }
+
+    /// The runtime.
+    pub fn pilot(&self) -> &Pilot {
+        self.closed.pilot()
+    }
+
+    /// The runtime's controller.
+    pub fn controller(&self) -> &LocomotionController {
+        self.closed.pilot().controller()
+    }
+
+    /// Advances one control period: stand, then locomote at the ramped speed. Returns false once the
+    /// robot fell (or the runtime went into damping).
     pub fn step(&mut self) -> Result<bool, TrialError> {
-        if self.fall.is_some() {
+        if self.referee.fall.is_some() {
             return Ok(false);
         }
-        let t = self.sim.state().time;
-        if t >= self.config.stand_time && self.controller.mode() == Mode::Stand {
-            self.controller.set_mode(Mode::Locomote);
-            self.controller.set_command(Command::forward(self.commanded.unwrap_or(self.config.speed)));
-            self.controller.request_gait(self.config.gait)?;
-        }
+        let t = self.sim().state().time;
         if let Some(push) = self.config.push
             && !self.pushed
             && t >= push.time - 1e-9
         {
-            self.sim.apply_base_impulse(&Vector3::from(push.impulse))?;
+            self.closed.plant_mut().inner_mut().simulator_mut().apply_base_impulse(&Vector3::from(push.impulse))?;
             self.pushed = true;
         }
-        let tau = match self.estimation.as_mut() {
-            Some(estimation) => {
-                estimation.apply_slip(&mut self.sim)?;
-                let dt = self.sim.config().dt;
-                self.measured = estimation.measure(&self.sim, &self.controller, self.config.sim.gravity, dt)?;
-                let in_window = t > self.config.window_start();
-                estimation.record(self.sim.state(), self.sim.terrain(), in_window);
-                // The ground the controller is given: the estimator's plane under the feet.
-                let ground = *estimation.ground();
-                self.controller.tick(&self.measured, &ground)?
+        if let Some(slip) = self.config.faults.foot_slip {
+            let on = t >= slip.time - 1e-9 && t < slip.time + slip.duration - 1e-9;
+            if self.slipping != Some(on) {
+                self.closed.plant_mut().inner_mut().simulator_mut().set_foot_friction(slip.leg, on.then_some(slip.friction))?;
+                self.slipping = Some(on);
             }
-            None => {
-                self.measured = self.ground_truth_measurement();
-                // The ground the controller is given: the terrain's ground truth.
-                self.controller.tick(&self.measured, self.sim.terrain())?
-            }
-        };
-        let limited = match self.sim.step(&tau) {
-            Ok(report) => report.clamped,
+        }
+        let trust = self.late_contact.trust_override(self.closed.pilot().controller(), t);
+        self.closed.pilot_mut().override_contact_trust(trust);
+        let truth = *self.sim().state();
+        let given = (self.config.state == StateSource::GroundTruth).then(|| self.ground_truth_measurement());
+        let referee = &mut self.referee;
+        let result = self.closed.step_observed(given.as_ref().map(|m| (m, &self.terrain as &dyn Ground)), &mut |plant, pilot| referee.after_physics_step(plant.inner(), pilot));
+        match result {
+            Ok(_) => {}
             Err(SimError::Diverged { time }) => {
-                self.fall = Some(format!("the simulation diverged at t = {time:.2} s"));
+                self.referee.fall = Some(format!("the simulation diverged at t = {time:.2} s"));
                 return Ok(false);
             }
             Err(e) => return Err(e.into()),
-        };
-        let v = forward_speed(&self.sim);
-        let dt = self.sim.config().dt;
-        let d = v * dt;
-        self.distance += d;
-        let clock = self.controller.scheduler().clock();
-        let stride_start = clock < self.last_clock;
-        self.last_clock = clock;
-        if self.sim.state().time > self.config.window_start() {
-            self.window_distance += d;
-            let sample = meter_sample(&self.sim, stride_start, limited);
-            self.meter.add(&sample);
         }
-        self.fall = fall_check(&self.sim, &self.config.falls);
-        Ok(self.fall.is_none())
+        if let (Some(estimation), Some(estimator)) = (self.estimation.as_mut(), self.closed.pilot().estimator()) {
+            estimation.record(&truth, &self.terrain, estimator, t > self.referee.window_start);
+        }
+        if self.referee.fall.is_none()
+            && let Some(fault) = self.closed.pilot().fault()
+        {
+            self.referee.fall = Some(format!("the runtime went into damping ({fault}) at t = {:.2} s", self.sim().state().time));
+        }
+        Ok(self.referee.fall.is_none())
     }
 
     /// The true state through the sensor delay and the additive noise (ground-truth state).
     fn ground_truth_measurement(&mut self) -> quadgait_model::RobotState {
-        let delay = (self.config.sensor_delay / self.sim.config().dt).round() as usize;
+        let delay = (self.config.sensor_delay / self.config.sim.dt).round() as usize;
+        let now = *self.sim().state();
         let sensed = if delay == 0 {
-            *self.sim.state()
+            now
         } else {
-            self.history.push_back(*self.sim.state());
+            self.history.push_back(now);
             if self.history.len() > delay + 1 {
                 self.history.pop_front();
             }
@@ -415,20 +481,20 @@ impl TrialRun {
         }
     }
 
-    /// The state the controller read in the last tick: the estimate, or the true state with the sensor
-    /// delay and noise.
+    /// The state the controller read in the last period: the estimate, or the true state with the
+    /// sensor delay and noise (the true state before the first period).
     pub fn measured(&self) -> &quadgait_model::RobotState {
-        &self.measured
+        self.closed.pilot().measured().unwrap_or_else(|| self.sim().state())
     }
 
     /// The estimator's ground plane under the feet (estimated state only).
     pub fn ground_estimate(&self) -> Option<&quadgait_model::GroundPlane> {
-        self.estimation.as_ref().map(|e| e.ground())
+        self.estimate().map(|e| &e.ground)
     }
 
     /// The estimator's last estimate (estimated state only).
     pub fn estimate(&self) -> Option<&quadgait_estimation::Estimate> {
-        self.estimation.as_ref().map(|e| e.estimator.estimate())
+        self.estimation.as_ref().and(self.closed.pilot().estimator()).map(|e| e.estimate())
     }
 
     /// The estimate's errors so far (estimated state only).
@@ -438,22 +504,33 @@ impl TrialRun {
 
     /// The instantaneous STB of the current state (SPEC §5).
     pub fn stability(&self) -> f64 {
-        meter_sample(&self.sim, false, 0).stability()
+        meter_sample(self.sim(), false, 0).stability()
     }
 
-    /// Commands a new forward speed (m/s) from the next tick on, ramped at the controller's acceleration
-    /// limit (given during the stand, it is commanded when the stand ends). The evaluation window still
-    /// opens after the ramp to the trial's own speed.
-    pub fn set_forward_speed(&mut self, speed: f64) {
-        self.commanded = Some(speed);
-        if self.controller.mode() == Mode::Locomote {
-            self.controller.set_command(Command::forward(speed));
-        }
+    /// Commands a new forward speed (m/s) from the next period on, ramped at the controller's
+    /// acceleration limit (given during the stand, it is commanded when the stand ends). The
+    /// evaluation window still opens after the ramp to the trial's own speed.
+    pub fn set_forward_speed(&mut self, speed: f64) -> Result<(), TrialError> {
+        self.closed.pilot_mut().drive(&DriveCommand { forward: Some(speed), ..DriveCommand::default() }).map_err(|e| TrialError::config("speed", e.to_string()))
+    }
+
+    /// Asks for `gait` from the next period on (the FSM leads there).
+    pub fn request_gait(&mut self, gait: GaitId) {
+        // A gait alone is within any limits.
+        let _ = self.closed.pilot_mut().drive(&DriveCommand { gait: Some(gait), ..DriveCommand::default() });
+    }
+
+    /// Makes `gait` the trial's gait before the trial starts walking: the gait commanded at the
+    /// stand's end, and the evaluation window opens after the transitions to it.
+    pub fn set_trial_gait(&mut self, gait: GaitId) {
+        self.config.gait = gait;
+        self.referee.window_start = self.config.window_start();
+        self.request_gait(gait);
     }
 
     /// The fall, if the robot fell.
     pub fn fall(&self) -> Option<&str> {
-        self.fall.as_deref()
+        self.referee.fall.as_deref()
     }
 
     /// Runs to the end of the trial (or the fall) and summarises it.
@@ -462,13 +539,13 @@ impl TrialRun {
         Ok(self.run_until_stopped(&never)?.expect("never stopped"))
     }
 
-    /// Runs to the end of the trial (or the fall), checking `stop` every 50 ticks; `None` if stopped.
+    /// Runs to the end of the trial (or the fall), checking `stop` every 50 periods; `None` if stopped.
     pub fn run_until_stopped(self, stop: &std::sync::atomic::AtomicBool) -> Result<Option<TrialOutcome>, TrialError> {
         let (outcome, stopped) = self.run_observed(stop, &mut |_, _| {})?;
         Ok((!stopped).then_some(outcome))
     }
 
-    /// Runs to the end (or the fall, or `stop`), calling `observe(run, last)` after every tick, with
+    /// Runs to the end (or the fall, or `stop`), calling `observe(run, last)` after every period, with
     /// `last` true on the final one. Returns the outcome so far and whether `stop` ended it.
     pub fn run_observed(mut self, stop: &std::sync::atomic::AtomicBool, observe: &mut dyn FnMut(&TrialRun, bool)) -> Result<(TrialOutcome, bool), TrialError> {
         let end = self.config.total_time();
@@ -476,11 +553,11 @@ impl TrialRun {
         if stop.load(std::sync::atomic::Ordering::Relaxed) {
             return Ok((self.outcome(), true));
         }
-        while self.sim.state().time < end - 1e-9 {
+        while self.sim().state().time < end - 1e-9 {
             ticks += 1;
             let alive = self.step()?;
             let stopped = ticks.is_multiple_of(50) && stop.load(std::sync::atomic::Ordering::Relaxed);
-            let over = !alive || self.sim.state().time >= end - 1e-9;
+            let over = !alive || self.sim().state().time >= end - 1e-9;
             observe(&self, over || stopped);
             if over {
                 break;
@@ -494,13 +571,13 @@ impl TrialRun {
 
     /// The window's metrics so far (with the caps if the robot fell).
     pub fn metrics(&self) -> TrialMetrics {
-        self.meter.finish(self.fall.is_some())
+        self.referee.meter.finish(self.referee.fall.is_some())
     }
 
     /// The window's metrics so far, with the caps applied if `failed` (for runs that fail otherwise
     /// than by falling, such as a timeout).
     pub fn meter_metrics(&self, failed: bool) -> TrialMetrics {
-        self.meter.finish(failed)
+        self.referee.meter.finish(failed)
     }
 
     /// The summary so far.
@@ -508,16 +585,16 @@ impl TrialRun {
         let metrics = self.metrics();
         let mut strides = metrics.stride_cot.clone();
         let stride_cot_median = quadgait_metrics::median(&mut strides);
-        let sim_time = self.sim.state().time;
+        let sim_time = self.sim().state().time;
         let wall_time = self.started.elapsed().as_secs_f64();
         let window = (sim_time - self.config.window_start()).max(0.0);
-        let stats = self.controller.stats();
+        let stats = self.controller().stats();
         TrialOutcome {
-            success: self.fall.is_none(),
-            fall_reason: self.fall.clone(),
-            mean_speed: if window > 0.0 { self.window_distance / window } else { 0.0 },
-            distance: self.window_distance,
-            total_distance: self.distance,
+            success: self.referee.fall.is_none(),
+            fall_reason: self.referee.fall.clone(),
+            mean_speed: if window > 0.0 { self.referee.window_distance / window } else { 0.0 },
+            distance: self.referee.window_distance,
+            total_distance: self.referee.distance,
             sim_time,
             wall_time,
             rtf: sim_time / wall_time.max(1e-9),
@@ -536,7 +613,7 @@ impl TrialRun {
             motors: metrics.motors,
             stride_cot_median,
             strides: metrics.stride_cot.len(),
-            final_position: self.sim.state().base_position.into(),
+            final_position: self.sim().state().base_position.into(),
         }
     }
 }

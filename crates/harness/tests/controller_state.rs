@@ -13,7 +13,7 @@ fn trot_states(ticks: usize) -> Vec<RobotState> {
     let mut run = TrialRun::new(&RobotModel::go2(), config).unwrap();
     let mut states = Vec::new();
     for _ in 0..ticks {
-        states.push(*run.sim.state());
+        states.push(*run.sim().state());
         assert!(run.step().unwrap(), "the trot fell");
     }
     states

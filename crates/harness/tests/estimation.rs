@@ -16,8 +16,8 @@ fn run_with_max_error(model: &RobotModel, config: TrialConfig, from: f64) -> (qu
     let (outcome, _) = run
         .run_observed(&never, &mut |r, _| {
             let e = r.estimate().expect("estimated state");
-            if r.sim.state().time > from {
-                worst = worst.max((e.velocity - r.sim.state().base_linear_velocity).norm());
+            if r.sim().state().time > from {
+                worst = worst.max((e.velocity - r.sim().state().base_linear_velocity).norm());
             }
         })
         .unwrap();
@@ -62,16 +62,16 @@ fn standing_for_a_minute_the_estimate_stays_put() {
     config.stand_time = 60.0;
     config.duration = 0.1;
     let mut run = TrialRun::new(&model, config).unwrap();
-    let start = run.sim.state().base_position;
+    let start = run.sim().state().base_position;
     let (mut v_max, mut p_max): (f64, f64) = (0.0, 0.0);
-    while run.sim.state().time < 60.0 {
+    while run.sim().state().time < 60.0 {
         assert!(run.step().unwrap(), "{:?}", run.fall());
         let e = run.estimate().unwrap();
-        if run.sim.state().time < 1.0 {
+        if run.sim().state().time < 1.0 {
             continue;
         }
         v_max = v_max.max(e.velocity.norm());
-        p_max = p_max.max((e.position - run.sim.state().base_position).norm()).max((e.position - start).xy().norm());
+        p_max = p_max.max((e.position - run.sim().state().base_position).norm()).max((e.position - start).xy().norm());
     }
     println!("standing 60 s: |v| ≤ {v_max:.4} m/s, position error ≤ {:.1} mm", 1e3 * p_max);
     assert!(v_max < 0.02, "velocity estimate reached {v_max} m/s");
@@ -108,10 +108,10 @@ fn the_incline_estimate_settles_within_1_5_degrees_a_second_after_the_feet_reach
     let mut reached: Option<f64> = None;
     let mut checked = 0;
     let mut worst: f64 = 0.0;
-    while run.sim.state().base_position.x < 7.0 {
+    while run.sim().state().base_position.x < 7.0 {
         assert!(run.step().unwrap(), "{:?}", run.fall());
-        let s = *run.sim.state();
-        let feet = run.sim.foot_positions();
+        let s = *run.sim().state();
+        let feet = run.sim().foot_positions();
         if reached.is_none() && feet.iter().all(|f| f.x > 2.0) {
             reached = Some(s.time);
         }
@@ -120,7 +120,7 @@ fn the_incline_estimate_settles_within_1_5_degrees_a_second_after_the_feet_reach
         {
             let yaw = s.roll_pitch_yaw().2;
             let incline = run.ground_estimate().unwrap().incline_along(yaw);
-            let truth = (run.sim.terrain().incline(s.base_position.x, 0.0).tan() * yaw.cos()).atan();
+            let truth = (run.sim().terrain().incline(s.base_position.x, 0.0).tan() * yaw.cos()).atan();
             worst = worst.max((incline - truth).abs().to_degrees());
             checked += 1;
         }

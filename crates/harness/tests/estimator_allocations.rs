@@ -25,21 +25,21 @@ fn an_estimator_update_allocates_nothing() {
     let mut run = TrialRun::new(&model, config.clone()).unwrap();
     let estimator_config = EstimatorConfig::default();
     let mut sensors = SimulatedSensors::new(SensorConfig::default(), 0, estimator_config.imu_offset());
-    let forces = |run: &TrialRun| run.sim.foot_contacts().map(|c| c.normal_force);
-    let first = sensors.read(run.sim.state(), &forces(&run), 9.81);
-    let start = StartPose { position: run.sim.state().base_position, imu: first.imu.unwrap(), joints: first.joints };
+    let forces = |run: &TrialRun| run.sim().foot_contacts().map(|c| c.normal_force);
+    let first = sensors.read(run.sim().state(), &forces(&run), 9.81);
+    let start = StartPose { position: run.sim().state().base_position, imu: first.imu.unwrap(), joints: first.joints };
     let mut estimator = StateEstimator::new(&model, estimator_config, &start).unwrap();
     let (mut updates, mut allocations) = (0, 0);
     for tick in 0..2500 {
         assert!(run.step().unwrap());
-        let mut frame = sensors.read(run.sim.state(), &forces(&run), 9.81);
+        let mut frame = sensors.read(run.sim().state(), &forces(&run), 9.81);
         if tick % 500 == 7 {
             frame.imu = None; // a lost sample
         }
         if tick % 500 == 11 {
             frame.joints.q[5] += 0.3; // an encoder spike: a gated measurement
         }
-        let trust = run.controller.schedule_contact_trust();
+        let trust = run.controller().schedule_contact_trust();
         let input = EstimatorInput { dt: 0.001, imu: frame.imu, joints: frame.joints, contact_trust: trust };
         ALLOCATIONS.store(0, Ordering::SeqCst);
         COUNTING.store(true, Ordering::SeqCst);

@@ -1,7 +1,7 @@
 //! A trial's world: the actuators it names, the sensors' age, repeatability on the Go2's motors.
 
 use quadgait_gait_core::GaitId;
-use quadgait_harness::{Actuators, TrialConfig, TrialError, TrialRun};
+use quadgait_harness::{Actuators, StateSource, TrialConfig, TrialError, TrialRun};
 use quadgait_model::{RobotModel, TerrainSpec};
 
 fn short(gait: GaitId, speed: f64) -> TrialConfig {
@@ -14,15 +14,31 @@ fn short(gait: GaitId, speed: f64) -> TrialConfig {
 fn the_controller_reads_the_state_as_old_as_configured() {
     let model = RobotModel::go2();
     for delay in [0.0, 0.001, 0.005] {
-        let mut config = short(GaitId::Trot, 1.0);
+        // On the true state: the state the controller is given is the simulator's of (the period's
+        // start − delay).
+        let mut config = short(GaitId::Trot, 1.0).with_state(StateSource::GroundTruth);
         config.sensor_delay = delay;
         let mut run = TrialRun::new(&model, config).unwrap();
         for _ in 0..20 {
             run.step().unwrap();
         }
-        // The tick that led to the current state read the state of (its start − delay).
-        let expected = run.sim.state().time - 0.001 - delay;
+        let expected = run.sim().state().time - 0.001 - delay;
         assert!((run.measured().time - expected).abs() < 1e-12, "delay {delay}: read t = {}, expected {expected}", run.measured().time);
+        // On estimated state: the encoders the runtime reads are those of the same moment (to their
+        // resolution and LowState's precision), while the joints move millimetres of a radian a period.
+        let mut config = short(GaitId::Trot, 1.0);
+        config.sensor_delay = delay;
+        let mut run = TrialRun::new(&model, config).unwrap();
+        let mut truth = Vec::new();
+        while run.sim().state().time < 1.5 {
+            truth.push(run.sim().state().q);
+            run.step().unwrap();
+        }
+        let steps = (delay / 0.001_f64).round() as usize;
+        let read = truth[truth.len() - 1 - steps];
+        let off = run.measured().q.iter().zip(&read).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let moved = truth[truth.len() - 1].iter().zip(&truth[truth.len() - 2]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(off < 5e-5 && moved > 5e-4, "delay {delay}: the encoders read {off:.1e} rad from the truth {steps} steps back (the joints moved {moved:.1e} rad in the last step)");
     }
     let mut bad = short(GaitId::Trot, 1.0);
     bad.sensor_delay = 0.0015;

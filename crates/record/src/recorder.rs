@@ -200,9 +200,9 @@ impl Recorder {
     /// Records the run's state after a tick: offer every tick; samples are kept at the rate, and always
     /// on the `last` tick, so a recording ends on the run's final state.
     pub fn tick(&mut self, run: &TrialRun, last: bool) {
-        let t = run.sim.state().time;
+        let t = run.sim().state().time;
         if !self.terrain_logged {
-            self.log_terrain(run.sim.terrain());
+            self.log_terrain(run.sim().terrain());
         }
         self.log_events(run, t);
         self.ticks += 1;
@@ -216,7 +216,7 @@ impl Recorder {
 
     /// What is logged as it happens: transitions started and finished, the fall, each MPC solve.
     fn log_events(&mut self, run: &TrialRun, t: f64) {
-        let scheduler = run.controller.scheduler();
+        let scheduler = run.controller().scheduler();
         let action = scheduler.action().map(|a| a.to_string());
         if action != self.last_action {
             match (&self.last_action, &action) {
@@ -231,17 +231,17 @@ impl Recorder {
             self.event(t, &format!("fall: {fall}"));
             self.fall_logged = true;
         }
-        let stats = run.controller.stats();
+        let stats = run.controller().stats();
         if stats.mpc_solves != self.mpc_solves {
             self.mpc_solves = stats.mpc_solves;
-            let tel = run.controller.telemetry();
+            let tel = run.controller().telemetry();
             self.json(&self.mpc, t, json!({"solve_time_ms": tel.mpc_time.as_secs_f64() * 1e3, "ok": tel.mpc_ok, "solves": stats.mpc_solves, "failures": stats.mpc_failures}));
         }
     }
 
     /// `/tf`: world → base, then base → every other link.
     fn log_transforms(&self, run: &TrialRun, t: f64) {
-        let poses = run.sim.body_poses();
+        let poses = run.sim().body_poses();
         let base_pose = poses[0];
         let stamp = self.stamp(t);
         let mut transforms = Vec::with_capacity(self.links.len() + 1);
@@ -268,9 +268,9 @@ impl Recorder {
 
     /// `/contact_forces`: an arrow per foot in contact, along its normal force.
     fn log_contact_forces(&self, run: &TrialRun, t: f64) {
-        let contacts = run.sim.foot_contacts();
-        let feet = run.sim.foot_positions();
-        let model = run.sim.model();
+        let contacts = run.sim().foot_contacts();
+        let feet = run.sim().foot_positions();
+        let model = run.sim().model();
         let arrows = (0..4)
             .filter(|&leg| contacts[leg].in_contact)
             .map(|leg| {
@@ -293,16 +293,16 @@ impl Recorder {
 
     /// The JSON channels: joints, base, feet, gait, metrics.
     fn log_state(&self, run: &TrialRun, t: f64) {
-        let s = run.sim.state();
-        let contacts = run.sim.foot_contacts();
-        let feet = run.sim.foot_positions();
-        let tel = run.controller.telemetry();
-        let model = run.sim.model();
-        let terrain = run.sim.terrain();
-        let power = run.sim.motor_power();
+        let s = run.sim().state();
+        let contacts = run.sim().foot_contacts();
+        let feet = run.sim().foot_positions();
+        let tel = run.controller().telemetry();
+        let model = run.sim().model();
+        let terrain = run.sim().terrain();
+        let power = run.sim().motor_power();
         self.json(&self.joints, t, json!({
-            "name": self.joint_names, "position": s.q, "velocity": s.qd, "effort": run.sim.applied_torques(),
-            "electrical_power": power.map(|p| p.electrical), "copper_loss": power.map(|p| p.copper), "friction_loss": run.sim.friction_power(),
+            "name": self.joint_names, "position": s.q, "velocity": s.qd, "effort": run.sim().applied_torques(),
+            "electrical_power": power.map(|p| p.electrical), "copper_loss": power.map(|p| p.copper), "friction_loss": run.sim().friction_power(),
         }));
         let (roll, pitch, yaw) = s.roll_pitch_yaw();
         let rates = quadgait_metrics::euler_rates(roll, pitch, yaw, &s.base_angular_velocity);
@@ -321,7 +321,7 @@ impl Recorder {
             "in_contact": contacts.map(|c| c.in_contact),
             "normal_force": contacts.map(|c| c.normal_force),
         }));
-        let scheduler = run.controller.scheduler();
+        let scheduler = run.controller().scheduler();
         let params = scheduler.params();
         let action = scheduler.action().map(|a| a.to_string());
         self.json(&self.gait, t, json!({

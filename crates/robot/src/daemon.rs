@@ -18,7 +18,7 @@ use triple_buffer::triple_buffer;
 use crate::mpc_thread::ThreadedMpc;
 use crate::msg::{LowCmd, LowState};
 use crate::sdk_pilot::SdkPilot;
-use quadgait_runtime::{Action, CommandMessage, MapStrategy, Phase, PilotConfig, PilotTelemetry};
+use quadgait_runtime::{Action, CommandMessage, GaitPolicy, Phase, PilotConfig, PilotTelemetry};
 use crate::rt::{now_ns, request_real_time, Histogram, RealTimeGrant, RobotClock};
 use crate::samples::{Confirmation, SampleClock};
 use crate::transport::RobotLink;
@@ -234,8 +234,8 @@ const COMMAND_QUEUE: usize = 64;
 impl Daemon {
     /// Starts the daemon on `link`: waits for the first LowState, then the loop runs until the pilot
     /// finishes. `stop` (e.g. set by SIGINT) asks it to stop and lie down.
-    pub fn start(model: &RobotModel, config: DaemonConfig, link: RobotLink, strategy: Option<MapStrategy>, stop: Arc<AtomicBool>) -> Result<Daemon, DaemonError> {
-        let pilot = SdkPilot::new(model, config.pilot.clone(), strategy).map_err(DaemonError::Config)?;
+    pub fn start(model: &RobotModel, config: DaemonConfig, link: RobotLink, policy: Option<Box<dyn GaitPolicy>>, stop: Arc<AtomicBool>) -> Result<Daemon, DaemonError> {
+        let pilot = SdkPilot::new(model, config.pilot.clone(), policy).map_err(DaemonError::Config)?;
         let mut mpc = ThreadedMpc::start(config.pilot.controller.mpc, config.lockstep, config.real_time_priority.filter(|_| !config.lockstep).map(|p| p - 1)).map_err(|e| DaemonError::Config(format!("mpc: {e}")))?;
         let helpers_stop = Arc::new(AtomicBool::new(false));
         let mut helpers = Vec::new();

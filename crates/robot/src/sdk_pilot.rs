@@ -7,7 +7,7 @@ use std::ops::{Deref, DerefMut};
 use quadgait_control::MpcExecutor;
 use quadgait_gait_core::GaitId;
 use quadgait_model::{MotorCommand, RobotModel, JOINT_COUNT};
-use quadgait_runtime::{Action, DriveCommand, MapStrategy, Pilot, PilotConfig, SensorFrame};
+use quadgait_runtime::{Action, DriveCommand, GaitPolicy, Pilot, PilotConfig, SensorFrame};
 
 use crate::crc::crc32_of_cmd;
 use crate::msg::{LowCmd, LowState, MotorCmd, MOTOR_SERVO};
@@ -21,9 +21,9 @@ pub struct SdkPilot {
 }
 
 impl SdkPilot {
-    /// A pilot for `model`, with `strategy` picking gaits where no gait is commanded.
-    pub fn new(model: &RobotModel, config: PilotConfig, strategy: Option<MapStrategy>) -> Result<SdkPilot, String> {
-        Ok(SdkPilot { pilot: Pilot::new(model, config, strategy)?, remote: WirelessRemote::default(), cmd: LowCmd::default() })
+    /// A pilot for `model`, with `policy` picking the gaits while walking.
+    pub fn new(model: &RobotModel, config: PilotConfig, policy: Option<Box<dyn GaitPolicy>>) -> Result<SdkPilot, String> {
+        Ok(SdkPilot { pilot: Pilot::new(model, config, policy)?, remote: WirelessRemote::default(), cmd: LowCmd::default() })
     }
 
     /// One period of [`Pilot::step`] on `state`; the remote's keys and sticks first (with
@@ -102,6 +102,7 @@ pub fn sensor_frame(state: &LowState) -> SensorFrame {
         qd: std::array::from_fn(|i| f64::from(state.motor_state[i].dq)),
         foot_force: state.foot_force.map(f64::from),
         battery_power: f64::from(state.power_v) * f64::from(state.power_a),
+        imu_lost: false,
     }
 }
 

@@ -5,11 +5,9 @@
 #[path = "support/local.rs"]
 mod local;
 
-use quadgait_control::DelayedMpc;
-use quadgait_gait_core::GaitId;
-use quadgait_harness::{ClosedLoop, RapierPlant, Spawn};
-use quadgait_model::RobotModel;
-use quadgait_runtime::Pilot;
+use quadgait_gait_core::{GaitId, GaitSet, InclineMap, MapCell, SelectorConfig};
+use quadgait_harness::Plant;
+use quadgait_runtime::{AdaptiveMap, GaitPolicy};
 use quadgait_sim_serve::{Pacing, ServeConfig};
 
 /// Stand-up (2 s), settle (0.5 s) and balance (1 s) before walking starts.
@@ -41,28 +39,61 @@ fn the_daemon_and_a_study_on_the_same_plant_command_the_motors_bit_for_bit() {
     let mut config = local::scripted(GaitId::Trot, 1.0, 6.0);
     config.pilot.sequence = vec![(0.0, GaitId::Trot), (3.0, GaitId::TrotRun)];
     let serve = ServeConfig::default();
-    let (daemon, served, sent) = local::run_keeping_commands(config.clone(), serve.clone());
+    let (daemon, served, sent) = local::run_keeping_commands(config.clone(), serve.clone(), None);
     assert!(!daemon.fault, "{}", daemon.exit);
     assert!(!served.fell, "{:?}", served.fall);
     let gaits: Vec<&str> = daemon.gaits_walked.iter().map(|w| w.gait.as_str()).collect();
     assert_eq!(gaits, ["trot", "trot-run"], "a trot, then the trot-run");
     let period = config.pilot.period;
     assert!(sent.len() as f64 * period >= 10.0, "{} periods compared", sent.len());
-
-    let model = RobotModel::go2();
-    let plant = RapierPlant::new(&model, &serve.terrain, &serve.plant(), Spawn::Lying).expect("the plant");
-    let pilot = Pilot::new(&model, config.pilot.clone(), None).expect("the runtime");
-    let mpc = DelayedMpc::new(config.pilot.controller.mpc).expect("the MPC");
-    let mut study = ClosedLoop::new(plant, pilot, Box::new(mpc)).expect("the closed loop");
-    for (k, cmd) in sent.iter().enumerate() {
-        let commands = study.step().expect("a period");
-        for (i, (m, c)) in cmd.motor_cmd.iter().zip(&commands).enumerate() {
-            let same = [(m.tau, c.tau), (m.q, c.q), (m.dq, c.qd), (m.kp, c.kp), (m.kd, c.kd)].iter().all(|(a, b)| a.to_bits() == (*b as f32).to_bits());
-            assert!(same, "period {k} (t = {:.3} s, {:?}), motor {i}: the daemon sent {m:?}, the study {c:?}", k as f64 * period, study.pilot().phase());
-        }
-    }
+    let study = local::study_beside(&config, &serve, None, &sent, &mut |_| {});
     assert!(study.pilot().finished(), "the study ends with the daemon, in {:?}", study.pilot().phase());
     eprintln!("{} periods ({:.1} s) bit-identical; gaits {gaits:?}", sent.len(), sent.len() as f64 * period);
+}
+
+/// An incline map as `reproduce` writes map-inclines.json: for c = 0.5 at 1.0 m/s, the trot-run on
+/// level ground and the trot on ±12°.
+fn incline_map_file(dir: &std::path::Path) -> std::path::PathBuf {
+    let cell = |gait| MapCell::eligible(gait, GaitSet::EMPTY);
+    let mut map = InclineMap::new(&[-12.0, 0.0, 12.0], &[0.5], &[1.0]).unwrap();
+    map.insert(0.5, -12.0, &[cell(GaitId::Trot)]).unwrap();
+    map.insert(0.5, 0.0, &[cell(GaitId::TrotRun)]).unwrap();
+    map.insert(0.5, 12.0, &[cell(GaitId::Trot)]).unwrap();
+    std::fs::create_dir_all(dir).unwrap();
+    let path = dir.join("map-inclines.json");
+    std::fs::write(&path, serde_json::to_string_pretty(&map).unwrap()).unwrap();
+    path
+}
+
+/// quadgait's adaptive strategy on the robot: the daemon picks its gait from an incline-map file and
+/// the estimated ground. On 4 m of level ground and then a 12° climb it walks the trot-run on the
+/// level and the trot up the climb, switching once its estimate of the ground has risen; the study
+/// of the same plant, seed and policy in process switches in the same period (its commands are the
+/// daemon's, bit for bit).
+#[test]
+fn the_daemon_runs_the_adaptive_strategy_from_an_incline_map_and_switches_where_the_study_does() {
+    let path = incline_map_file(&std::env::temp_dir().join(format!("quadgait-adaptive-{}", std::process::id())));
+    let policy = || -> Box<dyn GaitPolicy> { Box::new(AdaptiveMap::load(&path, 0.5, SelectorConfig::default()).expect("the map file")) };
+    let mut config = local::scripted(GaitId::Trot, 1.0, 9.0);
+    config.pilot.start.gait = None;
+    let serve = ServeConfig { terrain: "flat-slope:flat=4,length=8,deg=12".parse().unwrap(), ..ServeConfig::default() };
+    let (daemon, served, sent) = local::run_keeping_commands(config.clone(), serve.clone(), Some(policy()));
+    let walked: Vec<(&str, f64)> = daemon.gaits_walked.iter().map(|w| (w.gait.as_str(), w.from)).collect();
+    assert!(!daemon.fault, "{}: {walked:?}", daemon.exit);
+    assert!(!served.fell, "{:?}: {walked:?}", served.fall);
+    assert_eq!(daemon.strategy_switches, 1, "trot-run on the level, trot up the climb: {walked:?}");
+    assert_eq!(walked.iter().map(|w| w.0).collect::<Vec<_>>(), ["trot-run", "trot"], "{walked:?}");
+    // The study beside it, and where its runtime's policy switched (the plant's truth).
+    let mut switched_at: Option<f64> = None;
+    let study = local::study_beside(&config, &serve, Some(policy()), &sent, &mut |s| {
+        if switched_at.is_none() && s.pilot().strategy_switches() == 1 {
+            switched_at = Some(s.plant().truth().base_position.x);
+        }
+    });
+    assert_eq!(study.pilot().strategy_switches(), daemon.strategy_switches);
+    let x = switched_at.expect("the study switched");
+    eprintln!("adaptive c=0.5: gaits {walked:?}, the switch to trot at x = {x:.2} m (the climb from 4.00 m), {} periods bit-identical", sent.len());
+    assert!((4.0..5.5).contains(&x), "switched at x = {x:.2} m: the climb starts at 4.00 m");
 }
 
 #[test]

@@ -1,16 +1,16 @@
 //! The pilot's commands without a network or threads: the wireless remote's keys and sticks as
 //! unitree_mujoco's bridge packs them into LowState, refused out-of-range commands, and the
-//! `--strategy` map picking the gait from the estimated ground.
+//! gait policy picking the gait from the estimated ground (crates/runtime's policy tests).
 
 #[path = "support/lockstep.rs"]
 mod lockstep;
 
-use quadgait_gait_core::{GaitId, GaitMap, TerrainClass};
-use quadgait_model::{GroundPlane, RobotModel};
+use quadgait_gait_core::GaitId;
+use quadgait_model::RobotModel;
 use quadgait_robot::mpc_thread::ThreadedMpc;
 use quadgait_sim_serve::{ServeConfig, SimServer};
 use quadgait_robot::{Key, SdkPilot as Pilot, WirelessRemote};
-use quadgait_runtime::{DriveCommand, MapStrategy, Phase, PilotConfig};
+use quadgait_runtime::{DriveCommand, Phase, PilotConfig};
 
 /// Steps `pilot` against `server` in lock-step for `seconds`, with `remote` pressed in the LowState.
 fn drive(pilot: &mut Pilot, server: &mut SimServer, mpc: &mut ThreadedMpc, seconds: f64, remote: WirelessRemote) {
@@ -64,26 +64,4 @@ fn l2_and_b_on_the_remote_is_damping_and_out_of_range_commands_are_refused() {
     drive(&mut pilot, &mut server, &mut mpc, 0.1, WirelessRemote::default().with(Key::L2).with(Key::B));
     assert_eq!(pilot.phase(), Phase::Damping);
     assert!(pilot.fault().unwrap().to_string().contains("damping commanded"));
-}
-
-#[test]
-fn the_map_strategy_picks_by_speed_and_estimated_incline_with_a_dwell() {
-    let mut map = GaitMap::new(&[0.5, 1.0, 2.0]).unwrap();
-    map.insert(TerrainClass::Flat, 0.5, &[GaitId::Walk, GaitId::Trot, GaitId::TrotRun]).unwrap();
-    map.insert(TerrainClass::Slope, 0.5, &[GaitId::Trot, GaitId::Trot, GaitId::Trot]).unwrap();
-    let mut s = MapStrategy::new(map, 0.5, 1.0).unwrap();
-    let flat = GroundPlane::LEVEL;
-    let slope = GroundPlane { incline: 12f64.to_radians(), ..GroundPlane::LEVEL };
-    let gentle = GroundPlane { incline: 4f64.to_radians(), ..GroundPlane::LEVEL };
-    assert_eq!(s.pick(&flat, 0.0, 2.0, 0.0), Some(GaitId::TrotRun));
-    assert_eq!(s.pick(&slope, 0.0, 2.0, 0.5), Some(GaitId::TrotRun), "no switch within the dwell");
-    assert_eq!(s.pick(&slope, 0.0, 2.0, 1.0), Some(GaitId::Trot), "the slope's gait after it");
-    assert_eq!(s.class(), TerrainClass::Slope);
-    assert_eq!(s.pick(&gentle, 0.0, 2.0, 3.0), Some(GaitId::Trot), "4° stays a slope (hysteresis: flat below 3°)");
-    assert_eq!(s.pick(&flat, 0.0, 0.5, 5.0), Some(GaitId::Walk));
-    // Heading across the slope: no incline along it.
-    assert_eq!(s.pick(&slope, std::f64::consts::FRAC_PI_2, 1.0, 7.0), Some(GaitId::Trot), "flat row at 1.0 m/s is trot");
-    assert_eq!(s.class(), TerrainClass::Flat);
-    assert_eq!(s.switches, 3);
-    assert!(MapStrategy::new(GaitMap::new(&[1.0]).unwrap(), 0.5, 1.0).is_err(), "a map without the c refused");
 }

@@ -23,6 +23,9 @@ pub struct SensorFrame {
     pub foot_force: [f64; LEG_COUNT],
     /// Battery power drawn (W; zero where the robot does not report it).
     pub battery_power: f64,
+    /// The IMU's sample of this period was lost (its fields hold the last one): the estimator goes on
+    /// on the legs alone. A Go2's LowState always carries one; a fault study may lose some.
+    pub imu_lost: bool,
 }
 
 impl SensorFrame {

@@ -4,7 +4,8 @@
 //! forces, battery) in and twelve [`MotorCommand`](quadgait_model::MotorCommand)s (Unitree's
 //! MotorCmd: tau, q, dq, kp, kd) out. The [`Pilot`] owns the phases (wait, stand up, balance, walk,
 //! stop, lie down, damping), the state estimator, the locomotion controller, the gait choice (a
-//! commanded gait, a scripted sequence, or a velocity-gait map: [`MapStrategy`]) and the safety checks
+//! [`GaitPolicy`]: a scripted sequence, the paper's velocity-gait map, Wang's list, quadgait's incline
+//! map; or the commanded gait) and the safety checks
 //! ([`SafetyLimits`], [`Fault`]). Operator commands come as [`DriveCommand`]s and [`Action`]s.
 //!
 //! It knows nothing of a simulator, of DDS or of threads: the daemon (`quadgait-robot`) puts it behind
@@ -17,11 +18,11 @@
 mod command;
 mod frame;
 mod pilot;
+mod policy;
 mod safety;
-mod strategy;
 
 pub use command::{Action, CommandLimits, CommandMessage, CommandRefused, DriveCommand, Motion};
 pub use frame::SensorFrame;
-pub use pilot::{GaitsWalked, HeightBySpeed, Phase, Pilot, PilotConfig, PilotTelemetry, LIE_DOWN_HEIGHT};
+pub use pilot::{GaitsWalked, HeightBySpeed, Perception, Phase, Pilot, PilotConfig, PilotTelemetry, LIE_DOWN_HEIGHT};
 pub use safety::{damping, joint_pd, Fault, SafetyLimits, JOINT_NAMES};
-pub use strategy::MapStrategy;
+pub use policy::{AdaptiveMap, GaitPolicy, GaitSequence, PaperMap, PolicyError, PolicyInput, WangList};

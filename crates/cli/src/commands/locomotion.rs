@@ -133,7 +133,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
                 rec.tick(r, last);
             }
             if let Some(p) = &pacer {
-                p.wait(r.sim.state().time);
+                p.wait(r.sim().state().time);
             }
         })
         .map_err(trial_error)?;

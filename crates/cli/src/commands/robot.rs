@@ -14,11 +14,25 @@ use quadgait_model::{RobotModel, TerrainSpec};
 use quadgait_robot::daemon::{Daemon, DaemonConfig};
 use quadgait_robot::dds::DdsNetwork;
 use quadgait_sim_serve::{serve, Pacing, ServeConfig, SimServer};
-use quadgait_runtime::{Action, CommandMessage, MapStrategy, Motion, PilotConfig};
+use quadgait_runtime::{Action, AdaptiveMap, CommandMessage, GaitPolicy, Motion, PaperMap, PilotConfig};
 
 use super::introspect::parse_gait;
 use super::print_json;
 use crate::CliError;
+
+/// The gait policy of `--strategy path --method method`; an error names the option and why.
+fn gait_policy(path: &std::path::Path, method: quadgait_experiments::strategy::Method) -> Result<Box<dyn GaitPolicy>, CliError> {
+    use quadgait_experiments::strategy::Method;
+    let input = |e: String| CliError::Input(format!("--strategy {e}"));
+    match method {
+        // At most one switch a second on the robot (the hysteresis aside).
+        Method::MultiGait { c } => Ok(Box::new(PaperMap::load(path, c).and_then(|p| p.with_dwell(1.0)).map_err(input)?)),
+        Method::Adaptive { c } => Ok(Box::new(AdaptiveMap::load(path, c, quadgait_gait_core::SelectorConfig::default()).map_err(input)?)),
+        Method::Fixed(g) => Err(CliError::Input(format!("--method {g}: a fixed gait is --gait {g}, without --strategy"))),
+        Method::Wang { .. } => Err(CliError::Input(format!("--method {method}: Wang's list is built from a sweep's cells (`quadgait strategy --sweep`), not read from a map file; on the robot: multi-gait c=C or adaptive c=C"))),
+        Method::Lookahead { .. } => Err(CliError::Input(format!("--method {method}: needs a height scan of the ground ahead, which the daemon has no sensor for; on the robot: multi-gait c=C or adaptive c=C"))),
+    }
+}
 
 /// Where DDS runs.
 #[derive(Args, Debug, Clone)]
@@ -61,12 +75,15 @@ pub struct DaemonArgs {
     /// A scripted gait sequence while walking, GAIT:START (s after walking began), e.g. trot:0,walk:4,trot:8.
     #[arg(long, value_delimiter = ',', value_parser = parse_step)]
     sequence: Vec<(f64, GaitId)>,
-    /// Pick the gait from this velocity-gait map (`quadgait map`'s map.json) and the estimated ground.
+    /// Pick the gait from this map and the estimated ground: the paper's velocity-gait map
+    /// (`quadgait map`'s map.json) for `--method multi-gait c=C`, quadgait's incline map
+    /// (`reproduce`'s map-inclines.json, `quadgait map --inclines`) for `--method adaptive c=C`.
     #[arg(long)]
     strategy: Option<PathBuf>,
-    /// The map's energy–stability weight c, with --strategy.
-    #[arg(long, default_value_t = 0.5)]
-    c: f64,
+    /// How --strategy's map picks the gait: `multi-gait c=C` (the paper's strategy, switching at most
+    /// once a second) or `adaptive c=C` (quadgait's incline map through its selector).
+    #[arg(long, default_value = "multi-gait c=0.5", requires = "strategy")]
+    method: quadgait_experiments::strategy::Method,
     /// The JSON-lines command socket (`quadgait drive`), on 127.0.0.1 only.
     #[arg(long)]
     listen: Option<SocketAddr>,
@@ -170,7 +187,7 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
         pilot.body_height = quadgait_runtime::HeightBySpeed::fixed(h);
     }
     let strategy = match &args.strategy {
-        Some(path) => Some(MapStrategy::load(path, args.c, 1.0).map_err(|e| CliError::Input(format!("--strategy {e}")))?),
+        Some(path) => Some(gait_policy(path, args.method)?),
         None => None,
     };
     let mut config = DaemonConfig::new(pilot);

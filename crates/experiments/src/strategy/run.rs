@@ -2,7 +2,8 @@
 //! commands, and what the run did (success, keeping pace, CoT, STB, switches, time in transitions).
 
 use nalgebra::{UnitQuaternion, Vector3};
-use quadgait_gait_core::{GaitId, GaitSelector, InclineMap, PreviewMaps, TerrainClass};
+use quadgait_gait_core::{GaitId, GaitSelector, PreviewMaps, TerrainClass};
+use quadgait_runtime::PolicyInput;
 use quadgait_harness::{GroundEstimator, StateSource, TrialConfig, TrialRun};
 use quadgait_metrics::tracks_speed;
 use quadgait_model::{GroundPlane, RobotModel, Terrain};
@@ -32,7 +33,7 @@ impl GroundSensor {
         let plane = match (&mut self.own, run.ground_estimate()) {
             (_, Some(plane)) => *plane,
             (Some(own), None) => {
-                let tel = run.controller.telemetry();
+                let tel = run.controller().telemetry();
                 *own.update(&tel.feet, &tel.contacts.map(|c| c.is_stance()), dt)
             }
             (None, None) => return (self.class, self.incline),
@@ -44,10 +45,9 @@ impl GroundSensor {
     }
 }
 
-/// Where quadgait's strategies look their cell up: the blind incline map, or the maps of the views of
-/// the ground ahead with the run's look ahead.
+/// Where the lookahead strategy looks its cell up: the maps of the views of the ground ahead with the
+/// run's look ahead.
 enum Chooser<'a> {
-    Blind(&'a InclineMap),
     Preview(&'a PreviewMaps, Box<Lookahead>),
 }
 
@@ -90,23 +90,31 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
     // The robot's own view of where it is: the estimator's pose on estimated state (with its drift),
     // the truth on ground-truth state.
     let estimated = config.state == StateSource::Estimated;
-    // quadgait's strategies pick through a selector from the incline map (blind) or the maps of the
-    // views of the ground ahead (lookahead); the others look up directly.
+    // The methods but lookahead are the runtime's gait policies: the robot's own software picks the
+    // gait as it walks. Lookahead picks here, through a selector from the maps of the views of the
+    // ground ahead and the height scan of the true terrain (the runtime has no scanner yet).
     let selector = |c: f64| GaitSelector::new(maps.selector, c).map_err(|e| ExperimentError::config("selector", e.to_string()));
     let mut adaptive = match method {
-        Method::Adaptive { c } => Some((selector(c)?, Chooser::Blind(maps.incline_map(method)?))),
         Method::Lookahead { c } => Some((selector(c)?, Chooser::Preview(maps.preview_maps(method)?, Box::new(Lookahead::new(PreviewConfig::default(), config.seed)?)))),
         _ => None,
     };
     // `pose`: the true base pose (where the scanner's rays start); `own`: the robot's own (`None`: the
     // true one), which places what the scan sees and measures the distance left to the goal.
+    // The gait at the start (the window opens after the transitions to it): the runtime policy's
+    // first pick on the ground at the start, or the study's own.
+    let mut start_policy = maps.gait_policy(method)?;
     let mut pick = |t: f64, class: TerrainClass, incline: f64, speed: f64, pose: (&Vector3<f64>, &UnitQuaternion<f64>), own: Option<(&Vector3<f64>, &UnitQuaternion<f64>)>, moving: f64| -> Result<GaitId, ExperimentError> {
+        if let Some(policy) = start_policy.as_mut() {
+            let ground = GroundPlane { incline, ..GroundPlane::LEVEL };
+            let input = PolicyInput { time: t, walking: 0.0, speed, ground: &ground, yaw: 0.0 };
+            let picked = policy.pick(&input).map_err(|e| ExperimentError::MapLookup { terrain: class, c: method.strategy_c().unwrap_or(0.5), speed, reason: e.to_string() })?;
+            return Ok(picked.unwrap_or(GaitId::Trot));
+        }
         match &mut adaptive {
             Some((selector, chooser)) => {
                 let (deg, c) = (incline.to_degrees(), selector.c());
                 let err = |e: quadgait_gait_core::MapError| ExperimentError::MapLookup { terrain: class, c, speed, reason: format!("incline {deg:.1}°: {e}") };
                 let step = match chooser {
-                    Chooser::Blind(map) => selector.update(map, t, deg, speed),
                     Chooser::Preview(layers, look) => {
                         look.scan(&terrain, pose, own, t, speed, end - own.unwrap_or(pose).0.x);
                         let look: &Lookahead = look;
@@ -127,13 +135,16 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
     let mut trial = TrialConfig::new(GaitId::Trot, start_speed, course.terrain).with_actuators(config.actuators).with_state(config.state);
     trial.seed = config.seed;
     trial.settle_time = 0.0;
-    let mut run = TrialRun::new(model, trial.clone())?;
+    let mut run = TrialRun::with_policy(model, trial.clone(), maps.gait_policy(method)?)?;
+    let runtime_picks = run.pilot().policy().is_some();
     let (first_gait, start_class) = if estimated {
         // The estimator's ground under the feet and its pose (at the start, the spawn pose).
         let own = *run.measured();
-        let start_incline = run.ground_estimate().map_or(0.0, |g| g.incline_along(own.roll_pitch_yaw().2));
+        // (The estimator starts at the first period: before it, the plane through the spawned feet is
+        // the terrain's under them.)
+        let start_incline = run.ground_estimate().map_or_else(|| terrain.slope_angle(0.0, 0.0), |g| g.incline_along(own.roll_pitch_yaw().2));
         let start_class = TerrainClass::of_incline(start_incline);
-        let truth = *run.sim.state();
+        let truth = *run.sim().state();
         (pick(0.0, start_class, start_incline, start_speed, (&truth.base_position, &truth.base_orientation), Some((&own.base_position, &own.base_orientation)), 0.0)?, start_class)
     } else {
         // The true ground at x = 0, the first view from the nominal stand pose (0.3 m over x = 0).
@@ -143,7 +154,7 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
         (pick(0.0, start_class, start_incline, start_speed, (&start_pose.0, &start_pose.1), None, 0.0)?, start_class)
     };
     trial.gait = first_gait;
-    run.config.gait = first_gait;
+    run.set_trial_gait(first_gait);
     let timeout = trial.window_start() + 2.0 * nominal_time(&course.speeds, end, config.speed) + 5.0;
     trial.duration = timeout;
     run.config.duration = timeout;
@@ -157,12 +168,12 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
     loop {
         let alive = run.step()?;
         ticks += 1;
-        let s = *run.sim.state();
+        let s = *run.sim().state();
         observe(&run, !alive || s.base_position.x >= end || s.time > timeout);
         if s.time > trial.stand_time {
             walked_from.get_or_insert((s.time, s.base_position.x));
-            reference += run.controller.speed_command() * dt;
-            if run.controller.scheduler().transition_progress().is_some() {
+            reference += run.controller().speed_command() * dt;
+            if run.controller().scheduler().transition_progress().is_some() {
                 transition_time += dt;
             }
         }
@@ -178,7 +189,7 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
         }
         let (class, incline) = match config.sensing {
             TerrainSensing::GroundTruth => {
-                let incline = run.sim.terrain().slope_angle(s.base_position.x, s.base_position.y);
+                let incline = run.sim().terrain().slope_angle(s.base_position.x, s.base_position.y);
                 (TerrainClass::of_incline(incline), incline)
             }
             TerrainSensing::StanceFeet => sensor.update(&run, dt),
@@ -187,10 +198,10 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
         let own_x = if estimated { run.measured().base_position.x } else { s.base_position.x };
         let want_command = course.speed_at(own_x, config.speed);
         if want_command != command {
-            run.set_forward_speed(want_command);
+            run.set_forward_speed(want_command)?;
             command = want_command;
         }
-        if method.switches() && s.time > trial.stand_time {
+        if method.switches() && !runtime_picks && s.time > trial.stand_time {
             // The gait for the speed commanded (the controller ramps to it).
             // The forward speed the robot's own state gives (the estimator's on estimated state).
             let measured = run.measured();
@@ -199,17 +210,17 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
             let own = estimated.then_some((&measured.base_position, &measured.base_orientation));
             let want = pick(s.time, class, incline, command, (&s.base_position, &s.base_orientation), own, moving)?;
             if want != requested {
-                run.controller.request_gait(want).map_err(quadgait_harness::TrialError::from)?;
+                run.request_gait(want);
                 requested = want;
                 switches += 1;
             }
         }
         if ticks.is_multiple_of(20) {
             let m = run.metrics();
-            samples.push(CourseSample { t: s.time, x: s.base_position.x, gait: run.controller.scheduler().gait(), terrain: class, cot: if m.distance > 0.0 { m.cot } else { 0.0 }, stb: m.stb, command: run.controller.speed_command() });
+            samples.push(CourseSample { t: s.time, x: s.base_position.x, gait: run.controller().scheduler().gait(), terrain: class, cot: if m.distance > 0.0 { m.cot } else { 0.0 }, stb: m.stb, command: run.controller().speed_command() });
         }
     }
-    let state = *run.sim.state();
+    let state = *run.sim().state();
     let (mean_speed, reference_speed) = match walked_from {
         Some((t0, x0)) if state.time > t0 => ((state.base_position.x - x0) / (state.time - t0), reference / (state.time - t0)),
         _ => (0.0, 0.0),
@@ -220,7 +231,10 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
     });
     let success = fall_reason.is_none();
     let m = run.meter_metrics(!success);
-    let counts = adaptive.as_ref().map(|(selector, _)| selector.counts()).unwrap_or_default();
+    let counts = run.pilot().policy().and_then(|p| p.selector_counts()).or_else(|| adaptive.as_ref().map(|(selector, _)| selector.counts())).unwrap_or_default();
+    if runtime_picks {
+        switches = run.pilot().strategy_switches() as usize;
+    }
     Ok(CourseOutcome {
         method,
         course: course.terrain,

@@ -10,8 +10,10 @@ use quadgait_model::RobotModel;
 use quadgait_robot::daemon::{Daemon, DaemonConfig, DaemonSummary};
 use quadgait_robot::transport::{Receiver, ServerLink, TransportError};
 use quadgait_robot::{local_link, LowCmd};
+use quadgait_control::DelayedMpc;
+use quadgait_harness::{ClosedLoop, RapierPlant, Spawn};
+use quadgait_runtime::{GaitPolicy, Motion, Pilot, PilotConfig};
 use quadgait_sim_serve::{serve, ServeConfig, ServeSummary, SimServer, TruthSample};
-use quadgait_runtime::{Motion, PilotConfig};
 
 /// A scripted daemon: `gait` at `speed` for `walk` seconds, lock-step unless `config` says otherwise.
 pub fn scripted(gait: GaitId, speed: f64, walk: f64) -> DaemonConfig {
@@ -62,7 +64,7 @@ pub fn keeping_commands(link: ServerLink, kept: Arc<Mutex<Vec<LowCmd>>>) -> Serv
 
 /// Runs `daemon` against a server of `serve_config` until the daemon exits; both summaries and the
 /// commands the server received, one per LowState answered (resent copies left out), in order.
-pub fn run_keeping_commands(daemon: DaemonConfig, serve_config: ServeConfig) -> (DaemonSummary, ServeSummary, Vec<LowCmd>) {
+pub fn run_keeping_commands(daemon: DaemonConfig, serve_config: ServeConfig, policy: Option<Box<dyn GaitPolicy>>) -> (DaemonSummary, ServeSummary, Vec<LowCmd>) {
     let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let model = RobotModel::go2();
     let (robot, server_link) = local_link();
@@ -72,7 +74,7 @@ pub fn run_keeping_commands(daemon: DaemonConfig, serve_config: ServeConfig) -> 
     let server_stop = Arc::new(AtomicBool::new(false));
     let stop = server_stop.clone();
     let server_thread = std::thread::spawn(move || serve(server, server_link, &stop));
-    let daemon = Daemon::start(&model, daemon, robot, None, Arc::new(AtomicBool::new(false))).expect("the daemon starts");
+    let daemon = Daemon::start(&model, daemon, robot, policy, Arc::new(AtomicBool::new(false))).expect("the daemon starts");
     let summary = daemon.join().expect("the daemon runs");
     server_stop.store(true, std::sync::atomic::Ordering::SeqCst);
     let served = server_thread.join().expect("the server thread").expect("the server runs");
@@ -80,6 +82,27 @@ pub fn run_keeping_commands(daemon: DaemonConfig, serve_config: ServeConfig) -> 
     // A resend repeats the command of the same LowState (its tick in `reserve`): the first is the one.
     commands.dedup_by_key(|c| c.reserve);
     (summary, served, commands)
+}
+
+/// The same runtime as the daemon's (`daemon.pilot`, `policy`) driving the plant of `serve` in
+/// process, a study's closed loop, for as many periods as `sent` holds; asserts that it commands the
+/// motors as the daemon did (`sent`), bit for bit, period by period. Returns the loop at its end.
+pub fn study_beside(daemon: &DaemonConfig, serve: &ServeConfig, policy: Option<Box<dyn GaitPolicy>>, sent: &[LowCmd], each: &mut dyn FnMut(&ClosedLoop<RapierPlant>)) -> ClosedLoop<RapierPlant> {
+    let model = RobotModel::go2();
+    let plant = RapierPlant::new(&model, &serve.terrain, &serve.plant(), Spawn::Lying).expect("the plant");
+    let pilot = Pilot::new(&model, daemon.pilot.clone(), policy).expect("the runtime");
+    let mpc = DelayedMpc::new(daemon.pilot.controller.mpc).expect("the MPC");
+    let mut study = ClosedLoop::new(plant, pilot, Box::new(mpc)).expect("the closed loop");
+    let period = daemon.pilot.period;
+    for (k, cmd) in sent.iter().enumerate() {
+        let commands = study.step().expect("a period");
+        for (i, (m, c)) in cmd.motor_cmd.iter().zip(&commands).enumerate() {
+            let same = [(m.tau, c.tau), (m.q, c.q), (m.dq, c.qd), (m.kp, c.kp), (m.kd, c.kd)].iter().all(|(a, b)| a.to_bits() == (*b as f32).to_bits());
+            assert!(same, "period {k} (t = {:.3} s, {:?}), motor {i}: the daemon sent {m:?}, the study {c:?}", k as f64 * period, study.pilot().phase());
+        }
+        each(&study);
+    }
+    study
 }
 
 /// Mean of `value` over the samples in [from, to] (s) of the server's log.

@@ -25,6 +25,19 @@ pub struct PilotConfig {
     pub stand_gains: [f64; 2],
     /// kd of damping mode (N·m·s/rad).
     pub damping_kd: f64,
+    /// The robot is standing on its feet at the first reading (a simulated robot spawned standing):
+    /// the controller takes over at once, without waiting or standing up.
+    pub standing_start: bool,
+    /// The gait the controller steps in first, whatever gait is commanded; the commanded one is
+    /// requested as walking starts (the FSM leads there). A run or a trot-run begins with a flight
+    /// phase, which a standing robot cannot enter, and a bound from rest drops its unsupported end.
+    pub start_gait: GaitId,
+    /// A walk commanded at the start is walked as the start gait for this long first (s, from the
+    /// start of walking). Against unitree_mujoco a walk's first strides from standing let the body fall
+    /// sideways towards the corner whose leg is lifted second (0.2 m/s by the simulator's own log);
+    /// that leg then landed far out and straightened to its knee's stop in every run, and every walk
+    /// fault came there, 0.3–0.4 s after the start (docs/daemon.md).
+    pub walk_after: f64,
     /// The first motion, and whether to walk as soon as the robot stands.
     pub start: Motion,
     /// Walk at once after balancing (scripted runs); otherwise wait for `walk`.
@@ -32,7 +45,7 @@ pub struct PilotConfig {
     /// Stop and lie down after walking this long (s).
     pub walk_duration: Option<f64>,
     /// A scripted gait sequence while walking: each gait from its start time (s after walking began),
-    /// in order (e.g. the paper's Fig. 5 sequences).
+    /// in order (e.g. the paper's Fig. 5 sequences): the gait policy, where none other is given.
     pub sequence: Vec<(f64, GaitId)>,
     /// Command ranges.
     pub limits: CommandLimits,
@@ -78,6 +91,9 @@ impl PilotConfig {
             rest_time: 1.0,
             stand_gains: [50.0, 3.5],
             damping_kd: 2.0,
+            standing_start: false,
+            start_gait: GaitId::Trot,
+            walk_after: 1.0,
             start: Motion { forward: 0.0, lateral: 0.0, yaw_rate: 0.0, gait: Some(GaitId::Trot) },
             walk_at_start: false,
             walk_duration: None,

@@ -9,12 +9,12 @@ use quadgait_control::{Command, LocomotionController, Mode, MpcExecutor};
 use quadgait_model::MotorCommand;
 use quadgait_estimation::{force_trust, EstimatorInput, ImuReading, JointReading, StartPose, StateEstimator};
 use quadgait_gait_core::{Contact, GaitId};
-use quadgait_model::{home_pose, RobotModel, JOINT_COUNT, LEG_COUNT};
+use quadgait_model::{home_pose, Ground, GroundPlane, RobotModel, RobotState, JOINT_COUNT, LEG_COUNT};
 
 use crate::command::{Action, CommandRefused, DriveCommand, Motion};
 use crate::frame::SensorFrame;
 use crate::safety::{damping, joint_pd, Fault, SafetyLimits};
-use crate::strategy::MapStrategy;
+use crate::policy::{GaitPolicy, GaitSequence, PolicyInput};
 
 mod config;
 mod phase;
@@ -36,7 +36,7 @@ pub struct Pilot {
     estimator: StateEstimator,
     /// Whether the estimator runs (from the take-over on).
     estimating: bool,
-    strategy: Option<MapStrategy>,
+    policy: Option<Box<dyn GaitPolicy>>,
     phase: Phase,
     phase_start: f64,
     time: f64,
@@ -62,7 +62,22 @@ pub struct Pilot {
     requested: Option<GaitId>,
     pd_limited: u64,
     sample: Option<f64>,
+    imu_lost: bool,
     rest_since: Option<f64>,
+    /// Contact trust put in place of the contact detector's, per leg (fault studies).
+    trust_override: [Option<f64>; LEG_COUNT],
+    /// The state the controller was given in the last period.
+    measured: Option<RobotState>,
+}
+
+/// Where the controller's state and ground come from in a period.
+#[derive(Clone, Copy)]
+pub enum Perception<'a> {
+    /// The estimator's state and its ground plane under the feet (a robot's).
+    Estimated,
+    /// Given from outside: a simulator's truth, for studies of the controller without the estimator.
+    /// The estimator still runs; phases, checks and gait choice are the same.
+    Given(&'a RobotState, &'a dyn Ground),
 }
 
 /// How fast the body's height follows its target: from the stand-up's height after the take-over, and
@@ -70,12 +85,6 @@ pub struct Pilot {
 const HEIGHT_RATE: f64 = 0.1;
 /// The longest stop before lying down (s): a gait with a flight phase never has all feet down.
 const STOPPING_LIMIT: f64 = 2.0;
-/// A walk from standing starts as a trot for this long (s, from the start of walking), then turns
-/// into the walk (the FSM's trot → walk transition). Against unitree_mujoco a walk's first strides
-/// from standing let the body fall sideways towards the corner whose leg is lifted second (0.2 m/s
-/// by the simulator's own log); that leg then landed far out and straightened to its knee's stop in
-/// every run, and every walk fault came there, 0.3–0.4 s after the start (docs/daemon.md).
-const WALK_STARTS_AS_TROT: f64 = 1.0;
 /// How long the lowered body settles under the controller before the motors hold it (s).
 const LIE_DOWN_SETTLE: f64 = 0.3;
 /// How long the pilot waits for a usable reading of a robot at rest (s).
@@ -96,13 +105,22 @@ fn smoothstep(s: f64) -> f64 {
 }
 
 impl Pilot {
-    /// A pilot for `model`, with `strategy` picking gaits where no gait is commanded.
-    pub fn new(model: &RobotModel, config: PilotConfig, strategy: Option<MapStrategy>) -> Result<Pilot, String> {
+    /// A pilot for `model`, with `policy` picking the gaits while walking (where it has none, the
+    /// commanded gait); [`PilotConfig::sequence`], if set, is the policy otherwise.
+    pub fn new(model: &RobotModel, config: PilotConfig, policy: Option<Box<dyn GaitPolicy>>) -> Result<Pilot, String> {
+        let policy = match (policy, config.sequence.is_empty()) {
+            (Some(_), false) => return Err("sequence: a gait policy is given too; give one or the other".into()),
+            (Some(p), true) => Some(p),
+            (None, false) => Some(Box::new(GaitSequence::new(config.sequence.clone())?) as Box<dyn GaitPolicy>),
+            (None, true) => None,
+        };
         config.limits.check(&DriveCommand { forward: Some(config.start.forward), lateral: Some(config.start.lateral), yaw_rate: Some(config.start.yaw_rate), gait: None }).map_err(|e| format!("start command {e}"))?;
         let mut controller_config = config.controller;
         controller_config.dt = config.period;
-        // A walk starts as a trot (see WALK_STARTS_AS_TROT).
-        let gait = config.start.gait.filter(|g| *g != GaitId::Walk).unwrap_or(GaitId::Trot);
+        if !(config.walk_after.is_finite() && config.walk_after >= 0.0) {
+            return Err(format!("walk_after: {} s is not a finite non-negative time", config.walk_after));
+        }
+        let gait = config.start_gait;
         let controller = LocomotionController::new(model, controller_config, gait).map_err(|e| format!("controller: {e}"))?;
         config.estimator.validate().map_err(|e| format!("estimator: {e}"))?;
         let limits = SafetyLimits::new(model, config.joint_margin, config.max_tilt_deg.to_radians(), config.state_timeout);
@@ -119,7 +137,7 @@ impl Pilot {
             controller,
             estimator,
             estimating: false,
-            strategy,
+            policy,
             phase: Phase::Wait,
             phase_start: 0.0,
             time: 0.0,
@@ -139,7 +157,10 @@ impl Pilot {
             requested: Some(gait),
             pd_limited: 0,
             sample: None,
+            imu_lost: false,
             rest_since: None,
+            trust_override: [None; LEG_COUNT],
+            measured: None,
         })
     }
 
@@ -178,9 +199,14 @@ impl Pilot {
         self.motion
     }
 
-    /// The gait strategy's switches.
+    /// The gait policy, if one picks the gaits.
+    pub fn policy(&self) -> Option<&dyn GaitPolicy> {
+        self.policy.as_deref()
+    }
+
+    /// The gait policy's switches.
     pub fn strategy_switches(&self) -> u32 {
-        self.strategy.as_ref().map_or(0, |s| s.switches)
+        self.policy.as_ref().map_or(0, |p| p.switches())
     }
 
     /// PD targets moved to keep their torque within the limits.
@@ -233,26 +259,56 @@ impl Pilot {
         }
         let (imu, joints) = frame.readings();
         let trust = self.contact_trust();
-        if let Err(e) = self.estimator.update(&EstimatorInput { dt: interval, imu: Some(imu), joints, contact_trust: trust }) {
+        if let Err(e) = self.estimator.update(&EstimatorInput { dt: interval, imu: (!frame.imu_lost).then_some(imu), joints, contact_trust: trust }) {
             self.enter_fault(Fault::Controller(e.to_string()));
         }
     }
 
     fn contact_trust(&self) -> [f64; LEG_COUNT] {
-        match self.config.foot_force_trust {
+        let mut trust = match self.config.foot_force_trust {
             Some([low, high]) => self.foot_forces.map(|f| force_trust(f, low, high)),
             None => self.controller.schedule_contact_trust(),
+        };
+        for (t, o) in trust.iter_mut().zip(&self.trust_override) {
+            if let Some(o) = o {
+                *t = *o;
+            }
         }
+        trust
+    }
+
+    /// Puts `trust` in place of the contact detector's trust in each leg's contact (`None`: the
+    /// detector's own), from the next period on: a contact detector's fault, for fault studies.
+    pub fn override_contact_trust(&mut self, trust: [Option<f64>; LEG_COUNT]) {
+        self.trust_override = trust;
+    }
+
+    /// The state the controller was given in the last period (the estimate, or the state given to
+    /// [`Perception::Given`]); `None` before the take-over.
+    pub fn measured(&self) -> Option<&RobotState> {
+        self.measured.as_ref()
     }
 
     /// One period: `frame` (arrived `age` seconds ago), `dt` the measured period (s), `sample` the
     /// interval since the reading before it if it is new (`None`: no new reading came this period,
     /// and the estimator is not run on it again). Returns the twelve motors' commands.
     pub fn step(&mut self, frame: &SensorFrame, dt: f64, age: f64, sample: Option<f64>, mpc: &mut dyn MpcExecutor) -> &[MotorCommand; JOINT_COUNT] {
+        self.step_perceiving(frame, dt, age, sample, mpc, Perception::Estimated)
+    }
+
+    /// [`Pilot::step`] with the controller's state and ground from `perception`.
+    pub fn step_perceiving(&mut self, frame: &SensorFrame, dt: f64, age: f64, sample: Option<f64>, mpc: &mut dyn MpcExecutor, perception: Perception<'_>) -> &[MotorCommand; JOINT_COUNT] {
         self.sample = sample;
-        self.time += dt;
+        self.imu_lost = frame.imu_lost;
         let (imu, joints) = frame.readings();
         self.foot_forces = frame.foot_force;
+        if self.phase == Phase::Wait && self.config.standing_start {
+            // On its feet already: the controller takes over at the first reading.
+            match self.take_over(&imu, &joints) {
+                Ok(()) => self.enter(Phase::Balance),
+                Err(f) => self.enter_fault(f),
+            }
+        }
         if self.phase == Phase::Wait {
             // A simulator may publish before its first step (a zero quaternion): wait for a real state.
             let norm = frame.quaternion_norm();
@@ -272,10 +328,12 @@ impl Pilot {
         {
             self.enter_fault(fault);
         }
-        let tau = self.command(&imu, &joints, mpc);
+        let tau = self.command(&imu, &joints, mpc, perception);
         self.telemetry.accelerometer = imu.accelerometer.into();
         self.telemetry.gyroscope = imu.gyroscope.into();
         self.account(frame, &joints, &tau, dt);
+        // The clock: the time of the next reading.
+        self.time += dt;
         &self.cmd
     }
 
@@ -293,7 +351,7 @@ impl Pilot {
         std::array::from_fn(|i| self.from[i] + s * (target[i] - self.from[i]))
     }
 
-    fn command(&mut self, imu: &ImuReading, joints: &JointReading, mpc: &mut dyn MpcExecutor) -> [f64; JOINT_COUNT] {
+    fn command(&mut self, imu: &ImuReading, joints: &JointReading, mpc: &mut dyn MpcExecutor, perception: Perception<'_>) -> [f64; JOINT_COUNT] {
         let in_phase = self.time - self.phase_start;
         match self.phase {
             Phase::StandUp => {
@@ -307,10 +365,10 @@ impl Pilot {
                 }
                 tau
             }
-            Phase::Balance | Phase::Walk | Phase::Stopping => self.locomote(imu, joints, mpc),
+            Phase::Balance | Phase::Walk | Phase::Stopping => self.locomote(imu, joints, mpc, perception),
             Phase::LieDown => match self.hold {
                 None => {
-                    let tau = self.locomote(imu, joints, mpc);
+                    let tau = self.locomote(imu, joints, mpc, perception);
                     if self.phase == Phase::LieDown && in_phase >= self.config.lie_down_time + LIE_DOWN_SETTLE {
                         self.hold = Some(Hold { q: joints.q, tau });
                     }
@@ -350,17 +408,21 @@ impl Pilot {
         // Bumpless: the controller holds the body where it stands and raises it at HEIGHT_RATE. (Asked
         // for its own 0.34 m at once from the stand-up's 0.26, it pushed 2.4 times the stand-up's calf
         // torque; unitree_mujoco's Go2 shot up and a calf left its range.)
-        self.height_command = Some(height + (r * self.controller.model().com_in_base).z);
+        // A robot spawned standing ([`PilotConfig::standing_start`]) stands in the stand pose, not in
+        // the stand-up's crouch: the controller carries it at its height from the first period (the
+        // studies' timeline: walking starts when the balance time is over).
+        let standing = height + (r * self.controller.model().com_in_base).z;
+        self.height_command = Some(if self.config.standing_start { self.height_target() } else { standing });
         self.last_xy = [0.0, 0.0];
         self.controller.set_mode(Mode::Stand);
         Ok(())
     }
 
-    fn locomote(&mut self, imu: &ImuReading, joints: &JointReading, mpc: &mut dyn MpcExecutor) -> [f64; JOINT_COUNT] {
+    fn locomote(&mut self, imu: &ImuReading, joints: &JointReading, mpc: &mut dyn MpcExecutor, perception: Perception<'_>) -> [f64; JOINT_COUNT] {
         let trust = self.contact_trust();
         let estimator = &mut self.estimator;
         if let Some(interval) = self.sample {
-            let input = EstimatorInput { dt: interval, imu: Some(*imu), joints: *joints, contact_trust: trust };
+            let input = EstimatorInput { dt: interval, imu: (!self.imu_lost).then_some(*imu), joints: *joints, contact_trust: trust };
             if let Err(e) = estimator.update(&input) {
                 self.enter_fault(Fault::Controller(e.to_string()));
                 return self.command_damping(joints);
@@ -370,11 +432,20 @@ impl Pilot {
             self.enter_fault(Fault::EstimatorDiverged);
             return self.command_damping(joints);
         }
-        let measured = estimator.robot_state(self.time, joints);
-        let ground = estimator.estimate().ground;
+        let (measured, plane, given): (RobotState, GroundPlane, Option<&dyn Ground>) = match perception {
+            Perception::Estimated => (estimator.robot_state(self.time, joints), estimator.estimate().ground, None),
+            Perception::Given(state, ground) => {
+                // The gait choice reads the plane under the base.
+                let p = state.base_position;
+                let plane = GroundPlane { x0: p.x, y0: p.y, height: ground.height(p.x, p.y), incline: ground.incline(p.x, p.y), cross_incline: 0.0 };
+                (*state, plane, Some(ground))
+            }
+        };
+        let ground = given.unwrap_or(&plane);
+        self.measured = Some(measured);
         self.update_height_command();
-        self.transitions(&ground, measured.base_orientation.euler_angles().2);
-        match self.controller.tick_motors_with(&measured, &ground, mpc) {
+        self.transitions(&plane, measured.base_orientation.euler_angles().2);
+        match self.controller.tick_motors_with(&measured, ground, mpc) {
             Ok(commands) => {
                 self.cmd = commands;
                 std::array::from_fn(|i| commands[i].torque_at(joints.q[i], joints.qd[i]))
@@ -426,10 +497,6 @@ impl Pilot {
                 self.enter(Phase::Walk);
             }
             Phase::Walk => {
-                let walking = self.time - self.walk_start;
-                if let Some((_, g)) = self.config.sequence.iter().rev().find(|(at, _)| walking >= *at) {
-                    self.motion.gait = Some(*g);
-                }
                 let over = self.config.walk_duration.is_some_and(|d| self.time - self.walk_start >= d);
                 if over || self.stop_requested {
                     self.enter(Phase::Stopping);
@@ -448,12 +515,17 @@ impl Pilot {
             let forward = if self.phase == Phase::Stopping { 0.0 } else { self.motion.forward };
             let (lateral, yaw_rate) = if self.phase == Phase::Stopping { (0.0, 0.0) } else { (self.motion.lateral, self.motion.yaw_rate) };
             self.controller.set_command(Command { forward_speed: forward, lateral_speed: lateral, yaw_rate, body_height: self.height_command });
-            let picked = match (self.motion.gait, self.strategy.as_mut()) {
-                (Some(g), _) => Some(g),
-                (None, Some(s)) => s.pick(ground, yaw, forward.max(self.controller.speed_command()), self.time),
-                (None, None) => None,
+            let input = PolicyInput { time: self.time, walking: self.time - self.walk_start, speed: forward.max(self.controller.speed_command()), ground, yaw };
+            let chosen = match self.policy.as_mut().map(|p| p.pick(&input)) {
+                Some(Ok(g)) => g,
+                Some(Err(e)) => {
+                    self.enter_fault(Fault::Controller(e.to_string()));
+                    return;
+                }
+                None => None,
             };
-            let picked = picked.map(|g| if g == GaitId::Walk && self.time - self.walk_start < WALK_STARTS_AS_TROT { GaitId::Trot } else { g });
+            let picked = chosen.or(self.motion.gait);
+            let picked = picked.map(|g| if g == GaitId::Walk && self.time - self.walk_start < self.config.walk_after { self.config.start_gait } else { g });
             if let Some(g) = picked
                 && Some(g) != self.requested
             {
