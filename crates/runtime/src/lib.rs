@@ -23,6 +23,6 @@ mod safety;
 
 pub use command::{Action, CommandLimits, CommandMessage, CommandRefused, DriveCommand, Motion};
 pub use frame::SensorFrame;
-pub use pilot::{GaitsWalked, HeightBySpeed, Perception, Phase, Pilot, PilotConfig, PilotTelemetry, LIE_DOWN_HEIGHT};
+pub use pilot::{GaitsWalked, HeightBySpeed, Perception, Phase, Pilot, PilotConfig, PilotSnapshot, PilotTelemetry, LIE_DOWN_HEIGHT};
 pub use safety::{damping, joint_pd, Fault, SafetyLimits, JOINT_NAMES};
 pub use policy::{AdaptiveMap, GaitPolicy, GaitSequence, PaperMap, PolicyError, PolicyInput, WangList};

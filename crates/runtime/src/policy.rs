@@ -59,6 +59,8 @@ pub trait GaitPolicy: Send {
     fn selector_counts(&self) -> Option<SelectorCounts> {
         None
     }
+    /// A copy of the policy with its state (a runtime's snapshot holds one).
+    fn clone_box(&self) -> Box<dyn GaitPolicy>;
 }
 
 /// Counts the changes of a policy's gait.
@@ -99,6 +101,10 @@ impl GaitSequence {
 }
 
 impl GaitPolicy for GaitSequence {
+    fn clone_box(&self) -> Box<dyn GaitPolicy> {
+        Box::new(self.clone())
+    }
+
     fn name(&self) -> String {
         let steps: Vec<String> = self.steps.iter().map(|(t, g)| format!("{g}:{t}")).collect();
         format!("sequence {}", steps.join(","))
@@ -153,6 +159,10 @@ impl PaperMap {
 }
 
 impl GaitPolicy for PaperMap {
+    fn clone_box(&self) -> Box<dyn GaitPolicy> {
+        Box::new(self.clone())
+    }
+
     fn name(&self) -> String {
         format!("multi-gait c={}", self.c)
     }
@@ -198,6 +208,10 @@ impl WangList {
 }
 
 impl GaitPolicy for WangList {
+    fn clone_box(&self) -> Box<dyn GaitPolicy> {
+        Box::new(self.clone())
+    }
+
     fn name(&self) -> String {
         if (self.c - 0.5).abs() < 1e-12 { "Wang's method".into() } else { format!("Wang's method c={}", self.c) }
     }
@@ -248,6 +262,10 @@ impl AdaptiveMap {
 }
 
 impl GaitPolicy for AdaptiveMap {
+    fn clone_box(&self) -> Box<dyn GaitPolicy> {
+        Box::new(self.clone())
+    }
+
     fn name(&self) -> String {
         format!("adaptive c={}", self.selector.c())
     }

@@ -5,7 +5,7 @@
 //! down, and goes into damping on any fault. Allocation-free after start-up.
 
 use nalgebra::Vector3;
-use quadgait_control::{Command, LocomotionController, Mode, MpcExecutor};
+use quadgait_control::{Command, ControllerSnapshot, LocomotionController, Mode, MpcExecutor};
 use quadgait_model::MotorCommand;
 use quadgait_estimation::{force_trust, EstimatorInput, ImuReading, JointReading, StartPose, StateEstimator};
 use quadgait_gait_core::{Contact, GaitId};
@@ -27,16 +27,25 @@ pub use phase::{GaitsWalked, Phase, PilotTelemetry};
 /// `stand_go2.py` stands down further, to 1.22 / −2.44 rad, where the body nearly touches.)
 pub const LIE_DOWN_HEIGHT: f64 = 0.22;
 
-/// The pilot.
+/// The pilot: its settings and model ([`PilotConfig`], the robot's joints and limits), and its state
+/// (the phase and its timers, the estimator, the controller, the gait policy), which
+/// [`Pilot::snapshot`] takes and [`Pilot::restore`] puts back.
 pub struct Pilot {
+
     config: PilotConfig,
     model: RobotModel,
     limits: SafetyLimits,
     controller: LocomotionController,
     estimator: StateEstimator,
+    policy: Option<Box<dyn GaitPolicy>>,
+    s: PilotState,
+}
+
+/// The pilot's state beside its estimator, controller and policy.
+#[derive(Clone, Debug)]
+struct PilotState {
     /// Whether the estimator runs (from the take-over on).
     estimating: bool,
-    policy: Option<Box<dyn GaitPolicy>>,
     phase: Phase,
     phase_start: f64,
     time: f64,
@@ -68,6 +77,15 @@ pub struct Pilot {
     trust_override: [Option<f64>; LEG_COUNT],
     /// The state the controller was given in the last period.
     measured: Option<RobotState>,
+}
+
+/// A pilot's state at one period ([`Pilot::snapshot`]): the periods after a [`Pilot::restore`] of it
+/// are those that followed it, bit for bit, given the same readings and MPC solutions.
+pub struct PilotSnapshot {
+    s: PilotState,
+    controller: ControllerSnapshot,
+    estimator: StateEstimator,
+    policy: Option<Box<dyn GaitPolicy>>,
 }
 
 /// Where the controller's state and ground come from in a period.
@@ -128,16 +146,10 @@ impl Pilot {
         let imu = ImuReading { orientation: nalgebra::UnitQuaternion::identity(), gyroscope: Vector3::zeros(), accelerometer: Vector3::new(0.0, 0.0, 9.81) };
         let placeholder = StartPose { position: Vector3::new(0.0, 0.0, 0.3), imu, joints: JointReading { q: home_pose(), qd: [0.0; JOINT_COUNT] } };
         let estimator = StateEstimator::new(model, config.estimator, &placeholder).map_err(|e| format!("estimator: {e}"))?;
-        Ok(Pilot {
+        let s = PilotState {
             motion: config.start,
             walk_requested: config.walk_at_start,
-            config,
-            model: model.clone(),
-            limits,
-            controller,
-            estimator,
             estimating: false,
-            policy,
             phase: Phase::Wait,
             phase_start: 0.0,
             time: 0.0,
@@ -161,7 +173,32 @@ impl Pilot {
             rest_since: None,
             trust_override: [None; LEG_COUNT],
             measured: None,
+        };
+        Ok(Pilot {
+            config,
+            model: model.clone(),
+            limits,
+            controller,
+            estimator,
+            policy,
+            s,
         })
+    }
+
+    /// Its state now. Clones the estimator, the controller's state and the policy: not for a
+    /// real-time loop.
+    pub fn snapshot(&self) -> PilotSnapshot {
+        PilotSnapshot { s: self.s.clone(), controller: self.controller.snapshot(), estimator: self.estimator.clone(), policy: self.policy.as_ref().map(|p| p.clone_box()) }
+    }
+
+    /// Puts back a [`snapshot`](Self::snapshot) of a pilot with the same settings and model (this one
+    /// or another). Allocates: not for a real-time loop.
+    pub fn restore(&mut self, snapshot: &PilotSnapshot) -> Result<(), String> {
+        self.controller.restore(&snapshot.controller).map_err(|e| format!("controller: {e}"))?;
+        self.s = snapshot.s.clone();
+        self.estimator = snapshot.estimator.clone();
+        self.policy = snapshot.policy.as_ref().map(|p| p.clone_box());
+        Ok(())
     }
 
     /// Its settings.
@@ -171,17 +208,17 @@ impl Pilot {
 
     /// Where it is.
     pub fn phase(&self) -> Phase {
-        self.phase
+        self.s.phase
     }
 
     /// The fault that put it into damping.
     pub fn fault(&self) -> Option<&Fault> {
-        self.fault.as_ref()
+        self.s.fault.as_ref()
     }
 
     /// What the last period did.
     pub fn telemetry(&self) -> &PilotTelemetry {
-        &self.telemetry
+        &self.s.telemetry
     }
 
     /// The controller (its statistics: MPC solves, solve times).
@@ -191,12 +228,12 @@ impl Pilot {
 
     /// The estimator, once the controller has taken over.
     pub fn estimator(&self) -> Option<&StateEstimator> {
-        self.estimating.then_some(&self.estimator)
+        self.s.estimating.then_some(&self.estimator)
     }
 
     /// The motion commanded now.
     pub fn motion(&self) -> Motion {
-        self.motion
+        self.s.motion
     }
 
     /// The gait policy, if one picks the gaits.
@@ -211,24 +248,24 @@ impl Pilot {
 
     /// PD targets moved to keep their torque within the limits.
     pub fn pd_limited(&self) -> u64 {
-        self.pd_limited
+        self.s.pd_limited
     }
 
     /// Takes a motion command; refuses it (unchanged motion) when a field is out of range.
     pub fn drive(&mut self, command: &DriveCommand) -> Result<(), CommandRefused> {
         self.config.limits.check(command)?;
-        self.motion = self.motion.with(command);
+        self.s.motion = self.s.motion.with(command);
         Ok(())
     }
 
     /// Takes an action.
     pub fn act(&mut self, action: Action) {
         match action {
-            Action::Walk => self.walk_requested = true,
+            Action::Walk => self.s.walk_requested = true,
             Action::Stop => {
                 // A second stop while resting ends the rest.
-                self.stop_again = self.stop_requested && self.phase == Phase::LieDown;
-                self.stop_requested = true;
+                self.s.stop_again = self.s.stop_requested && self.s.phase == Phase::LieDown;
+                self.s.stop_requested = true;
             }
             Action::Damp => self.enter_fault(Fault::Commanded),
         }
@@ -236,17 +273,17 @@ impl Pilot {
 
     /// True once it has finished (lying down) or is in damping after a fault.
     pub fn finished(&self) -> bool {
-        matches!(self.phase, Phase::Done | Phase::Damping)
+        matches!(self.s.phase, Phase::Done | Phase::Damping)
     }
 
     fn enter(&mut self, phase: Phase) {
-        self.phase = phase;
-        self.phase_start = self.time;
+        self.s.phase = phase;
+        self.s.phase_start = self.s.time;
     }
 
     fn enter_fault(&mut self, fault: Fault) {
-        if self.fault.is_none() {
-            self.fault = Some(fault);
+        if self.s.fault.is_none() {
+            self.s.fault = Some(fault);
         }
         self.enter(Phase::Damping);
     }
@@ -254,7 +291,7 @@ impl Pilot {
     /// A reading that came between two periods (the robot publishes at its own rate): the estimator
     /// takes it, `interval` seconds after the one before, so that every sample is integrated once.
     pub fn absorb(&mut self, frame: &SensorFrame, interval: f64) {
-        if !self.estimating || !matches!(self.phase, Phase::Balance | Phase::Walk | Phase::Stopping) {
+        if !self.s.estimating || !matches!(self.s.phase, Phase::Balance | Phase::Walk | Phase::Stopping) {
             return;
         }
         let (imu, joints) = frame.readings();
@@ -266,10 +303,10 @@ impl Pilot {
 
     fn contact_trust(&self) -> [f64; LEG_COUNT] {
         let mut trust = match self.config.foot_force_trust {
-            Some([low, high]) => self.foot_forces.map(|f| force_trust(f, low, high)),
+            Some([low, high]) => self.s.foot_forces.map(|f| force_trust(f, low, high)),
             None => self.controller.schedule_contact_trust(),
         };
-        for (t, o) in trust.iter_mut().zip(&self.trust_override) {
+        for (t, o) in trust.iter_mut().zip(&self.s.trust_override) {
             if let Some(o) = o {
                 *t = *o;
             }
@@ -280,13 +317,13 @@ impl Pilot {
     /// Puts `trust` in place of the contact detector's trust in each leg's contact (`None`: the
     /// detector's own), from the next period on: a contact detector's fault, for fault studies.
     pub fn override_contact_trust(&mut self, trust: [Option<f64>; LEG_COUNT]) {
-        self.trust_override = trust;
+        self.s.trust_override = trust;
     }
 
     /// The state the controller was given in the last period (the estimate, or the state given to
     /// [`Perception::Given`]); `None` before the take-over.
     pub fn measured(&self) -> Option<&RobotState> {
-        self.measured.as_ref()
+        self.s.measured.as_ref()
     }
 
     /// One period: `frame` (arrived `age` seconds ago), `dt` the measured period (s), `sample` the
@@ -298,62 +335,62 @@ impl Pilot {
 
     /// [`Pilot::step`] with the controller's state and ground from `perception`.
     pub fn step_perceiving(&mut self, frame: &SensorFrame, dt: f64, age: f64, sample: Option<f64>, mpc: &mut dyn MpcExecutor, perception: Perception<'_>) -> &[MotorCommand; JOINT_COUNT] {
-        self.sample = sample;
-        self.imu_lost = frame.imu_lost;
+        self.s.sample = sample;
+        self.s.imu_lost = frame.imu_lost;
         let (imu, joints) = frame.readings();
-        self.foot_forces = frame.foot_force;
-        if self.phase == Phase::Wait && self.config.standing_start {
+        self.s.foot_forces = frame.foot_force;
+        if self.s.phase == Phase::Wait && self.config.standing_start {
             // On its feet already: the controller takes over at the first reading.
             match self.take_over(&imu, &joints) {
                 Ok(()) => self.enter(Phase::Balance),
                 Err(f) => self.enter_fault(f),
             }
         }
-        if self.phase == Phase::Wait {
+        if self.s.phase == Phase::Wait {
             // A simulator may publish before its first step (a zero quaternion): wait for a real state.
             let norm = frame.quaternion_norm();
             // … and for the robot to be at rest (a simulator may drop it onto the floor first).
             let resting = imu.gyroscope.norm() < 0.2 && (imu.accelerometer.norm() - 9.81).abs() < 1.0;
             // (No timeout while waiting: nothing is commanded but damping, and discovery may pause the stream.)
             let usable = (norm - 1.0).abs() < 0.01 && self.limits.check(frame, &imu, &joints, 0.0, false).is_none();
-            self.rest_since = if usable && resting { self.rest_since.or(Some(self.time)) } else { None };
-            if self.rest_since.is_some_and(|t0| self.time - t0 >= REST_BEFORE_STANDING) {
-                self.from = joints.q;
+            self.s.rest_since = if usable && resting { self.s.rest_since.or(Some(self.s.time)) } else { None };
+            if self.s.rest_since.is_some_and(|t0| self.s.time - t0 >= REST_BEFORE_STANDING) {
+                self.s.from = joints.q;
                 self.enter(Phase::StandUp);
-            } else if self.time > WAIT_LIMIT {
+            } else if self.s.time > WAIT_LIMIT {
                 self.enter_fault(Fault::NonFinite);
             }
         } else if !self.finished()
-            && let Some(fault) = self.limits.check(frame, &imu, &joints, age, self.phase != Phase::StandUp)
+            && let Some(fault) = self.limits.check(frame, &imu, &joints, age, self.s.phase != Phase::StandUp)
         {
             self.enter_fault(fault);
         }
         let tau = self.command(&imu, &joints, mpc, perception);
-        self.telemetry.accelerometer = imu.accelerometer.into();
-        self.telemetry.gyroscope = imu.gyroscope.into();
+        self.s.telemetry.accelerometer = imu.accelerometer.into();
+        self.s.telemetry.gyroscope = imu.gyroscope.into();
         self.account(frame, &joints, &tau, dt);
         // The clock: the time of the next reading.
-        self.time += dt;
-        &self.cmd
+        self.s.time += dt;
+        &self.s.cmd
     }
 
     /// Joint PD to `target` with the torques `feedforward` (the held pose: the controller's last ones,
     /// so that the motors take over the weight it carried without a jolt).
     fn pd(&mut self, target: &[f64; JOINT_COUNT], feedforward: &[f64; JOINT_COUNT], joints: &JointReading) -> [f64; JOINT_COUNT] {
         let [kp, kd] = self.config.stand_gains;
-        let (tau, limited) = joint_pd(&mut self.cmd, target, feedforward, joints, kp, kd, &self.limits.effort);
-        self.pd_limited += u64::from(limited);
+        let (tau, limited) = joint_pd(&mut self.s.cmd, target, feedforward, joints, kp, kd, &self.limits.effort);
+        self.s.pd_limited += u64::from(limited);
         tau
     }
 
     fn interpolated(&self, target: &[f64; JOINT_COUNT], duration: f64) -> [f64; JOINT_COUNT] {
-        let s = smoothstep((self.time - self.phase_start) / duration);
-        std::array::from_fn(|i| self.from[i] + s * (target[i] - self.from[i]))
+        let s = smoothstep((self.s.time - self.s.phase_start) / duration);
+        std::array::from_fn(|i| self.s.from[i] + s * (target[i] - self.s.from[i]))
     }
 
     fn command(&mut self, imu: &ImuReading, joints: &JointReading, mpc: &mut dyn MpcExecutor, perception: Perception<'_>) -> [f64; JOINT_COUNT] {
-        let in_phase = self.time - self.phase_start;
-        match self.phase {
+        let in_phase = self.s.time - self.s.phase_start;
+        match self.s.phase {
             Phase::StandUp => {
                 let target = self.interpolated(&home_pose(), self.config.stand_up_time);
                 let tau = self.pd(&target, &[0.0; JOINT_COUNT], joints);
@@ -366,25 +403,25 @@ impl Pilot {
                 tau
             }
             Phase::Balance | Phase::Walk | Phase::Stopping => self.locomote(imu, joints, mpc, perception),
-            Phase::LieDown => match self.hold {
+            Phase::LieDown => match self.s.hold {
                 None => {
                     let tau = self.locomote(imu, joints, mpc, perception);
-                    if self.phase == Phase::LieDown && in_phase >= self.config.lie_down_time + LIE_DOWN_SETTLE {
-                        self.hold = Some(Hold { q: joints.q, tau });
+                    if self.s.phase == Phase::LieDown && in_phase >= self.config.lie_down_time + LIE_DOWN_SETTLE {
+                        self.s.hold = Some(Hold { q: joints.q, tau });
                     }
                     tau
                 }
                 Some(hold) => {
                     let tau = self.pd(&hold.q, &hold.tau, joints);
                     let held = in_phase - self.config.lie_down_time - LIE_DOWN_SETTLE;
-                    if held >= self.config.rest_time || self.stop_again {
+                    if held >= self.config.rest_time || self.s.stop_again {
                         self.enter(Phase::Done);
                     }
                     tau
                 }
             },
             // Done: the crouch stays held by the motors' PD (the drivers keep the last command).
-            Phase::Done => match self.hold {
+            Phase::Done => match self.s.hold {
                 Some(hold) => self.pd(&hold.q, &hold.tau, joints),
                 None => self.command_damping(joints),
             },
@@ -404,7 +441,7 @@ impl Pilot {
         let height = -depth + self.model.legs[0].foot_radius;
         let start = StartPose { position: Vector3::new(0.0, 0.0, height), imu: *imu, joints: *joints };
         self.estimator.restart(&start).map_err(|e| Fault::Controller(e.to_string()))?;
-        self.estimating = true;
+        self.s.estimating = true;
         // Bumpless: the controller holds the body where it stands and raises it at HEIGHT_RATE. (Asked
         // for its own 0.34 m at once from the stand-up's 0.26, it pushed 2.4 times the stand-up's calf
         // torque; unitree_mujoco's Go2 shot up and a calf left its range.)
@@ -412,8 +449,8 @@ impl Pilot {
         // the stand-up's crouch: the controller carries it at its height from the first period (the
         // studies' timeline: walking starts when the balance time is over).
         let standing = height + (r * self.controller.model().com_in_base).z;
-        self.height_command = Some(if self.config.standing_start { self.height_target() } else { standing });
-        self.last_xy = [0.0, 0.0];
+        self.s.height_command = Some(if self.config.standing_start { self.height_target() } else { standing });
+        self.s.last_xy = [0.0, 0.0];
         self.controller.set_mode(Mode::Stand);
         Ok(())
     }
@@ -421,8 +458,8 @@ impl Pilot {
     fn locomote(&mut self, imu: &ImuReading, joints: &JointReading, mpc: &mut dyn MpcExecutor, perception: Perception<'_>) -> [f64; JOINT_COUNT] {
         let trust = self.contact_trust();
         let estimator = &mut self.estimator;
-        if let Some(interval) = self.sample {
-            let input = EstimatorInput { dt: interval, imu: (!self.imu_lost).then_some(*imu), joints: *joints, contact_trust: trust };
+        if let Some(interval) = self.s.sample {
+            let input = EstimatorInput { dt: interval, imu: (!self.s.imu_lost).then_some(*imu), joints: *joints, contact_trust: trust };
             if let Err(e) = estimator.update(&input) {
                 self.enter_fault(Fault::Controller(e.to_string()));
                 return self.command_damping(joints);
@@ -433,7 +470,7 @@ impl Pilot {
             return self.command_damping(joints);
         }
         let (measured, plane, given): (RobotState, GroundPlane, Option<&dyn Ground>) = match perception {
-            Perception::Estimated => (estimator.robot_state(self.time, joints), estimator.estimate().ground, None),
+            Perception::Estimated => (estimator.robot_state(self.s.time, joints), estimator.estimate().ground, None),
             Perception::Given(state, ground) => {
                 // The gait choice reads the plane under the base.
                 let p = state.base_position;
@@ -442,12 +479,12 @@ impl Pilot {
             }
         };
         let ground = given.unwrap_or(&plane);
-        self.measured = Some(measured);
+        self.s.measured = Some(measured);
         self.update_height_command();
         self.transitions(&plane, measured.base_orientation.euler_angles().2);
         match self.controller.tick_motors_with(&measured, ground, mpc) {
             Ok(commands) => {
-                self.cmd = commands;
+                self.s.cmd = commands;
                 std::array::from_fn(|i| commands[i].torque_at(joints.q[i], joints.qd[i]))
             }
             Err(e) => {
@@ -458,20 +495,20 @@ impl Pilot {
     }
 
     fn command_damping(&mut self, joints: &JointReading) -> [f64; JOINT_COUNT] {
-        damping(&mut self.cmd, self.config.damping_kd);
+        damping(&mut self.s.cmd, self.config.damping_kd);
         joints.qd.map(|qd| -self.config.damping_kd * qd)
     }
 
     /// The height command: lowered to [`LIE_DOWN_HEIGHT`] over the lie-down's time while lying down,
     /// otherwise one period nearer the target at the speed command.
     fn update_height_command(&mut self) {
-        if self.phase == Phase::LieDown {
-            let s = smoothstep((self.time - self.phase_start) / self.config.lie_down_time);
-            self.height_command = Some(self.lie_from + s * (LIE_DOWN_HEIGHT - self.lie_from));
-        } else if let Some(h) = self.height_command {
+        if self.s.phase == Phase::LieDown {
+            let s = smoothstep((self.s.time - self.s.phase_start) / self.config.lie_down_time);
+            self.s.height_command = Some(self.s.lie_from + s * (LIE_DOWN_HEIGHT - self.s.lie_from));
+        } else if let Some(h) = self.s.height_command {
             let target = self.height_target();
             let step = HEIGHT_RATE * self.config.period;
-            self.height_command = Some(if (target - h).abs() > step { h + step * (target - h).signum() } else { target });
+            self.s.height_command = Some(if (target - h).abs() > step { h + step * (target - h).signum() } else { target });
         }
     }
 
@@ -480,25 +517,25 @@ impl Pilot {
     /// slowed. (Rising with the ramped speed, from 0.31 to 0.34 m between 0.5 and 1.0 m/s,
     /// unitree_mujoco's Go2 sank instead in 2 of 7 trots at 1.0 m/s; docs/daemon.md.)
     fn height_target(&self) -> f64 {
-        let asked = if self.phase == Phase::Stopping { 0.0 } else { self.motion.forward };
+        let asked = if self.s.phase == Phase::Stopping { 0.0 } else { self.s.motion.forward };
         self.config.body_height.at(asked.abs().max(self.controller.speed_command().abs()))
     }
 
     /// Balance → walk → stopping → lie down, and the motion and gait handed to the controller.
     fn transitions(&mut self, ground: &quadgait_model::GroundPlane, yaw: f64) {
-        let in_phase = self.time - self.phase_start;
-        match self.phase {
-            Phase::Balance if self.stop_requested => {
+        let in_phase = self.s.time - self.s.phase_start;
+        match self.s.phase {
+            Phase::Balance if self.s.stop_requested => {
                 self.lie_down();
             }
-            Phase::Balance if in_phase >= self.config.balance_time && self.walk_requested && self.height_command == Some(self.height_target()) => {
+            Phase::Balance if in_phase >= self.config.balance_time && self.s.walk_requested && self.s.height_command == Some(self.height_target()) => {
                 self.controller.set_mode(Mode::Locomote);
-                self.walk_start = self.time;
+                self.s.walk_start = self.s.time;
                 self.enter(Phase::Walk);
             }
             Phase::Walk => {
-                let over = self.config.walk_duration.is_some_and(|d| self.time - self.walk_start >= d);
-                if over || self.stop_requested {
+                let over = self.config.walk_duration.is_some_and(|d| self.s.time - self.s.walk_start >= d);
+                if over || self.s.stop_requested {
                     self.enter(Phase::Stopping);
                 }
             }
@@ -508,14 +545,14 @@ impl Pilot {
             }
             _ => {}
         }
-        if matches!(self.phase, Phase::Balance | Phase::LieDown) {
-            self.controller.set_command(Command { body_height: self.height_command, ..Command::STAND });
+        if matches!(self.s.phase, Phase::Balance | Phase::LieDown) {
+            self.controller.set_command(Command { body_height: self.s.height_command, ..Command::STAND });
         }
-        if matches!(self.phase, Phase::Walk | Phase::Stopping) {
-            let forward = if self.phase == Phase::Stopping { 0.0 } else { self.motion.forward };
-            let (lateral, yaw_rate) = if self.phase == Phase::Stopping { (0.0, 0.0) } else { (self.motion.lateral, self.motion.yaw_rate) };
-            self.controller.set_command(Command { forward_speed: forward, lateral_speed: lateral, yaw_rate, body_height: self.height_command });
-            let input = PolicyInput { time: self.time, walking: self.time - self.walk_start, speed: forward.max(self.controller.speed_command()), ground, yaw };
+        if matches!(self.s.phase, Phase::Walk | Phase::Stopping) {
+            let forward = if self.s.phase == Phase::Stopping { 0.0 } else { self.s.motion.forward };
+            let (lateral, yaw_rate) = if self.s.phase == Phase::Stopping { (0.0, 0.0) } else { (self.s.motion.lateral, self.s.motion.yaw_rate) };
+            self.controller.set_command(Command { forward_speed: forward, lateral_speed: lateral, yaw_rate, body_height: self.s.height_command });
+            let input = PolicyInput { time: self.s.time, walking: self.s.time - self.s.walk_start, speed: forward.max(self.controller.speed_command()), ground, yaw };
             let chosen = match self.policy.as_mut().map(|p| p.pick(&input)) {
                 Some(Ok(g)) => g,
                 Some(Err(e)) => {
@@ -524,12 +561,12 @@ impl Pilot {
                 }
                 None => None,
             };
-            let picked = chosen.or(self.motion.gait);
-            let picked = picked.map(|g| if g == GaitId::Walk && self.time - self.walk_start < self.config.walk_after { self.config.start_gait } else { g });
+            let picked = chosen.or(self.s.motion.gait);
+            let picked = picked.map(|g| if g == GaitId::Walk && self.s.time - self.s.walk_start < self.config.walk_after { self.config.start_gait } else { g });
             if let Some(g) = picked
-                && Some(g) != self.requested
+                && Some(g) != self.s.requested
             {
-                self.requested = Some(g);
+                self.s.requested = Some(g);
                 if let Err(e) = self.controller.request_gait(g) {
                     self.enter_fault(Fault::Controller(e.to_string()));
                 }
@@ -546,29 +583,29 @@ impl Pilot {
 
     /// The controller stands on all four feet and lowers the body (see [`Self::update_height_command`]).
     fn lie_down(&mut self) {
-        self.lie_from = self.height_command.unwrap_or_else(|| self.height_target());
-        self.hold = None;
+        self.s.lie_from = self.s.height_command.unwrap_or_else(|| self.height_target());
+        self.s.hold = None;
         self.controller.set_mode(Mode::Stand);
         self.enter(Phase::LieDown);
     }
 
     fn account(&mut self, frame: &SensorFrame, joints: &JointReading, tau: &[f64; JOINT_COUNT], dt: f64) {
-        self.last_q = joints.q;
-        let t = &mut self.telemetry;
+        self.s.last_q = joints.q;
+        let t = &mut self.s.telemetry;
         t.q = joints.q;
         t.qd = joints.qd;
         t.tau = *tau;
         t.mpc_ms = self.controller.telemetry().mpc_time.as_secs_f64() * 1e3;
-        t.time = self.time;
+        t.time = self.s.time;
         t.energy += tau.iter().zip(&joints.qd).map(|(t, qd)| (t * qd).max(0.0)).sum::<f64>() * dt;
         t.battery_energy += frame.battery_power * dt;
         t.speed_command = self.controller.speed_command();
-        t.gait = self.estimating.then(|| self.controller.scheduler().gait());
-        if self.phase == Phase::Walk && self.controller.scheduler().action().is_none() {
-            t.gaits_walked.note(self.controller.scheduler().gait(), self.time - self.walk_start);
+        t.gait = self.s.estimating.then(|| self.controller.scheduler().gait());
+        if self.s.phase == Phase::Walk && self.controller.scheduler().action().is_none() {
+            t.gaits_walked.note(self.controller.scheduler().gait(), self.s.time - self.s.walk_start);
         }
         t.saturated = self.controller.telemetry().saturated.count_ones();
-        if self.estimating {
+        if self.s.estimating {
             let e = self.estimator.estimate();
             let p = e.position;
             let yaw = e.orientation.euler_angles().2;
@@ -579,10 +616,10 @@ impl Pilot {
             t.velocity = [e.velocity.x, e.velocity.y, e.velocity.z];
             t.forward_speed = e.velocity.x * yaw.cos() + e.velocity.y * yaw.sin();
             t.incline_deg = e.ground.incline_along(yaw).to_degrees();
-            if matches!(self.phase, Phase::Walk | Phase::Stopping) {
-                t.distance += (p.x - self.last_xy[0]).hypot(p.y - self.last_xy[1]);
+            if matches!(self.s.phase, Phase::Walk | Phase::Stopping) {
+                t.distance += (p.x - self.s.last_xy[0]).hypot(p.y - self.s.last_xy[1]);
             }
-            self.last_xy = [p.x, p.y];
+            self.s.last_xy = [p.x, p.y];
         }
     }
 }
