@@ -1,9 +1,13 @@
 //! # quadgait-harness
 //!
-//! The closed loop: the simulator ([`quadgait_sim_rapier`]), simulated sensors ([`SensorNoise`]), the
-//! controller ([`quadgait_control`]), the metrics ([`quadgait_metrics`]), fall checks and observers, as
-//! one [`Trial`](TrialRun) API that the studies (quadgait-experiments), the Python package and a
-//! simulator served to a robot daemon all use. It holds no plotting, recording, thread pool or CLI.
+//! Plants and the study loop. A [`Plant`] is a simulated robot behind the robot's own interface:
+//! motor commands in, a sensor frame out; [`RapierPlant`] is the Rapier Go2 with its motors and the
+//! Go2's simulated sensors ([`SimulatedSensors`]), at LowState's precision. A [`ClosedLoop`] is a
+//! plant driven by the runtime (`quadgait_runtime::Pilot`, the robot's own software, as the daemon
+//! runs it). A trial ([`TrialRun`]) is a plant, the runtime, a script (speed, gait, course, pushes,
+//! injected faults) and the referee (falls, metrics, estimation errors) on the plant's truth: the
+//! API the studies (quadgait-experiments), the Python package and recordings use. It holds no
+//! plotting, recording, thread pool or CLI.
 //!
 //! ```no_run
 //! use quadgait_gait_core::GaitId;
@@ -15,10 +19,11 @@
 //! # Ok::<(), quadgait_harness::TrialError>(())
 //! ```
 //!
-//! A trial steps the simulator once per control tick: the simulator's state goes through the sensor
-//! model to the controller, which also receives the ground (today the terrain's ground truth), and its
-//! torques drive the next step. Observers (`FnMut(&TrialRun, bool)`) see every tick, the last one
-//! flagged, for recordings and time series ([`TimeseriesCollector`]).
+//! A trial runs one control period per physics step: the plant's sensor frame goes to the runtime
+//! (its estimator, controller and gait policy; or, on ground-truth state, the simulator's state and
+//! terrain given instead of the estimate), its motor commands drive the next step. Observers
+//! (`FnMut(&TrialRun, bool)`) see every period, the last one flagged, for recordings and time series
+//! ([`TimeseriesCollector`]).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 

@@ -24,7 +24,7 @@ fn a_snapshot_of_the_runtime_gives_the_same_periods_again() {
     let dt = pilot_config.period;
     let mut mpc = InlineMpc::new(pilot_config.controller.mpc).unwrap();
     let mut pilot = Pilot::new(&model, pilot_config.clone(), Some(policy())).unwrap();
-    let mut period = |pilot: &mut Pilot, mpc: &mut InlineMpc, frame: &SensorFrame, first: bool| -> [MotorCommand; JOINT_COUNT] { *pilot.step(frame, dt, 0.0, (!first).then_some(dt), mpc) };
+    let period = |pilot: &mut Pilot, mpc: &mut InlineMpc, frame: &SensorFrame, first: bool| -> [MotorCommand; JOINT_COUNT] { *pilot.step(frame, dt, 0.0, (!first).then_some(dt), mpc) };
     let mut first = true;
     while plant.truth().time < 2.0 {
         let frame = plant.read();

@@ -33,17 +33,7 @@ static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// Runs `daemon` against a server of `serve` until the daemon exits; both summaries.
 pub fn run(daemon: DaemonConfig, serve_config: ServeConfig) -> (DaemonSummary, ServeSummary) {
-    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let model = RobotModel::go2();
-    let (robot, server_link) = local_link();
-    let server = SimServer::new(&model, serve_config).expect("a server");
-    let server_stop = Arc::new(AtomicBool::new(false));
-    let stop = server_stop.clone();
-    let server_thread = std::thread::spawn(move || serve(server, server_link, &stop));
-    let daemon = Daemon::start(&model, daemon, robot, None, Arc::new(AtomicBool::new(false))).expect("the daemon starts");
-    let summary = daemon.join().expect("the daemon runs");
-    server_stop.store(true, std::sync::atomic::Ordering::SeqCst);
-    let served = server_thread.join().expect("the server thread").expect("the server runs");
+    let (summary, served, _) = run_keeping_commands(daemon, serve_config, None);
     (summary, served)
 }
 
