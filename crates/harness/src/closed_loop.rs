@@ -7,7 +7,7 @@
 //! daemon's commands bit for bit.
 
 use quadgait_control::MpcExecutor;
-use quadgait_model::{Ground, MotorCommand, RobotState, JOINT_COUNT};
+use quadgait_model::{MotorCommand, JOINT_COUNT};
 use quadgait_runtime::{Perception, Pilot};
 use quadgait_sim_rapier::SimError;
 
@@ -37,18 +37,17 @@ impl<P: Plant> ClosedLoop<P> {
     /// One control period: the frame, the pilot's commands, a period of physics under them. Returns
     /// the commands the motors were given.
     pub fn step(&mut self) -> Result<[MotorCommand; JOINT_COUNT], SimError> {
-        self.step_observed(None, &mut |_, _| {})
+        self.step_observed(Perception::Estimated, &mut |_, _| {})
     }
 
-    /// [`ClosedLoop::step`], the controller given `given` (a state and a ground, e.g. the plant's
-    /// truth) instead of the estimator's ([`Perception::Given`]) if set, and `observe` called after
+    /// [`ClosedLoop::step`], the controller's state and ground from `perception` (the estimator's, or
+    /// given: e.g. the plant's truth), and `observe` called after
     /// every physics step of the period with the plant and the runtime.
-    pub fn step_observed(&mut self, given: Option<(&RobotState, &dyn Ground)>, observe: &mut dyn FnMut(&P, &Pilot)) -> Result<[MotorCommand; JOINT_COUNT], SimError> {
+    pub fn step_observed(&mut self, perception: Perception<'_>, observe: &mut dyn FnMut(&P, &Pilot)) -> Result<[MotorCommand; JOINT_COUNT], SimError> {
         let frame = self.plant.read();
         let period = self.pilot.config().period;
         // The first reading is the one before the first counted (as the daemon's): no interval yet.
         let sample = (self.periods > 0).then_some(period);
-        let perception = given.map_or(Perception::Estimated, |(state, ground)| Perception::Given(state, ground));
         let commands = *self.pilot.step_perceiving(&frame, period, 0.0, sample, self.mpc.as_mut(), perception);
         self.plant.actuate(&commands);
         for _ in 0..self.steps_per_period {

@@ -9,7 +9,7 @@ use quadgait_estimation::EstimatorConfig;
 use quadgait_gait_core::GaitId;
 use quadgait_metrics::{MeterSample, MotorMetrics, MotorSample, TrialMeter, TrialMetrics};
 use quadgait_model::{home_pose, Ground, RobotModel, Terrain, TerrainSpec, JOINT_COUNT};
-use quadgait_runtime::{CommandLimits, DriveCommand, GaitPolicy, HeightBySpeed, Motion, Pilot, PilotConfig};
+use quadgait_runtime::{CommandLimits, DriveCommand, GaitPolicy, HeightBySpeed, Motion, Perception, Pilot, PilotConfig};
 use quadgait_sim_rapier::{ActuatorConfig, Actuators, SimConfig, SimError, Simulator};
 use serde::Serialize;
 
@@ -352,6 +352,7 @@ pub struct TrialRun {
     started: Instant,
     pushed: bool,
     slipping: Option<bool>,
+    gaits_on_estimated_ground: bool,
 }
 
 impl TrialRun {
@@ -398,6 +399,7 @@ impl TrialRun {
             started: Instant::now(),
             pushed: false,
             slipping: None,
+            gaits_on_estimated_ground: false,
         })
     }
 
@@ -442,7 +444,12 @@ impl TrialRun {
         let truth = *self.sim().state();
         let given = (self.config.state == StateSource::GroundTruth).then(|| self.ground_truth_measurement());
         let referee = &mut self.referee;
-        let result = self.closed.step_observed(given.as_ref().map(|m| (m, &self.terrain as &dyn Ground)), &mut |plant, pilot| referee.after_physics_step(plant.inner(), pilot));
+        let perception = match &given {
+            None => Perception::Estimated,
+            Some(m) if self.gaits_on_estimated_ground => Perception::GivenOnEstimatedGround(m, &self.terrain),
+            Some(m) => Perception::Given(m, &self.terrain),
+        };
+        let result = self.closed.step_observed(perception, &mut |plant, pilot| referee.after_physics_step(plant.inner(), pilot));
         match result {
             Ok(_) => {}
             Err(SimError::Diverged { time }) => {
@@ -518,6 +525,12 @@ impl TrialRun {
     pub fn request_gait(&mut self, gait: GaitId) {
         // A gait alone is within any limits.
         let _ = self.closed.pilot_mut().drive(&DriveCommand { gait: Some(gait), ..DriveCommand::default() });
+    }
+
+    /// On ground-truth state, the runtime's gait policy reads the estimator's ground plane under the
+    /// feet instead of the true terrain under the base (a study of the terrain sensing alone).
+    pub fn gaits_on_estimated_ground(&mut self) {
+        self.gaits_on_estimated_ground = true;
     }
 
     /// Makes `gait` the trial's gait before the trial starts walking: the gait commanded at the

@@ -35,10 +35,11 @@ pub const COURSES: [TerrainSpec; 3] = [TerrainSpec::FLAT_SLOPE, TerrainSpec::CON
 pub enum TerrainSensing {
     /// The simulator's ground truth under the base.
     GroundTruth,
-    /// The ground plane estimated under the stance feet (the state estimator's on estimated state; on
-    /// ground-truth state, a `GroundEstimator` on the
-    /// controller's foot positions), its incline along the heading with hysteresis (slope above 5°,
-    /// flat again below 3°).
+    /// The ground plane estimated under the stance feet, its incline along the heading with
+    /// hysteresis (slope above 5°, flat again below 3°): the runtime's gait policies read the state
+    /// estimator's plane (it runs on the simulated sensors on ground-truth state too); the lookahead
+    /// study and the course samples, on ground-truth state, a `GroundEstimator` on the controller's
+    /// foot positions.
     StanceFeet,
 }
 

@@ -137,6 +137,11 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
     trial.settle_time = 0.0;
     let mut run = TrialRun::with_policy(model, trial.clone(), maps.gait_policy(method)?)?;
     let runtime_picks = run.pilot().policy().is_some();
+    // The terrain class from the stance feet on ground-truth state: the runtime's policy reads the
+    // estimator's plane (on estimated state it does anyway).
+    if config.sensing == TerrainSensing::StanceFeet && !estimated {
+        run.gaits_on_estimated_ground();
+    }
     let (first_gait, start_class) = if estimated {
         // The estimator's ground under the feet and its pose (at the start, the spawn pose).
         let own = *run.measured();

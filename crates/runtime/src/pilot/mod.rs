@@ -94,8 +94,12 @@ pub enum Perception<'a> {
     /// The estimator's state and its ground plane under the feet (a robot's).
     Estimated,
     /// Given from outside: a simulator's truth, for studies of the controller without the estimator.
-    /// The estimator still runs; phases, checks and gait choice are the same.
+    /// The estimator still runs; phases, checks and gait choice are the same; the gait policy reads
+    /// the given ground under the base.
     Given(&'a RobotState, &'a dyn Ground),
+    /// As [`Perception::Given`], the gait policy reading the estimator's ground plane under the feet
+    /// instead (a study of the terrain sensing without the state estimate).
+    GivenOnEstimatedGround(&'a RobotState, &'a dyn Ground),
 }
 
 /// How fast the body's height follows its target: from the stand-up's height after the take-over, and
@@ -477,6 +481,7 @@ impl Pilot {
                 let plane = GroundPlane { x0: p.x, y0: p.y, height: ground.height(p.x, p.y), incline: ground.incline(p.x, p.y), cross_incline: 0.0 };
                 (*state, plane, Some(ground))
             }
+            Perception::GivenOnEstimatedGround(state, ground) => (*state, estimator.estimate().ground, Some(ground)),
         };
         let ground = given.unwrap_or(&plane);
         self.s.measured = Some(measured);
