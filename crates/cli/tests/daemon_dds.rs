@@ -413,7 +413,7 @@ fn trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s_in_lock_step() {
     walks_the_unitree_mujoco_go2_for_20_s_in_lock_step("trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s_in_lock_step", "trot", 1.0);
 }
 
-/// The walk starts as a trot for its first second (the pilot's rule, docs/daemon.md).
+/// The walk starts as a trot for its first second (the runtime's rule, docs/daemon.md).
 #[test]
 fn walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_lock_step() {
     walks_the_unitree_mujoco_go2_for_20_s_in_lock_step("walks_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_lock_step", "walk", 0.5);

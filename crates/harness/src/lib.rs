@@ -3,7 +3,7 @@
 //! Plants and the study loop. A [`Plant`] is a simulated robot behind the robot's own interface:
 //! motor commands in, a sensor frame out; [`RapierPlant`] is the Rapier Go2 with its motors and the
 //! Go2's simulated sensors ([`SimulatedSensors`]), at LowState's precision. A [`ClosedLoop`] is a
-//! plant driven by the runtime (`quadgait_runtime::Pilot`, the robot's own software, as the daemon
+//! plant driven by the runtime (`quadgait_runtime::Runtime`, the robot's own software, as the daemon
 //! runs it). A trial ([`TrialRun`]) is a plant, the runtime, a script (speed, gait, course, pushes,
 //! injected faults) and the referee (falls, metrics, estimation errors) on the plant's truth: the
 //! API the studies (quadgait-experiments), the Python package and recordings use. It holds no
@@ -55,4 +55,4 @@ pub use terrain_scan::{ScanConfig, TerrainScan, TerrainScanner};
 pub use timeseries::{TimeseriesCollector, TrialTimeseries};
 /// The actuator worlds and their settings (from the simulator), so that studies can choose one.
 pub use quadgait_sim_rapier::{ActuatorConfig, Actuators};
-pub use trial::{forward_speed, run_trial, study_pilot, Perturbations, Push, TrialConfig, TrialOutcome, TrialRun};
+pub use trial::{forward_speed, run_trial, study_runtime, Perturbations, Push, TrialConfig, TrialOutcome, TrialRun};

@@ -9,7 +9,7 @@ use quadgait_estimation::EstimatorConfig;
 use quadgait_gait_core::GaitId;
 use quadgait_metrics::{MeterSample, MotorMetrics, MotorSample, TrialMeter, TrialMetrics};
 use quadgait_model::{home_pose, Ground, RobotModel, Terrain, TerrainSpec, JOINT_COUNT};
-use quadgait_runtime::{CommandLimits, DriveCommand, GaitPolicy, HeightBySpeed, Motion, Perception, Pilot, PilotConfig};
+use quadgait_runtime::{CommandLimits, DriveCommand, GaitPolicy, HeightBySpeed, Motion, Perception, Runtime, RuntimeConfig, RuntimeState};
 use quadgait_sim_rapier::{ActuatorConfig, Actuators, SimConfig, SimError, Simulator};
 use serde::Serialize;
 
@@ -277,25 +277,25 @@ pub fn forward_speed(sim: &Simulator) -> f64 {
     s.base_linear_velocity.dot(&along)
 }
 
-/// The runtime's settings for a study of `config`: the pilot starts on its feet (the robot spawned
+/// The runtime's settings for a study of `config`: the robot starts on its feet (the robot spawned
 /// standing) and balances for the stand time, then walks at the trial's speed in its gait from the
 /// start gait; one control period per physics step, the study's controller and estimator.
-pub fn study_pilot(config: &TrialConfig) -> PilotConfig {
-    let mut pilot = PilotConfig::at_loop_hz(1.0 / config.sim.dt);
-    pilot.period = config.sim.dt;
-    pilot.standing_start = true;
-    pilot.start_gait = config.start_gait;
-    pilot.walk_after = 0.0;
-    pilot.balance_time = config.stand_time;
-    pilot.walk_at_start = true;
-    pilot.start = Motion { forward: config.speed, lateral: 0.0, yaw_rate: 0.0, gait: Some(config.gait) };
-    pilot.limits = CommandLimits { forward: [0.0, MAX_SPEED], ..CommandLimits::default() };
-    pilot.remote = false;
-    pilot.body_height = HeightBySpeed::fixed(config.controller.body_height);
-    pilot.controller = config.controller;
-    pilot.estimator = config.estimator;
-    pilot.foot_force_trust = config.sensors.foot_forces.then_some([config.sensors.contact_force_low, config.sensors.contact_force_high]);
-    pilot
+pub fn study_runtime(config: &TrialConfig) -> RuntimeConfig {
+    let mut runtime = RuntimeConfig::at_loop_hz(1.0 / config.sim.dt);
+    runtime.period = config.sim.dt;
+    runtime.standing_start = true;
+    runtime.start_gait = config.start_gait;
+    runtime.walk_after = 0.0;
+    runtime.balance_time = config.stand_time;
+    runtime.walk_at_start = true;
+    runtime.start = Motion { forward: config.speed, lateral: 0.0, yaw_rate: 0.0, gait: Some(config.gait) };
+    runtime.limits = CommandLimits { forward: [0.0, MAX_SPEED], ..CommandLimits::default() };
+    runtime.remote = false;
+    runtime.body_height = HeightBySpeed::fixed(config.controller.body_height);
+    runtime.controller = config.controller;
+    runtime.estimator = config.estimator;
+    runtime.foot_force_trust = config.sensors.foot_forces.then_some([config.sensors.contact_force_low, config.sensors.contact_force_high]);
+    runtime
 }
 
 /// The fastest speed a trial may command (m/s).
@@ -313,8 +313,8 @@ struct Referee {
 }
 
 impl Referee {
-    /// After a physics step of `plant` under `pilot`.
-    fn after_physics_step(&mut self, plant: &RapierPlant, pilot: &Pilot) {
+    /// After a physics step of `plant` under the runtime in `state`.
+    fn after_physics_step(&mut self, plant: &RapierPlant, state: &RuntimeState) {
         if self.fall.is_some() {
             return;
         }
@@ -322,7 +322,7 @@ impl Referee {
         let dt = sim.config().dt;
         let d = forward_speed(sim) * dt;
         self.distance += d;
-        let clock = pilot.controller().scheduler().clock();
+        let clock = state.controller().scheduler().clock();
         let stride_start = clock < self.last_clock;
         self.last_clock = clock;
         if sim.state().time > self.window_start {
@@ -335,7 +335,7 @@ impl Referee {
 
 /// Everything a running trial holds, so that callers (recorders, transitions, strategies) can step
 /// it: the plant (the simulator, the Go2's sensors, the injected faults) driven by the runtime
-/// ([`Pilot`]) in a [`ClosedLoop`], and the referee (falls, metrics, estimation errors) on the
+/// ([`Runtime`]) in a [`ClosedLoop`], and the referee (falls, metrics, estimation errors) on the
 /// plant's truth.
 pub struct TrialRun {
     /// The configuration.
@@ -380,10 +380,11 @@ impl TrialRun {
         let delay = (config.sensor_delay / config.sim.dt).round() as usize;
         let estimated = config.state == StateSource::Estimated;
         let plant = FaultySensors::new(plant, config.faults, if estimated { delay } else { 0 });
-        let pilot_config = study_pilot(&config);
-        let mpc = InlineMpc::new(pilot_config.controller.mpc).map_err(|e| TrialError::config("controller.mpc", e.to_string()))?;
-        let pilot = Pilot::new(model, pilot_config, policy).map_err(|e| TrialError::config("runtime", e))?;
-        let closed = ClosedLoop::new(plant, pilot, Box::new(mpc)).map_err(|e| TrialError::config("sim.dt", e))?;
+        let runtime_config = study_runtime(&config);
+        let mpc = InlineMpc::new(runtime_config.controller.mpc).map_err(|e| TrialError::config("controller.mpc", e.to_string()))?;
+        let runtime = Runtime::new(model, runtime_config).map_err(|e| TrialError::config("runtime", e))?;
+        let state = RuntimeState::new(&runtime, policy).map_err(|e| TrialError::config("runtime", e))?;
+        let closed = ClosedLoop::new(plant, runtime, state, Box::new(mpc)).map_err(|e| TrialError::config("sim.dt", e))?;
         let sensor_rng = (!config.noise.is_none()).then(|| SeededRng::new(config.seed ^ 0x5eed));
         let referee = Referee { window_start: config.window_start(), falls: config.falls, distance: 0.0, window_distance: 0.0, fall: None, meter: TrialMeter::new(model.total_mass(), config.sim.gravity), last_clock: 0.0 };
         let history = std::collections::VecDeque::with_capacity(delay + 1);
@@ -408,14 +409,14 @@ impl TrialRun {
         self.closed.plant().inner().simulator()
     }
 
-    /// The runtime.
-    pub fn pilot(&self) -> &Pilot {
-        self.closed.pilot()
+    /// The runtime's state.
+    pub fn runtime_state(&self) -> &RuntimeState {
+        self.closed.state()
     }
 
     /// The runtime's controller.
     pub fn controller(&self) -> &LocomotionController {
-        self.closed.pilot().controller()
+        self.closed.state().controller()
     }
 
     /// Advances one control period: stand, then locomote at the ramped speed. Returns false once the
@@ -439,8 +440,8 @@ impl TrialRun {
                 self.slipping = Some(on);
             }
         }
-        let trust = self.late_contact.trust_override(self.closed.pilot().controller(), t);
-        self.closed.pilot_mut().override_contact_trust(trust);
+        let trust = self.late_contact.trust_override(self.closed.state().controller(), t);
+        self.closed.state_mut().override_contact_trust(trust);
         let truth = *self.sim().state();
         let given = (self.config.state == StateSource::GroundTruth).then(|| self.ground_truth_measurement());
         let referee = &mut self.referee;
@@ -449,7 +450,7 @@ impl TrialRun {
             Some(m) if self.gaits_on_estimated_ground => Perception::GivenOnEstimatedGround(m, &self.terrain),
             Some(m) => Perception::Given(m, &self.terrain),
         };
-        let result = self.closed.step_observed(perception, &mut |plant, pilot| referee.after_physics_step(plant.inner(), pilot));
+        let result = self.closed.step_observed(perception, &mut |plant, state| referee.after_physics_step(plant.inner(), state));
         match result {
             Ok(_) => {}
             Err(SimError::Diverged { time }) => {
@@ -458,11 +459,11 @@ impl TrialRun {
             }
             Err(e) => return Err(e.into()),
         }
-        if let (Some(estimation), Some(estimator)) = (self.estimation.as_mut(), self.closed.pilot().estimator()) {
+        if let (Some(estimation), Some(estimator)) = (self.estimation.as_mut(), self.closed.state().estimator()) {
             estimation.record(&truth, &self.terrain, estimator, t > self.referee.window_start);
         }
         if self.referee.fall.is_none()
-            && let Some(fault) = self.closed.pilot().fault()
+            && let Some(fault) = self.closed.state().fault()
         {
             self.referee.fall = Some(format!("the runtime went into damping ({fault}) at t = {:.2} s", self.sim().state().time));
         }
@@ -491,7 +492,7 @@ impl TrialRun {
     /// The state the controller read in the last period: the estimate, or the true state with the
     /// sensor delay and noise (the true state before the first period).
     pub fn measured(&self) -> &quadgait_model::RobotState {
-        self.closed.pilot().measured().unwrap_or_else(|| self.sim().state())
+        self.closed.state().measured().unwrap_or_else(|| self.sim().state())
     }
 
     /// The estimator's ground plane under the feet (estimated state only).
@@ -501,7 +502,7 @@ impl TrialRun {
 
     /// The estimator's last estimate (estimated state only).
     pub fn estimate(&self) -> Option<&quadgait_estimation::Estimate> {
-        self.estimation.as_ref().and(self.closed.pilot().estimator()).map(|e| e.estimate())
+        self.estimation.as_ref().and(self.closed.state().estimator()).map(|e| e.estimate())
     }
 
     /// The estimate's errors so far (estimated state only).
@@ -518,13 +519,13 @@ impl TrialRun {
     /// acceleration limit (given during the stand, it is commanded when the stand ends). The
     /// evaluation window still opens after the ramp to the trial's own speed.
     pub fn set_forward_speed(&mut self, speed: f64) -> Result<(), TrialError> {
-        self.closed.pilot_mut().drive(&DriveCommand { forward: Some(speed), ..DriveCommand::default() }).map_err(|e| TrialError::config("speed", e.to_string()))
+        self.closed.drive(&DriveCommand { forward: Some(speed), ..DriveCommand::default() }).map_err(|e| TrialError::config("speed", e.to_string()))
     }
 
     /// Asks for `gait` from the next period on (the FSM leads there).
     pub fn request_gait(&mut self, gait: GaitId) {
         // A gait alone is within any limits.
-        let _ = self.closed.pilot_mut().drive(&DriveCommand { gait: Some(gait), ..DriveCommand::default() });
+        let _ = self.closed.drive(&DriveCommand { gait: Some(gait), ..DriveCommand::default() });
     }
 
     /// On ground-truth state, the runtime's gait policy reads the estimator's ground plane under the

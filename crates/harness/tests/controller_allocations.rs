@@ -5,16 +5,16 @@
 //! transitions too. The one exception is inside Clarabel 0.11.1: its
 //! profiling timers rebuild a small nested map (404 B, freed in the same call) in every `solve`, which
 //! cannot be switched off from outside; a period with an MPC solve therefore makes exactly one
-//! allocation, a period without makes none. Counted by a global allocator around each `Pilot::step`
+//! allocation, a period without makes none. Counted by a global allocator around each `Runtime::step`
 //! only (the plant between periods is not the robot's software). One test in this binary: the counter is global.
 
 use std::sync::atomic::Ordering;
 
 use quadgait_control::InlineMpc;
 use quadgait_gait_core::GaitId;
-use quadgait_harness::{study_pilot, Plant, RapierPlant, RapierPlantConfig, Spawn, TrialConfig};
+use quadgait_harness::{study_runtime, Plant, RapierPlant, RapierPlantConfig, Spawn, TrialConfig};
 use quadgait_model::{home_pose, RobotModel};
-use quadgait_runtime::{DriveCommand, Pilot};
+use quadgait_runtime::{DriveCommand, Runtime, RuntimeState};
 
 #[path = "support/counting.rs"]
 mod counting;
@@ -26,7 +26,8 @@ static GLOBAL: Counting = Counting;
 /// A study's robot: the plant spawned standing and the runtime of the trial `config`, its MPC inline.
 struct Robot {
     plant: RapierPlant,
-    pilot: Pilot,
+    runtime: Runtime,
+    state: RuntimeState,
     mpc: InlineMpc,
     periods: u64,
 }
@@ -35,27 +36,28 @@ impl Robot {
     fn new(model: &RobotModel, config: &TrialConfig) -> Robot {
         let plant_config = RapierPlantConfig { sim: config.sim, sensors: config.sensors, seed: 0, imu_position: config.estimator.imu_position };
         let plant = RapierPlant::new(model, &config.terrain, &plant_config, Spawn::Standing { q: home_pose(), x: 0.0, y: 0.0, yaw: 0.0 }).unwrap();
-        let pilot_config = study_pilot(config);
-        let mpc = InlineMpc::new(pilot_config.controller.mpc).unwrap();
-        Robot { plant, pilot: Pilot::new(model, pilot_config, None).unwrap(), mpc, periods: 0 }
+        let runtime = Runtime::new(model, study_runtime(config)).unwrap();
+        let state = RuntimeState::new(&runtime, None).unwrap();
+        let mpc = InlineMpc::new(runtime.config().controller.mpc).unwrap();
+        Robot { plant, runtime, state, mpc, periods: 0 }
     }
 
     /// One period; the allocations inside the runtime's step, and whether it solved the MPC.
     fn period(&mut self) -> (usize, bool) {
         let frame = self.plant.read();
-        let solves = self.pilot.controller().stats().mpc_solves;
-        let dt = self.pilot.config().period;
+        let solves = self.state.controller().stats().mpc_solves;
+        let dt = self.runtime.config().period;
         let sample = (self.periods > 0).then_some(dt);
         ALLOCATIONS.store(0, Ordering::SeqCst);
         COUNTING.store(true, Ordering::SeqCst);
-        let commands = *self.pilot.step(&frame, dt, 0.0, sample, &mut self.mpc);
+        let commands = *self.runtime.step(&mut self.state, &frame, dt, 0.0, sample, &mut self.mpc);
         COUNTING.store(false, Ordering::SeqCst);
         let n = ALLOCATIONS.load(Ordering::SeqCst);
         self.plant.actuate(&commands);
         self.plant.step().expect("a step");
         self.periods += 1;
-        assert!(self.pilot.fault().is_none(), "{:?}", self.pilot.fault());
-        (n, self.pilot.controller().stats().mpc_solves > solves)
+        assert!(self.state.fault().is_none(), "{:?}", self.state.fault());
+        (n, self.state.controller().stats().mpc_solves > solves)
     }
 
     fn time(&self) -> f64 {
@@ -63,7 +65,7 @@ impl Robot {
     }
 
     fn request_gait(&mut self, gait: GaitId) {
-        self.pilot.drive(&DriveCommand { gait: Some(gait), ..DriveCommand::default() }).unwrap();
+        self.runtime.drive(&mut self.state, &DriveCommand { gait: Some(gait), ..DriveCommand::default() }).unwrap();
     }
 }
 

@@ -1,4 +1,4 @@
-//! The daemon: the pilot in a real-time loop, with the transport, the command socket and the records
+//! The daemon: the runtime in a real-time loop, with the transport, the command socket and the records
 //! on threads of their own. The loop thread runs at the configured rate to absolute deadlines
 //! (`SCHED_FIFO` and locked memory when permitted), counts overruns and skips missed periods instead
 //! of bunching them, and feeds the measured period to the estimator. Between it and every other
@@ -17,8 +17,8 @@ use triple_buffer::triple_buffer;
 
 use crate::mpc_thread::ThreadedMpc;
 use crate::msg::{LowCmd, LowState};
-use crate::sdk_pilot::SdkPilot;
-use quadgait_runtime::{Action, CommandMessage, GaitPolicy, Phase, PilotConfig, PilotTelemetry};
+use crate::sdk_runtime::SdkRuntime;
+use quadgait_runtime::{Action, CommandMessage, GaitPolicy, Phase, RuntimeConfig, Telemetry};
 use crate::rt::{now_ns, request_real_time, Histogram, RealTimeGrant, RobotClock};
 use crate::samples::{Confirmation, SampleClock};
 use crate::transport::RobotLink;
@@ -26,8 +26,8 @@ use crate::transport::RobotLink;
 /// How the daemon runs.
 #[derive(Clone, Debug)]
 pub struct DaemonConfig {
-    /// The pilot (its period is the loop's).
-    pub pilot: PilotConfig,
+    /// The runtime's settings (its period is the loop's).
+    pub runtime: RuntimeConfig,
     /// Lock-step: each period waits for the LowState that answers the last LowCmd (against
     /// `sim-serve --lockstep`: bit-identical runs); the estimator gets the nominal period.
     pub lockstep: bool,
@@ -60,11 +60,11 @@ pub struct DaemonConfig {
 /// What the loop tells [`DaemonConfig::period_hook`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PeriodEvent {
-    /// A period's work begins: its index (from 0) and the phase the pilot is in.
+    /// A period's work begins: its index (from 0) and the phase the runtime is in.
     Begin {
         /// Periods before this one.
         index: u64,
-        /// The pilot's phase.
+        /// The runtime's phase.
         phase: Phase,
     },
     /// The period's work is done.
@@ -72,9 +72,9 @@ pub enum PeriodEvent {
 }
 
 impl DaemonConfig {
-    /// The defaults around `pilot`.
-    pub fn new(pilot: PilotConfig) -> DaemonConfig {
-        DaemonConfig { pilot, lockstep: false, confirm_readings: false, real_time_priority: Some(80), wait_for_state: Duration::from_secs(10), listen: None, damping_hold: 0.5, state_period: 0.002, clock: RobotClock::REAL_TIME, record: None, period_hook: None }
+    /// The defaults around `runtime`.
+    pub fn new(runtime: RuntimeConfig) -> DaemonConfig {
+        DaemonConfig { runtime, lockstep: false, confirm_readings: false, real_time_priority: Some(80), wait_for_state: Duration::from_secs(10), listen: None, damping_hold: 0.5, state_period: 0.002, clock: RobotClock::REAL_TIME, record: None, period_hook: None }
     }
 }
 
@@ -131,7 +131,7 @@ pub struct DaemonSummary {
     pub period: Timing,
     /// |period − nominal| (ms), the jitter.
     pub jitter: Timing,
-    /// Work per period (read, pilot, hand-off).
+    /// Work per period (read, runtime, hand-off).
     pub compute: Timing,
     /// Age of the reading each period acted on, from its arrival to the period's wake-up (ms; zero in
     /// lock-step), once the robot is no longer waiting (discovery may pause the stream while it waits):
@@ -188,8 +188,8 @@ pub struct WalkedGait {
 pub struct LoopStatus {
     /// The phase.
     pub phase: Option<Phase>,
-    /// The pilot's telemetry.
-    pub telemetry: PilotTelemetry,
+    /// The runtime's telemetry.
+    pub telemetry: Telemetry,
     /// Period p99 so far (ms).
     pub period_p99: f64,
     /// Overruns so far.
@@ -232,11 +232,11 @@ const SAMPLE_RING: usize = 64;
 const COMMAND_QUEUE: usize = 64;
 
 impl Daemon {
-    /// Starts the daemon on `link`: waits for the first LowState, then the loop runs until the pilot
+    /// Starts the daemon on `link`: waits for the first LowState, then the loop runs until the runtime
     /// finishes. `stop` (e.g. set by SIGINT) asks it to stop and lie down.
     pub fn start(model: &RobotModel, config: DaemonConfig, link: RobotLink, policy: Option<Box<dyn GaitPolicy>>, stop: Arc<AtomicBool>) -> Result<Daemon, DaemonError> {
-        let pilot = SdkPilot::new(model, config.pilot.clone(), policy).map_err(DaemonError::Config)?;
-        let mut mpc = ThreadedMpc::start(config.pilot.controller.mpc, config.lockstep, config.real_time_priority.filter(|_| !config.lockstep).map(|p| p - 1)).map_err(|e| DaemonError::Config(format!("mpc: {e}")))?;
+        let robot = SdkRuntime::new(model, config.runtime.clone(), policy).map_err(DaemonError::Config)?;
+        let mut mpc = ThreadedMpc::start(config.runtime.controller.mpc, config.lockstep, config.real_time_priority.filter(|_| !config.lockstep).map(|p| p - 1)).map_err(|e| DaemonError::Config(format!("mpc: {e}")))?;
         let helpers_stop = Arc::new(AtomicBool::new(false));
         let mut helpers = Vec::new();
         let RobotLink { mut receiver, mut sender } = link;
@@ -292,7 +292,7 @@ impl Daemon {
         let (mut commands_in, mut commands_out) = rtrb::RingBuffer::<CommandMessage>::new(COMMAND_QUEUE);
         if let Some(addr) = config.listen {
             let listener = crate::socket::bind(addr).map_err(DaemonError::Config)?;
-            let (stop, limits) = (helpers_stop.clone(), config.pilot.limits);
+            let (stop, limits) = (helpers_stop.clone(), config.runtime.limits);
             helpers.push(spawn("quadgait-commands", move || crate::socket::serve(listener, limits, &mut commands_in, &stop))?);
         }
 
@@ -318,14 +318,14 @@ impl Daemon {
         let loop_stop = stop.clone();
         let lockstep = config.lockstep;
         let confirm = config.lockstep && config.confirm_readings;
-        let period = config.pilot.period;
+        let period = config.runtime.period;
         let hold = config.damping_hold;
-        let timeout_ns = (config.pilot.state_timeout * 1e9) as u64;
+        let timeout_ns = (config.runtime.state_timeout * 1e9) as u64;
         // Lock-step runs are not real time (the server steps when the command comes).
         let priority = if config.lockstep { None } else { config.real_time_priority };
         let hook = config.period_hook;
         let state_period = config.state_period;
-        let mut pilot = pilot;
+        let mut robot = robot;
         let received_in_loop = received.clone();
         let loop_thread = thread::Builder::new()
             .name("quadgait-loop".into())
@@ -403,7 +403,7 @@ impl Daemon {
                     }
                     let wake = clock.now_ns();
                     if let Some(h) = hook {
-                        h(PeriodEvent::Begin { index: periods.count(), phase: pilot.phase() });
+                        h(PeriodEvent::Begin { index: periods.count(), phase: robot.phase() });
                     }
                     let dt = if lockstep || last_wake == 0 { period } else { (wake - last_wake) as f64 * 1e-9 };
                     if last_wake != 0 {
@@ -427,7 +427,7 @@ impl Daemon {
                         // A repeat of the reading before (lock-step: the same tick) is integrated once.
                         let Some(interval) = arrivals.accept(&next.state, next.at_ns) else { continue };
                         if let Some(earlier) = sample {
-                            pilot.absorb(&current.state, earlier);
+                            robot.absorb(&current.state, earlier);
                         }
                         current = next;
                         sample = Some(interval);
@@ -435,20 +435,20 @@ impl Daemon {
                     let stamped = current;
                     last_tick = Some(stamped.state.tick);
                     let age = if lockstep && !waited_out { 0.0 } else { (wake.saturating_sub(stamped.at_ns)) as f64 * 1e-9 };
-                    if pilot.phase() != Phase::Wait {
+                    if robot.phase() != Phase::Wait {
                         state_age.add((age * 1e9) as u64);
                     }
                     while let Ok(message) = commands_out.pop() {
-                        let _ = pilot.drive(&message.drive());
+                        let _ = robot.drive(&message.drive());
                         if let Some(a) = message.action {
-                            pilot.act(a);
+                            robot.act(a);
                         }
                     }
                     // Each stop request (SIGINT) once: the first stops and lies down, a second ends the rest.
                     if loop_stop.swap(false, Ordering::Relaxed) {
-                        pilot.act(Action::Stop);
+                        robot.act(Action::Stop);
                     }
-                    let cmd = pilot.step(&stamped.state, dt, age, sample, &mut mpc);
+                    let cmd = robot.step(&stamped.state, dt, age, sample, &mut mpc);
                     *cmd_in.input_buffer_mut() = *cmd;
                     if lockstep {
                         // The tick this command answers, for the lock-step server (CRC over it too).
@@ -459,8 +459,8 @@ impl Daemon {
                     last_cmd = *cmd_in.input_buffer_mut();
                     cmd_in.publish();
                     writer_thread.unpark();
-                    let t = pilot.telemetry();
-                    if matches!(pilot.phase(), Phase::Walk) {
+                    let t = robot.telemetry();
+                    if matches!(robot.phase(), Phase::Walk) {
                         walk_time += dt;
                         walk_distance = t.distance;
                     }
@@ -468,12 +468,12 @@ impl Daemon {
                     if periods.count() % STATUS_P99_EVERY == 0 {
                         period_p99 = periods.quantile(0.99).as_secs_f64() * 1e3;
                     }
-                    *status_in.input_buffer_mut() = LoopStatus { phase: Some(pilot.phase()), telemetry: *t, period_p99, overruns };
+                    *status_in.input_buffer_mut() = LoopStatus { phase: Some(robot.phase()), telemetry: *t, period_p99, overruns };
                     status_in.publish();
                     let done = clock.now_ns();
                     compute.add(done - wake);
                     if recording {
-                        let sample = crate::record::LoopSample { phase: pilot.phase(), period_ms: dt * 1e3, compute_ms: (done - wake) as f64 * 1e-6, overruns, state_age_ms: age * 1e3, telemetry: *t };
+                        let sample = crate::record::LoopSample { phase: robot.phase(), period_ms: dt * 1e3, compute_ms: (done - wake) as f64 * 1e-6, overruns, state_age_ms: age * 1e3, telemetry: *t };
                         if samples_in.push(sample).is_err() {
                             dropped += 1;
                         }
@@ -481,7 +481,7 @@ impl Daemon {
                     if let Some(h) = hook {
                         h(PeriodEvent::End);
                     }
-                    if pilot.finished() {
+                    if robot.finished() {
                         let since = *finished_at.get_or_insert(t.time);
                         if t.time - since >= hold {
                             break;
@@ -496,13 +496,13 @@ impl Daemon {
                         deadline += behind * period_ns;
                     }
                 }
-                let stats = pilot.controller().stats();
-                let t = pilot.telemetry();
-                let fault = pilot.fault().map(|f| f.to_string());
+                let stats = robot.controller().stats();
+                let t = robot.telemetry();
+                let fault = robot.fault().map(|f| f.to_string());
                 Ok(DaemonSummary {
                     exit: fault.clone().unwrap_or_else(|| "finished".into()),
                     fault: fault.is_some(),
-                    phase: pilot.phase().name().into(),
+                    phase: robot.phase().name().into(),
                     sched_fifo: grant.fifo,
                     memory_locked: grant.locked,
                     warnings: grant.warnings,
@@ -522,8 +522,8 @@ impl Daemon {
                     battery_energy: t.battery_energy,
                     walk_time,
                     mean_speed: if walk_time > 0.0 { walk_distance / walk_time } else { 0.0 },
-                    strategy_switches: pilot.strategy_switches(),
-                    pd_limited: pilot.pd_limited(),
+                    strategy_switches: robot.strategy_switches(),
+                    pd_limited: robot.pd_limited(),
                     record: recording.then_some(crate::record::RecordStats { written: 0, dropped }),
                     gaits_walked: t.gaits_walked.iter().map(|(gait, from)| WalkedGait { gait: gait.to_string(), from }).collect(),
                     gaits_not_listed: t.gaits_walked.dropped(),

@@ -19,7 +19,7 @@ pub mod record;
 mod remote;
 pub mod rt;
 mod samples;
-mod sdk_pilot;
+mod sdk_runtime;
 pub mod socket;
 pub mod transport;
 
@@ -27,4 +27,4 @@ pub use crc::{crc32_core, crc32_of_cmd, crc32_of_state, pack_cmd, pack_state, LO
 pub use msg::*;
 pub use remote::{Key, WirelessRemote};
 pub use transport::{local_link, Link, Receiver, RobotLink, Sender, ServerLink, TransportError};
-pub use sdk_pilot::{sensor_frame, SdkPilot};
+pub use sdk_runtime::{sensor_frame, SdkRuntime};

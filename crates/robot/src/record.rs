@@ -20,12 +20,12 @@ use quadgait_model::RobotModel;
 use serde::Serialize;
 use serde_json::json;
 
-use quadgait_runtime::{Phase, PilotTelemetry, JOINT_NAMES};
+use quadgait_runtime::{Phase, Telemetry, JOINT_NAMES};
 
 /// One loop period, as recorded.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct LoopSample {
-    /// The pilot's phase.
+    /// The runtime's phase.
     pub phase: Phase,
     /// Wake-to-wake period (ms).
     pub period_ms: f64,
@@ -35,8 +35,8 @@ pub struct LoopSample {
     pub overruns: u64,
     /// Age of the LowState used (ms).
     pub state_age_ms: f64,
-    /// The pilot's telemetry.
-    pub telemetry: PilotTelemetry,
+    /// The runtime's telemetry.
+    pub telemetry: Telemetry,
 }
 
 /// Samples the ring holds (8 s at 500 Hz).

@@ -1,4 +1,4 @@
-//! The daemon (real-time loop, hand-offs, MPC thread, pilot) against quadgait's own simulator over the
+//! The daemon (real-time loop, hand-offs, MPC thread, runtime) against quadgait's own simulator over the
 //! in-process link: it stands the Go2 up, trots and runs a gait-transition sequence without falling,
 //! is bit-identical in lock-step, and goes into damping with a non-zero exit when LowState stops.
 
@@ -37,17 +37,17 @@ fn trots_at_1_m_s_for_20_s_and_is_bit_identical_in_lock_step() {
 #[test]
 fn the_daemon_and_a_study_on_the_same_plant_command_the_motors_bit_for_bit() {
     let mut config = local::scripted(GaitId::Trot, 1.0, 6.0);
-    config.pilot.sequence = vec![(0.0, GaitId::Trot), (3.0, GaitId::TrotRun)];
+    config.runtime.sequence = vec![(0.0, GaitId::Trot), (3.0, GaitId::TrotRun)];
     let serve = ServeConfig::default();
     let (daemon, served, sent) = local::run_keeping_commands(config.clone(), serve.clone(), None);
     assert!(!daemon.fault, "{}", daemon.exit);
     assert!(!served.fell, "{:?}", served.fall);
     let gaits: Vec<&str> = daemon.gaits_walked.iter().map(|w| w.gait.as_str()).collect();
     assert_eq!(gaits, ["trot", "trot-run"], "a trot, then the trot-run");
-    let period = config.pilot.period;
+    let period = config.runtime.period;
     assert!(sent.len() as f64 * period >= 10.0, "{} periods compared", sent.len());
     let study = local::study_beside(&config, &serve, None, &sent, &mut |_| {});
-    assert!(study.pilot().finished(), "the study ends with the daemon, in {:?}", study.pilot().phase());
+    assert!(study.state().finished(), "the study ends with the daemon, in {:?}", study.state().phase());
     eprintln!("{} periods ({:.1} s) bit-identical; gaits {gaits:?}", sent.len(), sent.len() as f64 * period);
 }
 
@@ -75,7 +75,7 @@ fn the_daemon_runs_the_adaptive_strategy_from_an_incline_map_and_switches_where_
     let path = incline_map_file(&std::env::temp_dir().join(format!("quadgait-adaptive-{}", std::process::id())));
     let policy = || -> Box<dyn GaitPolicy> { Box::new(AdaptiveMap::load(&path, 0.5, SelectorConfig::default()).expect("the map file")) };
     let mut config = local::scripted(GaitId::Trot, 1.0, 9.0);
-    config.pilot.start.gait = None;
+    config.runtime.start.gait = None;
     let serve = ServeConfig { terrain: "flat-slope:flat=4,length=8,deg=12".parse().unwrap(), ..ServeConfig::default() };
     let (daemon, served, sent) = local::run_keeping_commands(config.clone(), serve.clone(), Some(policy()));
     let walked: Vec<(&str, f64)> = daemon.gaits_walked.iter().map(|w| (w.gait.as_str(), w.from)).collect();
@@ -86,11 +86,11 @@ fn the_daemon_runs_the_adaptive_strategy_from_an_incline_map_and_switches_where_
     // The study beside it, and where its runtime's policy switched (the plant's truth).
     let mut switched_at: Option<f64> = None;
     let study = local::study_beside(&config, &serve, Some(policy()), &sent, &mut |s| {
-        if switched_at.is_none() && s.pilot().strategy_switches() == 1 {
+        if switched_at.is_none() && s.state().strategy_switches() == 1 {
             switched_at = Some(s.plant().truth().base_position.x);
         }
     });
-    assert_eq!(study.pilot().strategy_switches(), daemon.strategy_switches);
+    assert_eq!(study.state().strategy_switches(), daemon.strategy_switches);
     let x = switched_at.expect("the study switched");
     eprintln!("adaptive c=0.5: gaits {walked:?}, the switch to trot at x = {x:.2} m (the climb from 4.00 m), {} periods bit-identical", sent.len());
     assert!((4.0..5.5).contains(&x), "switched at x = {x:.2} m: the climb starts at 4.00 m");
@@ -99,7 +99,7 @@ fn the_daemon_runs_the_adaptive_strategy_from_an_incline_map_and_switches_where_
 #[test]
 fn runs_the_gait_transition_sequence_of_fig_5a() {
     let mut config = local::scripted(GaitId::Trot, 1.2, 16.0);
-    config.pilot.sequence = vec![(0.0, GaitId::Trot), (4.0, GaitId::Walk), (8.0, GaitId::Trot), (12.0, GaitId::TrotRun)];
+    config.runtime.sequence = vec![(0.0, GaitId::Trot), (4.0, GaitId::Walk), (8.0, GaitId::Trot), (12.0, GaitId::TrotRun)];
     let (daemon, served) = local::run(config, ServeConfig::default());
     let walked = || format!("after {:.2} s of walking, the gaits {:?}", daemon.walk_time, daemon.gaits_walked.iter().map(|w| (w.gait.as_str(), w.from)).collect::<Vec<_>>());
     assert!(!daemon.fault, "{}: {}", daemon.exit, walked());
@@ -146,7 +146,7 @@ fn in_lock_step_a_silent_server_means_a_fault_exit_after_the_damping_hold() {
     assert!(took < 60.0, "the daemon took {took:.0} s to end after its server went silent");
 }
 
-/// A walk commanded from standing: it starts as a trot (the pilot's first second of walking) and
+/// A walk commanded from standing: it starts as a trot (the runtime's first second of walking) and
 /// turns into the walk, and at 0.5 m/s the body is carried at the Go2's slow height (COM 0.31 m).
 #[test]
 fn walks_at_0_5_m_s_from_a_trot_start_with_the_body_carried_at_the_slow_height() {
@@ -165,7 +165,7 @@ fn walks_at_0_5_m_s_from_a_trot_start_with_the_body_carried_at_the_slow_height()
     assert!((height - expected).abs() <= 0.01, "base at {height:.3} m, the slow height puts it at {expected:.3} m");
 }
 
-/// Standing, the pilot holds the COM over the centre of the feet, so a trot's first stance on one
+/// Standing, the runtime holds the COM over the centre of the feet, so a trot's first stance on one
 /// diagonal does not throw the body sideways: in quadgait's simulator the true sideways speed in the
 /// first seconds of a 1.0 m/s trot stays under 0.15 m/s; held where the stand-up left it (the
 /// controller's default), the same start reaches 0.2 m/s (docs/daemon.md, "The first step").
@@ -173,7 +173,7 @@ fn walks_at_0_5_m_s_from_a_trot_start_with_the_body_carried_at_the_slow_height()
 fn a_trot_from_standing_starts_without_a_sideways_lurch() {
     let largest_sideways = |over_feet: bool| {
         let mut config = local::scripted(GaitId::Trot, 1.0, 3.0);
-        config.pilot.controller.stand_over_feet = over_feet;
+        config.runtime.controller.stand_over_feet = over_feet;
         let (daemon, served) = local::run(config, ServeConfig::default());
         assert!(!daemon.fault, "{}", daemon.exit);
         served.log.iter().filter(|s| s.t >= 3.0 && s.t <= 6.0).map(|s| s.vel[1].abs()).fold(0.0, f64::max)

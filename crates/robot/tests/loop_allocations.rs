@@ -1,5 +1,5 @@
 //! The daemon's real-time loop allocates nothing on the heap after start-up: counted by a global
-//! allocator on the loop thread only, around each period's work (the pilot: estimator, controller,
+//! allocator on the loop thread only, around each period's work (the runtime: estimator, controller,
 //! safety checks; the hand-offs), through stand-up, balance, a gait-transition sequence, stopping and
 //! lying down. The MPC solves on its own thread (Clarabel allocates in every solve), the transport
 //! and the command socket on theirs.
@@ -64,7 +64,7 @@ fn hook(event: PeriodEvent) {
 #[test]
 fn the_loop_allocates_nothing_after_start_up() {
     let mut config = local::scripted(GaitId::Trot, 1.2, 12.0);
-    config.pilot.sequence = vec![(0.0, GaitId::Trot), (3.0, GaitId::Bound), (6.0, GaitId::Trot), (9.0, GaitId::TrotRun)];
+    config.runtime.sequence = vec![(0.0, GaitId::Trot), (3.0, GaitId::Bound), (6.0, GaitId::Trot), (9.0, GaitId::TrotRun)];
     config.period_hook = Some(hook);
     let (daemon, served) = local::run(config, ServeConfig::default());
     assert!(!daemon.fault, "{}", daemon.exit);

@@ -2,7 +2,8 @@
 //!
 //! The robot's software: one call per control period, a [`SensorFrame`] (IMU, joint encoders, foot
 //! forces, battery) in and twelve [`MotorCommand`](quadgait_model::MotorCommand)s (Unitree's
-//! MotorCmd: tau, q, dq, kp, kd) out. The [`Pilot`] owns the phases (wait, stand up, balance, walk,
+//! MotorCmd: tau, q, dq, kp, kd) out. A [`Runtime`] (settings, validated) advances a [`RuntimeState`]
+//! (everything a period changes) by one [`Runtime::step`]; it owns the phases (wait, stand up, balance, walk,
 //! stop, lie down, damping), the state estimator, the locomotion controller, the gait choice (a
 //! [`GaitPolicy`]: a scripted sequence, the paper's velocity-gait map, Wang's list, quadgait's incline
 //! map; or the commanded gait) and the safety checks
@@ -17,12 +18,12 @@
 
 mod command;
 mod frame;
-mod pilot;
 mod policy;
+mod runtime;
 mod safety;
 
 pub use command::{Action, CommandLimits, CommandMessage, CommandRefused, DriveCommand, Motion};
 pub use frame::SensorFrame;
-pub use pilot::{GaitsWalked, HeightBySpeed, Perception, Phase, Pilot, PilotConfig, PilotSnapshot, PilotTelemetry, LIE_DOWN_HEIGHT};
+pub use runtime::{GaitsWalked, HeightBySpeed, Perception, Phase, Runtime, RuntimeConfig, RuntimeSnapshot, RuntimeState, Telemetry, LIE_DOWN_HEIGHT};
 pub use safety::{damping, joint_pd, Fault, SafetyLimits, JOINT_NAMES};
 pub use policy::{AdaptiveMap, GaitPolicy, GaitSequence, PaperMap, PolicyError, PolicyInput, WangList};

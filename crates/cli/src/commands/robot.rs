@@ -14,7 +14,7 @@ use quadgait_model::{RobotModel, TerrainSpec};
 use quadgait_robot::daemon::{Daemon, DaemonConfig};
 use quadgait_robot::dds::DdsNetwork;
 use quadgait_sim_serve::{serve, Pacing, ServeConfig, SimServer};
-use quadgait_runtime::{Action, AdaptiveMap, CommandMessage, GaitPolicy, Motion, PaperMap, PilotConfig};
+use quadgait_runtime::{Action, AdaptiveMap, CommandMessage, GaitPolicy, Motion, PaperMap, RuntimeConfig};
 
 use super::introspect::parse_gait;
 use super::print_json;
@@ -166,31 +166,31 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
     if args.duration.is_some_and(|d| !(d.is_finite() && d > 0.0)) {
         return Err(input("--duration: must be a positive number of seconds"));
     }
-    let mut pilot = PilotConfig::at_loop_hz(args.loop_hz);
-    pilot.start = Motion { forward: args.speed.unwrap_or(0.0), lateral: args.lateral, yaw_rate: args.yaw_rate, gait: args.gait.or(if args.strategy.is_some() { None } else { Some(GaitId::Trot) }) };
-    pilot.walk_at_start = args.speed.is_some();
+    let mut runtime = RuntimeConfig::at_loop_hz(args.loop_hz);
+    runtime.start = Motion { forward: args.speed.unwrap_or(0.0), lateral: args.lateral, yaw_rate: args.yaw_rate, gait: args.gait.or(if args.strategy.is_some() { None } else { Some(GaitId::Trot) }) };
+    runtime.walk_at_start = args.speed.is_some();
     // Refused before anything joins a network.
-    pilot.limits.check(&quadgait_runtime::DriveCommand { forward: Some(pilot.start.forward), lateral: Some(pilot.start.lateral), yaw_rate: Some(pilot.start.yaw_rate), gait: None }).map_err(|e| CliError::Input(format!("--speed/--lateral/--yaw-rate: {e}")))?;
-    pilot.walk_duration = args.duration;
+    runtime.limits.check(&quadgait_runtime::DriveCommand { forward: Some(runtime.start.forward), lateral: Some(runtime.start.lateral), yaw_rate: Some(runtime.start.yaw_rate), gait: None }).map_err(|e| CliError::Input(format!("--speed/--lateral/--yaw-rate: {e}")))?;
+    runtime.walk_duration = args.duration;
     if !(args.rest.is_finite() && args.rest >= 0.0) {
         return Err(input(format!("--rest: {} s is not a non-negative time", args.rest)));
     }
-    pilot.rest_time = args.rest;
-    pilot.sequence = args.sequence.clone();
-    pilot.state_timeout = args.state_timeout / 1e3;
-    pilot.remote = !args.no_remote;
-    pilot.foot_force_trust = args.foot_force_trust.as_ref().map(|v| [v[0], v[1]]);
+    runtime.rest_time = args.rest;
+    runtime.sequence = args.sequence.clone();
+    runtime.state_timeout = args.state_timeout / 1e3;
+    runtime.remote = !args.no_remote;
+    runtime.foot_force_trust = args.foot_force_trust.as_ref().map(|v| [v[0], v[1]]);
     if let Some(h) = args.body_height {
         if !(h.is_finite() && (BODY_HEIGHT_RANGE[0]..=BODY_HEIGHT_RANGE[1]).contains(&h)) {
             return Err(input(format!("--body-height: {h} m is outside [{}, {}] m (refused, not clamped)", BODY_HEIGHT_RANGE[0], BODY_HEIGHT_RANGE[1])));
         }
-        pilot.body_height = quadgait_runtime::HeightBySpeed::fixed(h);
+        runtime.body_height = quadgait_runtime::HeightBySpeed::fixed(h);
     }
     let strategy = match &args.strategy {
         Some(path) => Some(gait_policy(path, args.method)?),
         None => None,
     };
-    let mut config = DaemonConfig::new(pilot);
+    let mut config = DaemonConfig::new(runtime);
     config.lockstep = args.lockstep;
     config.confirm_readings = args.confirm_readings;
     config.real_time_priority = (!args.no_realtime).then_some(80);

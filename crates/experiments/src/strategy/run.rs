@@ -136,7 +136,7 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
     trial.seed = config.seed;
     trial.settle_time = 0.0;
     let mut run = TrialRun::with_policy(model, trial.clone(), maps.gait_policy(method)?)?;
-    let runtime_picks = run.pilot().policy().is_some();
+    let runtime_picks = run.runtime_state().policy().is_some();
     // The terrain class from the stance feet on ground-truth state: the runtime's policy reads the
     // estimator's plane (on estimated state it does anyway).
     if config.sensing == TerrainSensing::StanceFeet && !estimated {
@@ -236,9 +236,9 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
     });
     let success = fall_reason.is_none();
     let m = run.meter_metrics(!success);
-    let counts = run.pilot().policy().and_then(|p| p.selector_counts()).or_else(|| adaptive.as_ref().map(|(selector, _)| selector.counts())).unwrap_or_default();
+    let counts = run.runtime_state().policy().and_then(|p| p.selector_counts()).or_else(|| adaptive.as_ref().map(|(selector, _)| selector.counts())).unwrap_or_default();
     if runtime_picks {
-        switches = run.pilot().strategy_switches() as usize;
+        switches = run.runtime_state().strategy_switches() as usize;
     }
     Ok(CourseOutcome {
         method,

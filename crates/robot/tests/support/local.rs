@@ -12,17 +12,17 @@ use quadgait_robot::transport::{Receiver, ServerLink, TransportError};
 use quadgait_robot::{local_link, LowCmd};
 use quadgait_control::DelayedMpc;
 use quadgait_harness::{ClosedLoop, RapierPlant, Spawn};
-use quadgait_runtime::{GaitPolicy, Motion, Pilot, PilotConfig};
+use quadgait_runtime::{GaitPolicy, Motion, Runtime, RuntimeConfig, RuntimeState};
 use quadgait_sim_serve::{serve, ServeConfig, ServeSummary, SimServer, TruthSample};
 
 /// A scripted daemon: `gait` at `speed` for `walk` seconds, lock-step unless `config` says otherwise.
 pub fn scripted(gait: GaitId, speed: f64, walk: f64) -> DaemonConfig {
-    let mut pilot = PilotConfig::at_loop_hz(500.0);
-    pilot.start = Motion { forward: speed, lateral: 0.0, yaw_rate: 0.0, gait: Some(gait) };
-    pilot.walk_at_start = true;
-    pilot.walk_duration = Some(walk);
-    pilot.remote = false;
-    let mut config = DaemonConfig::new(pilot);
+    let mut runtime = RuntimeConfig::at_loop_hz(500.0);
+    runtime.start = Motion { forward: speed, lateral: 0.0, yaw_rate: 0.0, gait: Some(gait) };
+    runtime.walk_at_start = true;
+    runtime.walk_duration = Some(walk);
+    runtime.remote = false;
+    let mut config = DaemonConfig::new(runtime);
     config.lockstep = true;
     config.real_time_priority = None;
     config
@@ -74,21 +74,22 @@ pub fn run_keeping_commands(daemon: DaemonConfig, serve_config: ServeConfig, pol
     (summary, served, commands)
 }
 
-/// The same runtime as the daemon's (`daemon.pilot`, `policy`) driving the plant of `serve` in
+/// The same runtime as the daemon's (`daemon.runtime`, `policy`) driving the plant of `serve` in
 /// process, a study's closed loop, for as many periods as `sent` holds; asserts that it commands the
 /// motors as the daemon did (`sent`), bit for bit, period by period. Returns the loop at its end.
 pub fn study_beside(daemon: &DaemonConfig, serve: &ServeConfig, policy: Option<Box<dyn GaitPolicy>>, sent: &[LowCmd], each: &mut dyn FnMut(&ClosedLoop<RapierPlant>)) -> ClosedLoop<RapierPlant> {
     let model = RobotModel::go2();
     let plant = RapierPlant::new(&model, &serve.terrain, &serve.plant(), Spawn::Lying).expect("the plant");
-    let pilot = Pilot::new(&model, daemon.pilot.clone(), policy).expect("the runtime");
-    let mpc = DelayedMpc::new(daemon.pilot.controller.mpc).expect("the MPC");
-    let mut study = ClosedLoop::new(plant, pilot, Box::new(mpc)).expect("the closed loop");
-    let period = daemon.pilot.period;
+    let runtime = Runtime::new(&model, daemon.runtime.clone()).expect("the runtime");
+    let state = RuntimeState::new(&runtime, policy).expect("the runtime's state");
+    let mpc = DelayedMpc::new(daemon.runtime.controller.mpc).expect("the MPC");
+    let mut study = ClosedLoop::new(plant, runtime, state, Box::new(mpc)).expect("the closed loop");
+    let period = daemon.runtime.period;
     for (k, cmd) in sent.iter().enumerate() {
         let commands = study.step().expect("a period");
         for (i, (m, c)) in cmd.motor_cmd.iter().zip(&commands).enumerate() {
             let same = [(m.tau, c.tau), (m.q, c.q), (m.dq, c.qd), (m.kp, c.kp), (m.kd, c.kd)].iter().all(|(a, b)| a.to_bits() == (*b as f32).to_bits());
-            assert!(same, "period {k} (t = {:.3} s, {:?}), motor {i}: the daemon sent {m:?}, the study {c:?}", k as f64 * period, study.pilot().phase());
+            assert!(same, "period {k} (t = {:.3} s, {:?}), motor {i}: the daemon sent {m:?}, the study {c:?}", k as f64 * period, study.state().phase());
         }
         each(&study);
     }

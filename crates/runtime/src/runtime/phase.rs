@@ -1,10 +1,10 @@
-//! Where the pilot is, and what one period did.
+//! Where the runtime is, and what one period did.
 
 use quadgait_gait_core::GaitId;
 use quadgait_model::{JOINT_COUNT, LEG_COUNT};
 use serde::Serialize;
 
-/// Where the pilot is.
+/// Where the runtime is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Phase {
@@ -45,7 +45,7 @@ impl Phase {
 
 /// What one period did, for the status line and the records.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
-pub struct PilotTelemetry {
+pub struct Telemetry {
     /// Time since the first reading (s).
     pub time: f64,
     /// Estimated base position (world, m).

@@ -1,4 +1,4 @@
-//! How the pilot stands up, walks and stops: its settings, and the body's height by speed.
+//! How the robot stands up, walks and stops: its settings, and the body's height by speed.
 
 use quadgait_control::{ControllerConfig, SwingConfig, SwingLaw};
 use quadgait_estimation::EstimatorConfig;
@@ -6,9 +6,9 @@ use quadgait_gait_core::GaitId;
 
 use crate::command::{CommandLimits, Motion};
 
-/// How the pilot stands up, walks and stops.
+/// How the robot stands up, walks and stops.
 #[derive(Clone, Debug)]
-pub struct PilotConfig {
+pub struct RuntimeConfig {
     /// The control period (s).
     pub period: f64,
     /// Time to move the joints from where they are to the stand pose (s).
@@ -60,7 +60,7 @@ pub struct PilotConfig {
     /// Commands from the wireless remote (read by the robot's adapter, which hands them over as actions and drive commands).
     pub remote: bool,
     /// The COM height carried while balancing and walking, by speed command (the controller's
-    /// `body_height` is not used once the pilot has taken over).
+    /// `body_height` is not used once the runtime has taken over).
     pub body_height: HeightBySpeed,
     /// The controller's settings (its `dt` is set to `period`).
     pub controller: ControllerConfig,
@@ -68,9 +68,14 @@ pub struct PilotConfig {
     pub estimator: EstimatorConfig,
 }
 
-impl PilotConfig {
+impl RuntimeConfig {
+    /// The controller's settings as the runtime runs them: its `dt` is the period.
+    pub fn controller_settings(&self) -> ControllerConfig {
+        ControllerConfig { dt: self.period, ..self.controller }
+    }
+
     /// The defaults at a loop of `loop_hz` Hz.
-    pub fn at_loop_hz(loop_hz: f64) -> PilotConfig {
+    pub fn at_loop_hz(loop_hz: f64) -> RuntimeConfig {
         // The MPC solves on its own thread (see `mpc_thread`), so it keeps the faster solver cache per
         // contact pattern (its setups allocate, off the loop).
         // Every swing leg under the joint law, closed in the motor drivers: the loop's reading may be a
@@ -82,7 +87,7 @@ impl PilotConfig {
         laws[quadgait_gait_core::GaitId::Walk.index()] = SwingLaw::Joint { stiffness: 1.0, damping: 1.0 };
         let swing = SwingConfig { laws, on_motors: true, ..defaults.swing };
         let controller = ControllerConfig { dt: 1.0 / loop_hz, stand_over_feet: true, swing, ..defaults };
-        PilotConfig {
+        RuntimeConfig {
             period: 1.0 / loop_hz,
             stand_up_time: 2.0,
             settle_time: 0.5,

@@ -1,4 +1,4 @@
-//! The runtime's [`Pilot`] on Unitree SDK2's messages: a LowState becomes a [`SensorFrame`], the
+//! The [`Runtime`] on Unitree SDK2's messages: a LowState becomes a [`SensorFrame`], the
 //! wireless remote in it becomes actions and drive commands, and the twelve motor commands become a
 //! LowCmd with its CRC.
 
@@ -7,40 +7,54 @@ use std::ops::{Deref, DerefMut};
 use quadgait_control::MpcExecutor;
 use quadgait_gait_core::GaitId;
 use quadgait_model::{MotorCommand, RobotModel, JOINT_COUNT};
-use quadgait_runtime::{Action, DriveCommand, GaitPolicy, Pilot, PilotConfig, SensorFrame};
+use quadgait_runtime::{Action, DriveCommand, GaitPolicy, Runtime, RuntimeConfig, RuntimeState, SensorFrame};
 
 use crate::crc::crc32_of_cmd;
 use crate::msg::{LowCmd, LowState, MotorCmd, MOTOR_SERVO};
 use crate::remote::{Key, WirelessRemote};
 
-/// The pilot behind LowState and LowCmd. It derefs to the runtime's [`Pilot`] for everything else.
-pub struct SdkPilot {
-    pilot: Pilot,
+/// The runtime and its state behind LowState and LowCmd. It derefs to the [`RuntimeState`] for
+/// everything else.
+pub struct SdkRuntime {
+    runtime: Runtime,
+    state: RuntimeState,
     remote: WirelessRemote,
     cmd: LowCmd,
 }
 
-impl SdkPilot {
-    /// A pilot for `model`, with `policy` picking the gaits while walking.
-    pub fn new(model: &RobotModel, config: PilotConfig, policy: Option<Box<dyn GaitPolicy>>) -> Result<SdkPilot, String> {
-        Ok(SdkPilot { pilot: Pilot::new(model, config, policy)?, remote: WirelessRemote::default(), cmd: LowCmd::default() })
+impl SdkRuntime {
+    /// The runtime of `model` with `config` at power-on, with `policy` picking the gaits while walking.
+    pub fn new(model: &RobotModel, config: RuntimeConfig, policy: Option<Box<dyn GaitPolicy>>) -> Result<SdkRuntime, String> {
+        let runtime = Runtime::new(model, config)?;
+        let state = RuntimeState::new(&runtime, policy)?;
+        Ok(SdkRuntime { runtime, state, remote: WirelessRemote::default(), cmd: LowCmd::default() })
     }
 
-    /// One period of [`Pilot::step`] on `state`; the remote's keys and sticks first (with
-    /// [`PilotConfig::remote`]). Returns the command to send (CRC set).
+    /// The runtime's settings and model.
+    pub fn runtime(&self) -> &Runtime {
+        &self.runtime
+    }
+
+    /// A motion command (refused, the motion unchanged, outside the command limits).
+    pub fn drive(&mut self, command: &DriveCommand) -> Result<(), quadgait_runtime::CommandRefused> {
+        self.runtime.drive(&mut self.state, command)
+    }
+
+    /// One period of [`Runtime::step`] on `state`; the remote's keys and sticks first (with
+    /// [`RuntimeConfig::remote`]). Returns the command to send (CRC set).
     pub fn step(&mut self, state: &LowState, dt: f64, age: f64, sample: Option<f64>, mpc: &mut dyn MpcExecutor) -> &LowCmd {
-        if self.pilot.config().remote && !self.pilot.finished() {
+        if self.runtime.config().remote && !self.state.finished() {
             self.read_remote(state);
         }
-        let commands = self.pilot.step(&sensor_frame(state), dt, age, sample, mpc);
+        let commands = self.runtime.step(&mut self.state, &sensor_frame(state), dt, age, sample, mpc);
         fill_motor_cmds(&mut self.cmd, commands);
         self.cmd.crc = crc32_of_cmd(&self.cmd);
         &self.cmd
     }
 
-    /// [`Pilot::absorb`] of a LowState that came between two periods.
+    /// [`Runtime::absorb`] of a LowState that came between two periods.
     pub fn absorb(&mut self, state: &LowState, interval: f64) {
-        self.pilot.absorb(&sensor_frame(state), interval);
+        self.runtime.absorb(&mut self.state, &sensor_frame(state), interval);
     }
 
     /// The remote's sticks and keys: Start walks, Select stops, L2 + B damps; A trot, B bound, X walk,
@@ -51,42 +65,42 @@ impl SdkPilot {
         let before = self.remote;
         let pressed = |k: Key| r.pressed(k) && !before.pressed(k);
         if r.pressed(Key::L2) && pressed(Key::B) {
-            self.pilot.act(Action::Damp);
+            self.state.act(Action::Damp);
         } else {
             if pressed(Key::Start) {
-                self.pilot.act(Action::Walk);
+                self.state.act(Action::Walk);
             }
             if pressed(Key::Select) {
-                self.pilot.act(Action::Stop);
+                self.state.act(Action::Stop);
             }
             let gait = [(Key::A, GaitId::Trot), (Key::B, GaitId::Bound), (Key::X, GaitId::Walk), (Key::Y, GaitId::Run), (Key::Up, GaitId::TrotRun)].into_iter().find(|(k, _)| pressed(*k)).map(|(_, g)| g);
             if gait.is_some() {
                 // A gait alone is always within the limits.
-                let _ = self.pilot.drive(&DriveCommand { gait, ..DriveCommand::default() });
+                let _ = self.drive(&DriveCommand { gait, ..DriveCommand::default() });
             }
         }
         let moved = (r.ly - before.ly).abs() > 0.02 || (r.lx - before.lx).abs() > 0.02 || (r.rx - before.rx).abs() > 0.02;
         if moved {
-            let l = self.pilot.config().limits;
+            let l = self.runtime.config().limits;
             let ly = f64::from(r.ly).clamp(0.0, 1.0);
             // The sticks span the limits: within them by construction.
             let command = DriveCommand { forward: Some(l.forward[0] + ly * (l.forward[1] - l.forward[0])), lateral: Some(-f64::from(r.lx).clamp(-1.0, 1.0) * l.lateral), yaw_rate: Some(-f64::from(r.rx).clamp(-1.0, 1.0) * l.yaw_rate), gait: None };
-            let _ = self.pilot.drive(&command);
+            let _ = self.drive(&command);
         }
         self.remote = r;
     }
 }
 
-impl Deref for SdkPilot {
-    type Target = Pilot;
-    fn deref(&self) -> &Pilot {
-        &self.pilot
+impl Deref for SdkRuntime {
+    type Target = RuntimeState;
+    fn deref(&self) -> &RuntimeState {
+        &self.state
     }
 }
 
-impl DerefMut for SdkPilot {
-    fn deref_mut(&mut self) -> &mut Pilot {
-        &mut self.pilot
+impl DerefMut for SdkRuntime {
+    fn deref_mut(&mut self) -> &mut RuntimeState {
+        &mut self.state
     }
 }
 
