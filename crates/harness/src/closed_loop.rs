@@ -8,7 +8,7 @@
 
 use quadgait_control::MpcExecutor;
 use quadgait_model::{MotorCommand, JOINT_COUNT};
-use quadgait_runtime::{CommandRefused, DriveCommand, Perception, Runtime, RuntimeState};
+use quadgait_runtime::{CommandRefused, DriveCommand, HeightScan, Perception, Runtime, RuntimeState};
 use quadgait_sim_rapier::SimError;
 
 use crate::plant::Plant;
@@ -82,6 +82,11 @@ impl<P: Plant> ClosedLoop<P> {
     /// The runtime's state, for actions and fault injection.
     pub fn state_mut(&mut self) -> &mut RuntimeState {
         &mut self.state
+    }
+
+    /// A height scan of the ground ahead to the runtime (its gait policy).
+    pub fn see_ahead(&mut self, scan: &HeightScan) {
+        self.runtime.see_ahead(&mut self.state, scan);
     }
 
     /// A motion command to the runtime (refused, the motion unchanged, outside its command limits).

@@ -51,7 +51,7 @@ pub use falls::{fall_check, FallThresholds};
 pub use rng::SeededRng;
 pub use sensors::SensorNoise;
 pub use stand::{pd_torques, run_stand, StandError, StandReport, StandRequest, STAND_KD, STAND_KP};
-pub use terrain_scan::{ScanConfig, TerrainScan, TerrainScanner};
+pub use terrain_scan::{ScanConfig, TerrainScanner};
 pub use timeseries::{TimeseriesCollector, TrialTimeseries};
 /// The actuator worlds and their settings (from the simulator), so that studies can choose one.
 pub use quadgait_sim_rapier::{ActuatorConfig, Actuators};

@@ -1,4 +1,4 @@
-//! A height profile of the ground ahead, as the Go2's LiDAR would give it (issue 20's preview).
+//! A height profile of the ground ahead, as the Go2's LiDAR would give it.
 //!
 //! The Go2 carries a Unitree 4D LiDAR L1 under its head (the URDF's `radar` link, 0.289 m ahead of the
 //! base origin and 0.047 m below it). The L1 measures 21 600 points/s over a 360° × 90° field of view
@@ -18,6 +18,7 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 use quadgait_model::{RobotState, Terrain};
+use quadgait_runtime::HeightScan;
 
 use crate::rng::SeededRng;
 
@@ -71,16 +72,6 @@ impl ScanConfig {
     }
 }
 
-/// One scan: per sample distance ahead (m, horizontal, along the heading), the ground's height in the
-/// world (m), `None` where it is hidden.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct TerrainScan {
-    /// The samples' distances ahead of the base origin (m).
-    pub distances: Vec<f64>,
-    /// The ground's height at each (m), `None` where the sensor cannot see it.
-    pub heights: Vec<Option<f64>>,
-}
-
 /// Scans the ground ahead of a robot (see the module).
 #[derive(Clone, Debug)]
 pub struct TerrainScanner {
@@ -101,12 +92,12 @@ impl TerrainScanner {
     }
 
     /// The ground ahead of the robot in `state` on `terrain`, into `scan` (its vectors reused).
-    pub fn scan(&mut self, terrain: &Terrain, state: &RobotState, scan: &mut TerrainScan) {
+    pub fn scan(&mut self, terrain: &Terrain, state: &RobotState, scan: &mut HeightScan) {
         self.scan_from(terrain, &state.base_position, &state.base_orientation, scan);
     }
 
     /// The ground ahead of a base at `position` with `orientation` on `terrain`, into `scan`.
-    pub fn scan_from(&mut self, terrain: &Terrain, position: &Vector3<f64>, orientation: &UnitQuaternion<f64>, scan: &mut TerrainScan) {
+    pub fn scan_from(&mut self, terrain: &Terrain, position: &Vector3<f64>, orientation: &UnitQuaternion<f64>, scan: &mut HeightScan) {
         self.scan_seen_from(terrain, (position, orientation), None, scan);
     }
 
@@ -116,7 +107,7 @@ impl TerrainScanner {
     /// that `own` gives. An attitude error so tilts the profile (a pitch error δ adds δ to every slope
     /// seen), a height error shifts it; the distances along the heading are the rays', the sensor's
     /// own. `None`: the robot knows its true pose (the heights are the terrain's).
-    pub fn scan_seen_from(&mut self, terrain: &Terrain, truth: (&Vector3<f64>, &UnitQuaternion<f64>), own: Option<(&Vector3<f64>, &UnitQuaternion<f64>)>, scan: &mut TerrainScan) {
+    pub fn scan_seen_from(&mut self, terrain: &Terrain, truth: (&Vector3<f64>, &UnitQuaternion<f64>), own: Option<(&Vector3<f64>, &UnitQuaternion<f64>)>, scan: &mut HeightScan) {
         let (position, orientation) = truth;
         let mount = Vector3::from(self.config.mount);
         let sensor = position + orientation * mount;
@@ -127,6 +118,7 @@ impl TerrainScanner {
         let (x0, y0) = (position.x, position.y);
         scan.distances.clear();
         scan.heights.clear();
+        scan.reach = self.config.range;
         for d in self.config.distances() {
             let (x, y) = (x0 + d * dir_x, y0 + d * dir_y);
             let ground = terrain.height(x, y);
@@ -165,9 +157,9 @@ mod tests {
         ScanConfig { height_noise: 0.0, ..ScanConfig::default() }
     }
 
-    fn scan(spec: &str, state: &RobotState, config: ScanConfig) -> TerrainScan {
+    fn scan(spec: &str, state: &RobotState, config: ScanConfig) -> HeightScan {
         let terrain = Terrain::parse(spec).unwrap();
-        let mut out = TerrainScan::default();
+        let mut out = HeightScan::default();
         TerrainScanner::new(config, 1).unwrap().scan(&terrain, state, &mut out);
         out
     }
@@ -178,7 +170,7 @@ mod tests {
         let up = scan("sections:3/0,10/12", &standing(0.0, 0.3, 0.0), exact());
         assert_eq!(up.distances.len(), 78);
         assert!(up.heights.iter().all(Option::is_some));
-        let at = |s: &TerrainScan, d: f64| s.heights[s.distances.iter().position(|&x| (x - d).abs() < 1e-9).unwrap()];
+        let at = |s: &HeightScan, d: f64| s.heights[s.distances.iter().position(|&x| (x - d).abs() < 1e-9).unwrap()];
         assert!((at(&up, 5.0).unwrap() - 2.0 * 12f64.to_radians().tan()).abs() < 1e-12);
         assert_eq!(at(&up, 2.0), Some(0.0));
         // A 12° descent from x = 3 m, seen from 0.25 m up: the ground beyond the edge is out of sight,
@@ -214,17 +206,17 @@ mod tests {
         let terrain = Terrain::parse("sections:3/0,10/12").unwrap();
         let truth = standing(0.0, 0.3, 0.0);
         let seen = |own: &RobotState| {
-            let mut out = TerrainScan::default();
+            let mut out = HeightScan::default();
             TerrainScanner::new(exact(), 1).unwrap().scan_seen_from(&terrain, (&truth.base_position, &truth.base_orientation), Some((&own.base_position, &own.base_orientation)), &mut out);
             out
         };
-        let slope = |s: &TerrainScan, from: f64, to: f64| {
+        let slope = |s: &HeightScan, from: f64, to: f64| {
             let at = |d: f64| s.heights[s.distances.iter().position(|&x| (x - d).abs() < 1e-9).unwrap()].unwrap();
             ((at(to) - at(from)) / (to - from)).atan().to_degrees()
         };
         // The true pose as its own: the terrain's heights, as the plain scan (to rounding: the hits go
         // through the sensor's frame and back).
-        let mut plain = TerrainScan::default();
+        let mut plain = HeightScan::default();
         TerrainScanner::new(exact(), 1).unwrap().scan(&terrain, &truth, &mut plain);
         let same = seen(&truth);
         assert_eq!(same.distances, plain.distances);

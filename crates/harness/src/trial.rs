@@ -522,6 +522,11 @@ impl TrialRun {
         self.closed.drive(&DriveCommand { forward: Some(speed), ..DriveCommand::default() }).map_err(|e| TrialError::config("speed", e.to_string()))
     }
 
+    /// A height scan of the ground ahead to the runtime's gait policy.
+    pub fn see_ahead(&mut self, scan: &quadgait_runtime::HeightScan) {
+        self.closed.see_ahead(scan);
+    }
+
     /// Asks for `gait` from the next period on (the FSM leads there).
     pub fn request_gait(&mut self, gait: GaitId) {
         // A gait alone is within any limits.

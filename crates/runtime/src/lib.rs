@@ -6,7 +6,7 @@
 //! (everything a period changes) by one [`Runtime::step`]; it owns the phases (wait, stand up, balance, walk,
 //! stop, lie down, damping), the state estimator, the locomotion controller, the gait choice (a
 //! [`GaitPolicy`]: a scripted sequence, the paper's velocity-gait map, Wang's list, quadgait's incline
-//! map; or the commanded gait) and the safety checks
+//! map, its maps of the views ahead from a [`HeightScan`]; or the commanded gait) and the safety checks
 //! ([`SafetyLimits`], [`Fault`]). Operator commands come as [`DriveCommand`]s and [`Action`]s.
 //!
 //! It knows nothing of a simulator, of DDS or of threads: the daemon (`quadgait-robot`) puts it behind
@@ -18,12 +18,14 @@
 
 mod command;
 mod frame;
+mod lookahead;
 mod policy;
 mod runtime;
 mod safety;
 
 pub use command::{Action, CommandLimits, CommandMessage, CommandRefused, DriveCommand, Motion};
 pub use frame::SensorFrame;
+pub use lookahead::{ahead_of_scan, HeightScan, LookaheadMap, PreviewConfig, View};
 pub use runtime::{GaitsWalked, HeightBySpeed, Perception, Phase, Runtime, RuntimeConfig, RuntimeSnapshot, RuntimeState, Telemetry, LIE_DOWN_HEIGHT};
 pub use safety::{damping, joint_pd, Fault, SafetyLimits, JOINT_NAMES};
 pub use policy::{AdaptiveMap, GaitPolicy, GaitSequence, PaperMap, PolicyError, PolicyInput, WangList};

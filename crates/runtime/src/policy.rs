@@ -2,13 +2,16 @@
 //! plane under its feet, its heading) and the speed it is asked for. One trait, [`GaitPolicy`], and one
 //! implementation per method: a scripted sequence ([`GaitSequence`]), the paper's two-class
 //! velocity-gait map ([`PaperMap`], the paper's multi-gait strategy), Wang et al.'s terrain-agnostic
-//! speed list ([`WangList`]) and quadgait's incline map through its selector ([`AdaptiveMap`]). The
+//! speed list ([`WangList`]), quadgait's incline map through its selector ([`AdaptiveMap`]) and its
+//! maps of the views ahead from a height scan ([`LookaheadMap`](crate::LookaheadMap)). The
 //! studies and the daemon run the same ones.
 
 use std::path::Path;
 
 use quadgait_gait_core::{GaitId, GaitMap, GaitSelector, InclineMap, SelectorConfig, SelectorCounts, TerrainClass};
 use quadgait_model::GroundPlane;
+
+use crate::lookahead::HeightScan;
 
 /// What a gait policy sees in a period of walking.
 #[derive(Clone, Copy, Debug)]
@@ -24,6 +27,9 @@ pub struct PolicyInput<'a> {
     pub ground: &'a GroundPlane,
     /// The heading (rad).
     pub yaw: f64,
+    /// The forward speed the robot moves at (m/s, along the heading; the estimator's, or a study's
+    /// given state's).
+    pub moving: f64,
 }
 
 impl PolicyInput<'_> {
@@ -49,6 +55,11 @@ pub trait GaitPolicy: Send {
     fn name(&self) -> String;
     /// The gait for this period; `None`: none of its own (the commanded gait holds).
     fn pick(&mut self, input: &PolicyInput<'_>) -> Result<Option<GaitId>, PolicyError>;
+    /// Takes a height scan of the ground ahead, the robot asked for `speed` m/s (the policies that
+    /// look ahead; the others ignore it).
+    fn see(&mut self, scan: &HeightScan, speed: f64) {
+        let _ = (scan, speed);
+    }
     /// Changes of its gait so far (its first pick is not one).
     fn switches(&self) -> u32;
     /// The terrain class it sees, for the policies that classify the ground.
@@ -65,13 +76,13 @@ pub trait GaitPolicy: Send {
 
 /// Counts the changes of a policy's gait.
 #[derive(Clone, Copy, Debug, Default)]
-struct Switches {
+pub(crate) struct Switches {
     last: Option<GaitId>,
-    count: u32,
+    pub(crate) count: u32,
 }
 
 impl Switches {
-    fn note(&mut self, gait: GaitId) -> GaitId {
+    pub(crate) fn note(&mut self, gait: GaitId) -> GaitId {
         if self.last.is_some_and(|g| g != gait) {
             self.count += 1;
         }
@@ -291,7 +302,7 @@ mod tests {
     use quadgait_gait_core::{GaitSet, MapCell};
 
     fn input(ground: &GroundPlane, yaw: f64, speed: f64, time: f64) -> PolicyInput<'_> {
-        PolicyInput { time, walking: time, speed, ground, yaw }
+        PolicyInput { time, walking: time, speed, ground, yaw, moving: speed }
     }
 
     const FLAT: GroundPlane = GroundPlane::LEVEL;

@@ -2,7 +2,7 @@
 //! lists, and quadgait's incline map.
 
 use quadgait_gait_core::{GaitId, GaitMap, InclineMap, PreviewMaps, SelectorConfig, TerrainClass};
-use quadgait_runtime::{AdaptiveMap, GaitPolicy, PaperMap, WangList};
+use quadgait_runtime::{AdaptiveMap, GaitPolicy, LookaheadMap, PaperMap, PreviewConfig, WangList};
 use quadgait_metrics::{combined_index, CellMean};
 
 use super::{Course, Method, SpeedPlan};
@@ -141,15 +141,16 @@ impl StrategyMaps {
     }
 
     /// The runtime's gait policy of `method` on these maps: the paper's map, Wang's list, the incline
-    /// map through the selector; `None` for a fixed gait (the commanded gait) and for
-    /// [`Method::Lookahead`] (the study picks its gait from the height scan itself).
+    /// map through the selector, the maps of the views ahead (it needs height scans); `None` for a
+    /// fixed gait (the commanded gait).
     pub fn gait_policy(&self, method: Method) -> Result<Option<Box<dyn GaitPolicy>>, ExperimentError> {
         let config = |e: String| ExperimentError::config("method", format!("{method}: {e}"));
         Ok(match method {
             Method::MultiGait { c } => Some(Box::new(PaperMap::new(self.map.clone(), c).map_err(config)?)),
             Method::Adaptive { c } => Some(Box::new(AdaptiveMap::new(self.incline_map(method)?.clone(), c, self.selector).map_err(config)?)),
             Method::Wang { c } => Some(Box::new(WangList::new(self.wang_for(c)?.to_vec(), c).map_err(config)?)),
-            Method::Fixed(_) | Method::Lookahead { .. } => None,
+            Method::Lookahead { c } => Some(Box::new(LookaheadMap::new(self.preview_maps(method)?.clone(), c, self.selector, PreviewConfig::default()).map_err(config)?)),
+            Method::Fixed(_) => None,
         })
     }
 

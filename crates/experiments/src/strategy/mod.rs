@@ -22,7 +22,7 @@ pub use course::{course_end, Course, SpeedPlan, SpeedStep, COURSE_SPEEDS};
 pub use journal::RunJournal;
 pub use maps::{wang_map, StrategyMaps};
 pub use method::{Method, UnknownMethod};
-pub use preview::{ahead_of_scan, PreviewConfig, View};
+pub use preview::SCAN_PERIOD;
 pub use run::{run_course, run_course_observed};
 pub use seeds::{evaluation_family, SeedSet, EVALUATION_FAMILY_COURSES, EVALUATION_FAMILY_RUNS, EVALUATION_SEED, EVALUATION_SEEDS};
 pub use statistics::{comparison_statistics, BaselineComparison, ComparisonStatistics, Estimate, MethodStatistics, RESAMPLES};

@@ -2,13 +2,13 @@
 //! commands, and what the run did (success, keeping pace, CoT, STB, switches, time in transitions).
 
 use nalgebra::{UnitQuaternion, Vector3};
-use quadgait_gait_core::{GaitId, GaitSelector, PreviewMaps, TerrainClass};
+use quadgait_gait_core::{GaitId, TerrainClass};
 use quadgait_runtime::PolicyInput;
 use quadgait_harness::{GroundEstimator, StateSource, TrialConfig, TrialRun};
 use quadgait_metrics::tracks_speed;
 use quadgait_model::{GroundPlane, RobotModel, Terrain};
 
-use super::preview::{Lookahead, PreviewConfig};
+use super::preview::StudyScanner;
 use super::{CourseConfig, CourseOutcome, CourseSample, Method, SpeedPlan, StrategyMaps, TerrainSensing};
 use crate::error::ExperimentError;
 
@@ -28,27 +28,21 @@ impl GroundSensor {
         GroundSensor { own, class, incline: 0.0 }
     }
 
-    /// The class and the incline (rad, positive uphill) after this tick.
-    fn update(&mut self, run: &TrialRun, dt: f64) -> (TerrainClass, f64) {
+    /// The class after this tick.
+    fn update(&mut self, run: &TrialRun, dt: f64) -> TerrainClass {
         let plane = match (&mut self.own, run.ground_estimate()) {
             (_, Some(plane)) => *plane,
             (Some(own), None) => {
                 let tel = run.controller().telemetry();
                 *own.update(&tel.feet, &tel.contacts.map(|c| c.is_stance()), dt)
             }
-            (None, None) => return (self.class, self.incline),
+            (None, None) => return self.class,
         };
         let yaw = run.measured().roll_pitch_yaw().2;
         self.incline = plane.incline_along(yaw);
         self.class = self.class.with_hysteresis(self.incline);
-        (self.class, self.incline)
+        self.class
     }
-}
-
-/// Where the lookahead strategy looks its cell up: the maps of the views of the ground ahead with the
-/// run's look ahead.
-enum Chooser<'a> {
-    Preview(&'a PreviewMaps, Box<Lookahead>),
 }
 
 /// The time (s) a robot exactly at the command takes from x = 0 to `end` under `plan` (`drawn` on a
@@ -90,81 +84,59 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
     // The robot's own view of where it is: the estimator's pose on estimated state (with its drift),
     // the truth on ground-truth state.
     let estimated = config.state == StateSource::Estimated;
-    // The methods but lookahead are the runtime's gait policies: the robot's own software picks the
-    // gait as it walks. Lookahead picks here, through a selector from the maps of the views of the
-    // ground ahead and the height scan of the true terrain (the runtime has no scanner yet).
-    let selector = |c: f64| GaitSelector::new(maps.selector, c).map_err(|e| ExperimentError::config("selector", e.to_string()));
-    let mut adaptive = match method {
-        Method::Lookahead { c } => Some((selector(c)?, Chooser::Preview(maps.preview_maps(method)?, Box::new(Lookahead::new(PreviewConfig::default(), config.seed)?)))),
+    // Every method is a runtime gait policy (or a fixed gait): the robot's own software picks the
+    // gait as it walks. Lookahead reads height scans of the true terrain, placed by the robot's own
+    // pose, which the study's scanner hands the runtime as they come.
+    let mut scanner = match method {
+        Method::Lookahead { .. } => Some(StudyScanner::new(quadgait_harness::ScanConfig::default(), config.seed)?),
         _ => None,
-    };
-    // `pose`: the true base pose (where the scanner's rays start); `own`: the robot's own (`None`: the
-    // true one), which places what the scan sees and measures the distance left to the goal.
-    // The gait at the start (the window opens after the transitions to it): the runtime policy's
-    // first pick on the ground at the start, or the study's own.
-    let mut start_policy = maps.gait_policy(method)?;
-    let mut pick = |t: f64, class: TerrainClass, incline: f64, speed: f64, pose: (&Vector3<f64>, &UnitQuaternion<f64>), own: Option<(&Vector3<f64>, &UnitQuaternion<f64>)>, moving: f64| -> Result<GaitId, ExperimentError> {
-        if let Some(policy) = start_policy.as_mut() {
-            let ground = GroundPlane { incline, ..GroundPlane::LEVEL };
-            let input = PolicyInput { time: t, walking: 0.0, speed, ground: &ground, yaw: 0.0 };
-            let picked = policy.pick(&input).map_err(|e| ExperimentError::MapLookup { terrain: class, c: method.strategy_c().unwrap_or(0.5), speed, reason: e.to_string() })?;
-            return Ok(picked.unwrap_or(GaitId::Trot));
-        }
-        match &mut adaptive {
-            Some((selector, chooser)) => {
-                let (deg, c) = (incline.to_degrees(), selector.c());
-                let err = |e: quadgait_gait_core::MapError| ExperimentError::MapLookup { terrain: class, c, speed, reason: format!("incline {deg:.1}°: {e}") };
-                let step = match chooser {
-                    Chooser::Preview(layers, look) => {
-                        look.scan(&terrain, pose, own, t, speed, end - own.unwrap_or(pose).0.x);
-                        let look: &Lookahead = look;
-                        // The view from the row the selector holds decides whether a change can still be
-                        // made before the corner (the row rarely moves in the update that asks), at the
-                        // speed the robot is walking (it ramps to the command).
-                        let held = selector.incline_index().unwrap_or_else(|| layers.blind().nearest_incline_index(deg));
-                        let near = look.too_near(&look.view(deg, layers.blind(), held), moving);
-                        selector.update_previewed(layers, &|row| look.view(deg, layers.blind(), row).ahead, near, t, deg, speed)
-                    }
-                };
-                Ok(step.map_err(err)?.gait)
-            }
-            None => maps.select(method, class, speed),
-        }
     };
     // The robot spawned standing; its gait, taken at the stand's end, chosen from its view of the start.
     let mut trial = TrialConfig::new(GaitId::Trot, start_speed, course.terrain).with_actuators(config.actuators).with_state(config.state);
     trial.seed = config.seed;
     trial.settle_time = 0.0;
     let mut run = TrialRun::with_policy(model, trial.clone(), maps.gait_policy(method)?)?;
-    let runtime_picks = run.runtime_state().policy().is_some();
     // The terrain class from the stance feet on ground-truth state: the runtime's policy reads the
     // estimator's plane (on estimated state it does anyway).
     if config.sensing == TerrainSensing::StanceFeet && !estimated {
         run.gaits_on_estimated_ground();
     }
-    let (first_gait, start_class) = if estimated {
-        // The estimator's ground under the feet and its pose (at the start, the spawn pose).
+    // The gait at the start (the window opens after the transitions to it): the first pick of a copy
+    // of the runtime's policy on its view of the start, or the fixed gait.
+    // `truth`: where the scanner's rays start; `own`: the robot's own pose (`None`: the true one),
+    // which places what the scan sees and measures the distance left to the goal.
+    let (start_incline, truth, own) = if estimated {
+        // The estimator's ground under the feet and its pose (at the start, the spawn pose). (The
+        // estimator starts at the first period: before it, the plane through the spawned feet is the
+        // terrain's under them.)
         let own = *run.measured();
-        // (The estimator starts at the first period: before it, the plane through the spawned feet is
-        // the terrain's under them.)
-        let start_incline = run.ground_estimate().map_or_else(|| terrain.slope_angle(0.0, 0.0), |g| g.incline_along(own.roll_pitch_yaw().2));
-        let start_class = TerrainClass::of_incline(start_incline);
+        let incline = run.ground_estimate().map_or_else(|| terrain.slope_angle(0.0, 0.0), |g| g.incline_along(own.roll_pitch_yaw().2));
         let truth = *run.sim().state();
-        (pick(0.0, start_class, start_incline, start_speed, (&truth.base_position, &truth.base_orientation), Some((&own.base_position, &own.base_orientation)), 0.0)?, start_class)
+        (incline, (truth.base_position, truth.base_orientation), Some((own.base_position, own.base_orientation)))
     } else {
         // The true ground at x = 0, the first view from the nominal stand pose (0.3 m over x = 0).
-        let start_incline = terrain.slope_angle(0.0, 0.0);
-        let start_class = TerrainClass::of_incline(start_incline);
-        let start_pose = (Vector3::new(0.0, 0.0, terrain.height(0.0, 0.0) + 0.3), UnitQuaternion::identity());
-        (pick(0.0, start_class, start_incline, start_speed, (&start_pose.0, &start_pose.1), None, 0.0)?, start_class)
+        (terrain.slope_angle(0.0, 0.0), (Vector3::new(0.0, 0.0, terrain.height(0.0, 0.0) + 0.3), UnitQuaternion::identity()), None)
+    };
+    let start_class = TerrainClass::of_incline(start_incline);
+    let first_gait = match (run.runtime_state().policy().map(|p| p.clone_box()), method) {
+        (Some(mut policy), _) => {
+            let own_ref = own.as_ref().map(|(p, q)| (p, q));
+            if let Some(scan) = scanner.as_mut().and_then(|s| s.scan(&terrain, (&truth.0, &truth.1), own_ref, 0.0, end - own_ref.map_or(truth.0.x, |o| o.0.x))) {
+                policy.see(scan, start_speed);
+            }
+            let ground = GroundPlane { incline: start_incline, ..GroundPlane::LEVEL };
+            let input = PolicyInput { time: 0.0, walking: 0.0, speed: start_speed, ground: &ground, yaw: 0.0, moving: 0.0 };
+            let picked = policy.pick(&input).map_err(|e| ExperimentError::MapLookup { terrain: start_class, c: method.strategy_c().unwrap_or(0.5), speed: start_speed, reason: e.to_string() })?;
+            picked.unwrap_or(GaitId::Trot)
+        }
+        (None, Method::Fixed(g)) => g,
+        (None, _) => return Err(ExperimentError::config("method", format!("{method} has no gait policy"))),
     };
     trial.gait = first_gait;
     run.set_trial_gait(first_gait);
     let timeout = trial.window_start() + 2.0 * nominal_time(&course.speeds, end, config.speed) + 5.0;
     trial.duration = timeout;
     run.config.duration = timeout;
-    let mut requested: GaitId = first_gait;
-    let mut switches = 0usize;
     let mut sensor = GroundSensor::new(&run, start_class);
     let mut samples = Vec::new();
     let (mut ticks, mut command, mut transition_time, mut reference, mut walked_from) = (0u64, start_speed, 0.0, 0.0, None::<(f64, f64)>);
@@ -192,11 +164,9 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
         if s.time > timeout {
             break;
         }
-        let (class, incline) = match config.sensing {
-            TerrainSensing::GroundTruth => {
-                let incline = run.sim().terrain().slope_angle(s.base_position.x, s.base_position.y);
-                (TerrainClass::of_incline(incline), incline)
-            }
+        // The class of the ground under the robot, for the samples.
+        let class = match config.sensing {
+            TerrainSensing::GroundTruth => TerrainClass::of_incline(run.sim().terrain().slope_angle(s.base_position.x, s.base_position.y)),
             TerrainSensing::StanceFeet => sensor.update(&run, dt),
         };
         // The speed profile by the distance the robot's own state says it walked.
@@ -206,18 +176,12 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
             run.set_forward_speed(want_command)?;
             command = want_command;
         }
-        if method.switches() && !runtime_picks && s.time > trial.stand_time {
-            // The gait for the speed commanded (the controller ramps to it).
-            // The forward speed the robot's own state gives (the estimator's on estimated state).
+        if let Some(scanner) = scanner.as_mut() {
             let measured = run.measured();
-            let yaw = measured.roll_pitch_yaw().2;
-            let moving = measured.base_linear_velocity.x * yaw.cos() + measured.base_linear_velocity.y * yaw.sin();
             let own = estimated.then_some((&measured.base_position, &measured.base_orientation));
-            let want = pick(s.time, class, incline, command, (&s.base_position, &s.base_orientation), own, moving)?;
-            if want != requested {
-                run.request_gait(want);
-                requested = want;
-                switches += 1;
+            let goal = end - own.map_or(s.base_position.x, |o| o.0.x);
+            if let Some(scan) = scanner.scan(&terrain, (&s.base_position, &s.base_orientation), own, s.time, goal) {
+                run.see_ahead(scan);
             }
         }
         if ticks.is_multiple_of(20) {
@@ -236,10 +200,8 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
     });
     let success = fall_reason.is_none();
     let m = run.meter_metrics(!success);
-    let counts = run.runtime_state().policy().and_then(|p| p.selector_counts()).or_else(|| adaptive.as_ref().map(|(selector, _)| selector.counts())).unwrap_or_default();
-    if runtime_picks {
-        switches = run.runtime_state().strategy_switches() as usize;
-    }
+    let counts = run.runtime_state().policy().and_then(|p| p.selector_counts()).unwrap_or_default();
+    let switches = run.runtime_state().strategy_switches() as usize;
     Ok(CourseOutcome {
         method,
         course: course.terrain,

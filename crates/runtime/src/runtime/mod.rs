@@ -19,6 +19,7 @@ use quadgait_model::{home_pose, Ground, GroundPlane, RobotModel, RobotState, JOI
 use crate::command::{Action, CommandRefused, DriveCommand, Motion};
 use crate::frame::SensorFrame;
 use crate::safety::{damping, joint_pd, Fault, SafetyLimits};
+use crate::lookahead::HeightScan;
 use crate::policy::{GaitPolicy, GaitSequence, PolicyInput};
 
 mod config;
@@ -177,6 +178,16 @@ impl Runtime {
     /// takes it, `interval` seconds after the one before, so that every sample is integrated once.
     pub fn absorb(&self, state: &mut RuntimeState, frame: &SensorFrame, interval: f64) {
         Period { rt: self, st: state }.absorb(frame, interval);
+    }
+
+    /// A height scan of the ground ahead, as it comes (a scanner runs at its own rate), to the gait
+    /// policy of `state` (the policies that look ahead keep their view of it until the next).
+    pub fn see_ahead(&self, state: &mut RuntimeState, scan: &HeightScan) {
+        let forward = if state.s.phase == Phase::Stopping { 0.0 } else { state.s.motion.forward };
+        let speed = forward.max(state.controller.speed_command());
+        if let Some(policy) = state.policy.as_mut() {
+            policy.see(scan, speed);
+        }
     }
 
     /// One period of `state`: `frame` (arrived `age` seconds ago), `dt` the measured period (s),
@@ -543,7 +554,9 @@ impl Period<'_> {
         let ground = given.unwrap_or(&plane);
         self.st.s.measured = Some(measured);
         self.update_height_command();
-        self.transitions(&plane, measured.base_orientation.euler_angles().2);
+        let yaw = measured.base_orientation.euler_angles().2;
+        let moving = measured.base_linear_velocity.x * yaw.cos() + measured.base_linear_velocity.y * yaw.sin();
+        self.transitions(&plane, yaw, moving);
         match self.st.controller.tick_motors_with(&measured, ground, mpc) {
             Ok(commands) => {
                 self.st.s.cmd = commands;
@@ -584,7 +597,7 @@ impl Period<'_> {
     }
 
     /// Balance → walk → stopping → lie down, and the motion and gait handed to the controller.
-    fn transitions(&mut self, ground: &quadgait_model::GroundPlane, yaw: f64) {
+    fn transitions(&mut self, ground: &quadgait_model::GroundPlane, yaw: f64, moving: f64) {
         let in_phase = self.st.s.time - self.st.s.phase_start;
         match self.st.s.phase {
             Phase::Balance if self.st.s.stop_requested => {
@@ -614,7 +627,7 @@ impl Period<'_> {
             let forward = if self.st.s.phase == Phase::Stopping { 0.0 } else { self.st.s.motion.forward };
             let (lateral, yaw_rate) = if self.st.s.phase == Phase::Stopping { (0.0, 0.0) } else { (self.st.s.motion.lateral, self.st.s.motion.yaw_rate) };
             self.st.controller.set_command(Command { forward_speed: forward, lateral_speed: lateral, yaw_rate, body_height: self.st.s.height_command });
-            let input = PolicyInput { time: self.st.s.time, walking: self.st.s.time - self.st.s.walk_start, speed: forward.max(self.st.controller.speed_command()), ground, yaw };
+            let input = PolicyInput { time: self.st.s.time, walking: self.st.s.time - self.st.s.walk_start, speed: forward.max(self.st.controller.speed_command()), ground, yaw, moving };
             let chosen = match self.st.policy.as_mut().map(|p| p.pick(&input)) {
                 Some(Ok(g)) => g,
                 Some(Err(e)) => {
