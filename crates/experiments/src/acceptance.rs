@@ -67,6 +67,8 @@ pub struct Cell {
     pub actuators: Actuators,
     /// Where the controller's state came from.
     pub state: quadgait_harness::StateSource,
+    /// The runtime's behaviour.
+    pub behaviour: quadgait_harness::Behaviour,
     /// Largest |q̇| over the seeds' windows of the hip, thigh and knee joints (any leg, rad/s).
     pub joint_speed_peak: [f64; 3],
     /// Mean share of joint-ticks on the torque–speed envelope (or the effort limit).
@@ -96,11 +98,13 @@ pub struct MatrixPlan {
     pub actuators: ActuatorConfig,
     /// Where the controller's state comes from (estimated, or the simulator's ground truth).
     pub state: quadgait_harness::StateSource,
+    /// The runtime's behaviour (the studies' own, or the daemon's).
+    pub behaviour: quadgait_harness::Behaviour,
 }
 
 /// Runs every (gait, speed, terrain) of `gaits` × [`swept_speeds`] × `terrains` as `plan` says.
 pub fn run_matrix(model: &RobotModel, gaits: &[GaitId], terrains: &[TerrainSpec], plan: &MatrixPlan) -> Result<Vec<Cell>, ExperimentError> {
-    let MatrixPlan { seeds, duration, jobs, required_only, actuators, state } = *plan;
+    let MatrixPlan { seeds, duration, jobs, required_only, actuators, state, behaviour } = *plan;
     let mut cells = Vec::new();
     for terrain in terrains {
         for &gait in gaits {
@@ -124,6 +128,7 @@ pub fn run_matrix(model: &RobotModel, gaits: &[GaitId], terrains: &[TerrainSpec]
                 config.seed = seed;
                 config.sim.actuators = actuators;
                 config.state = state;
+                config.behaviour = behaviour;
                 run_trial(model, config)
             })
             .collect()
@@ -141,6 +146,7 @@ pub fn run_matrix(model: &RobotModel, gaits: &[GaitId], terrains: &[TerrainSpec]
             first_failure: None,
             actuators: actuators.kind,
             state,
+            behaviour,
             joint_speed_peak: [0.0; 3],
             envelope_share: 0.0,
             joint_speed_p99: [0.0; 3],
@@ -189,7 +195,7 @@ pub fn markdown(cells: &[Cell], seeds: u64, duration: f64) -> String {
     let speeds = swept_speeds();
     let mut out = String::new();
     if let Some(c) = cells.first() {
-        out.push_str(&format!("Actuators: **{}** (docs/actuators.md). State: **{}** (docs/estimation.md).\n", c.actuators, c.state));
+        out.push_str(&format!("Actuators: **{}** (docs/actuators.md). State: **{}** (docs/estimation.md). Behaviour: **{}** (docs/decisions/runtime-behaviour.md).\n", c.actuators, c.state, c.behaviour));
     }
     let mut terrains: Vec<TerrainSpec> = Vec::new();
     for c in cells {

@@ -27,6 +27,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+mod behaviour;
 mod closed_loop;
 mod error;
 mod estimated;
@@ -55,4 +56,5 @@ pub use terrain_scan::{ScanConfig, TerrainScanner};
 pub use timeseries::{TimeseriesCollector, TrialTimeseries};
 /// The actuator worlds and their settings (from the simulator), so that studies can choose one.
 pub use quadgait_sim_rapier::{ActuatorConfig, Actuators};
+pub use behaviour::Behaviour;
 pub use trial::{forward_speed, run_trial, study_runtime, Perturbations, Push, TrialConfig, TrialOutcome, TrialRun};

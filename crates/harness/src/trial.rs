@@ -13,6 +13,7 @@ use quadgait_runtime::{CommandLimits, DriveCommand, GaitPolicy, HeightBySpeed, M
 use quadgait_sim_rapier::{ActuatorConfig, Actuators, SimConfig, SimError, Simulator};
 use serde::Serialize;
 
+use crate::behaviour::Behaviour;
 use crate::closed_loop::ClosedLoop;
 use crate::error::TrialError;
 use crate::estimated::{EstimationErrors, EstimationReferee, FaultySensors, Faults, LateContactFault, StateSource};
@@ -91,6 +92,8 @@ pub struct TrialConfig {
     pub start_gait: GaitId,
     /// A shove of the base during the trial, if any.
     pub push: Option<Push>,
+    /// The runtime's behaviour: the studies' own, or the daemon's.
+    pub behaviour: Behaviour,
 }
 
 /// A shove of the base: an impulse at its centre of mass at one instant.
@@ -125,6 +128,7 @@ impl TrialConfig {
             perturbations: Perturbations::default(),
             start_gait: GaitId::Trot,
             push: None,
+            behaviour: Behaviour::Study,
         }
     }
 
@@ -141,10 +145,12 @@ impl TrialConfig {
     }
 
     /// Time at which the evaluation window opens (s): after the stand, the speed ramp or the transitions
-    /// from the start gait (whichever is longer), and the settling time.
+    /// from the start gait (whichever is longer; a walk the daemon's behaviour steps in the start gait
+    /// first begins its transitions after that), and the settling time.
     pub fn window_start(&self) -> f64 {
         let ramp = self.speed.abs() / self.controller.max_acceleration;
-        let transitions = quadgait_gait_core::ActionPlan::between(self.start_gait, self.gait).len() as f64 * self.controller.transition_duration;
+        let delay = if self.gait == GaitId::Walk { self.behaviour.walk_delay() } else { 0.0 };
+        let transitions = delay + quadgait_gait_core::ActionPlan::between(self.start_gait, self.gait).len() as f64 * self.controller.transition_duration;
         self.stand_time + ramp.max(transitions) + self.settle_time
     }
 
@@ -295,6 +301,7 @@ pub fn study_runtime(config: &TrialConfig) -> RuntimeConfig {
     runtime.controller = config.controller;
     runtime.estimator = config.estimator;
     runtime.foot_force_trust = config.sensors.foot_forces.then_some([config.sensors.contact_force_low, config.sensors.contact_force_high]);
+    config.behaviour.apply(&mut runtime);
     runtime
 }
 

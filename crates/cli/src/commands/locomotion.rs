@@ -6,7 +6,7 @@ use clap::Args;
 use quadgait_experiments::acceptance;
 use quadgait_experiments::transition::{run_transition_observed, TransitionConfig};
 use quadgait_gait_core::GaitId;
-use quadgait_harness::{ActuatorConfig, Actuators, StateSource, TrialConfig, TrialRun};
+use quadgait_harness::{ActuatorConfig, Actuators, Behaviour, StateSource, TrialConfig, TrialRun};
 use quadgait_model::{RobotModel, TerrainSpec};
 use quadgait_record::{LiveServer, Pacer, Recorder, RecorderOptions};
 
@@ -278,6 +278,11 @@ pub struct MatrixArgs {
     /// and terrain); docs/estimation.md.
     #[arg(long, default_value = "estimated")]
     state: StateSource,
+    /// The runtime's behaviour: study (the studies' own) or daemon (the daemon's: standing over the
+    /// feet, the body's height by speed, a walk begun as a trot, the swing PD on the motors);
+    /// docs/decisions/runtime-behaviour.md.
+    #[arg(long, default_value = "study")]
+    behaviour: Behaviour,
     /// Print the cells as JSON.
     #[arg(long)]
     json: bool,
@@ -294,7 +299,7 @@ pub fn matrix(args: &MatrixArgs) -> Result<(), CliError> {
         super::check_output_file("--out", path)?;
     }
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let cells = acceptance::run_matrix(&RobotModel::go2(), &GaitId::ALL, &acceptance::MATRIX_TERRAINS, &acceptance::MatrixPlan { seeds: args.seeds, duration: args.duration, jobs, required_only: !args.all, actuators: ActuatorConfig::of(args.actuators), state: args.state })
+    let cells = acceptance::run_matrix(&RobotModel::go2(), &GaitId::ALL, &acceptance::MATRIX_TERRAINS, &acceptance::MatrixPlan { seeds: args.seeds, duration: args.duration, jobs, required_only: !args.all, actuators: ActuatorConfig::of(args.actuators), state: args.state, behaviour: args.behaviour })
         .map_err(experiment_error)?;
     let text = acceptance::markdown(&cells, args.seeds, args.duration);
     if let Some(path) = &args.out {
@@ -306,7 +311,7 @@ pub fn matrix(args: &MatrixArgs) -> Result<(), CliError> {
     outln!("{text}");
     let required: Vec<_> = cells.iter().filter(|c| c.required).collect();
     let full = required.iter().filter(|c| c.successes == c.trials).count();
-    outln!("actuators: {}; state: {}", args.actuators, args.state);
+    outln!("actuators: {}; state: {}; behaviour: {}", args.actuators, args.state, args.behaviour);
     outln!("required cells with every trial successful: {full} of {}", required.len());
     for c in required.iter().filter(|c| c.successes < c.trials) {
         outln!("  {} {:.1} m/s on {}: {}/{} ({})", c.gait, c.speed, c.terrain, c.successes, c.trials, c.first_failure.as_deref().unwrap_or(""));

@@ -169,8 +169,6 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
     let mut runtime = RuntimeConfig::at_loop_hz(args.loop_hz);
     runtime.start = Motion { forward: args.speed.unwrap_or(0.0), lateral: args.lateral, yaw_rate: args.yaw_rate, gait: args.gait.or(if args.strategy.is_some() { None } else { Some(GaitId::Trot) }) };
     runtime.walk_at_start = args.speed.is_some();
-    // Refused before anything joins a network.
-    runtime.limits.check(&quadgait_runtime::DriveCommand { forward: Some(runtime.start.forward), lateral: Some(runtime.start.lateral), yaw_rate: Some(runtime.start.yaw_rate), gait: None }).map_err(|e| CliError::Input(format!("--speed/--lateral/--yaw-rate: {e}")))?;
     runtime.walk_duration = args.duration;
     if !(args.rest.is_finite() && args.rest >= 0.0) {
         return Err(input(format!("--rest: {} s is not a non-negative time", args.rest)));
@@ -186,6 +184,9 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
         }
         runtime.body_height = quadgait_runtime::HeightBySpeed::fixed(h);
     }
+    // Refused before anything joins a network: the settings and the rules between them (the start
+    // command within the command limits, the sequence) are the runtime's to check.
+    runtime.validate().map_err(|e| input(format!("the runtime's settings: {e}")))?;
     let strategy = match &args.strategy {
         Some(path) => Some(gait_policy(path, args.method)?),
         None => None,

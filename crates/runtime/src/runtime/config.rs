@@ -4,7 +4,8 @@ use quadgait_control::{ControllerConfig, SwingConfig, SwingLaw};
 use quadgait_estimation::EstimatorConfig;
 use quadgait_gait_core::GaitId;
 
-use crate::command::{CommandLimits, Motion};
+use crate::command::{CommandLimits, DriveCommand, Motion};
+use crate::policy::GaitSequence;
 
 /// How the robot stands up, walks and stops.
 #[derive(Clone, Debug)]
@@ -69,6 +70,42 @@ pub struct RuntimeConfig {
 }
 
 impl RuntimeConfig {
+    /// Checks every setting and the rules between them (the start command within the command
+    /// limits, a scripted sequence's times, the controller's and estimator's settings at this
+    /// period); the error names the field, as `field: reason`.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = |field: &str, v: f64| if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("{field}: {v} is not a finite positive number")) };
+        let non_negative = |field: &str, v: f64| if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(format!("{field}: {v} is not a finite non-negative number")) };
+        positive("period", self.period)?;
+        for (field, v) in [("stand_up_time", self.stand_up_time), ("settle_time", self.settle_time), ("balance_time", self.balance_time), ("rest_time", self.rest_time), ("walk_after", self.walk_after), ("damping_kd", self.damping_kd), ("joint_margin", self.joint_margin)] {
+            non_negative(field, v)?;
+        }
+        positive("lie_down_time", self.lie_down_time)?;
+        positive("stand_gains.kp", self.stand_gains[0])?;
+        non_negative("stand_gains.kd", self.stand_gains[1])?;
+        positive("state_timeout", self.state_timeout)?;
+        if !(self.max_tilt_deg.is_finite() && self.max_tilt_deg > 0.0 && self.max_tilt_deg <= 90.0) {
+            return Err(format!("max_tilt_deg: {} is not in (0, 90] deg", self.max_tilt_deg));
+        }
+        if let Some(d) = self.walk_duration {
+            positive("walk_duration", d)?;
+        }
+        if let Some([low, high]) = self.foot_force_trust
+            && !(low.is_finite() && high.is_finite() && 0.0 <= low && low < high)
+        {
+            return Err(format!("foot_force_trust: [{low}, {high}] is not 0 <= low < high"));
+        }
+        self.body_height.validate().map_err(|e| format!("body_height.{e}"))?;
+        let start = DriveCommand { forward: Some(self.start.forward), lateral: Some(self.start.lateral), yaw_rate: Some(self.start.yaw_rate), gait: None };
+        self.limits.check(&start).map_err(|e| format!("start.{e}"))?;
+        if !self.sequence.is_empty() {
+            GaitSequence::new(self.sequence.clone())?;
+        }
+        self.controller_settings().validate().map_err(|e| format!("controller.{}: {}", e.field, e.reason))?;
+        self.estimator.validate().map_err(|e| e.to_string())?;
+        Ok(())
+    }
+
     /// The controller's settings as the runtime runs them: its `dt` is the period.
     pub fn controller_settings(&self) -> ControllerConfig {
         ControllerConfig { dt: self.period, ..self.controller }
@@ -133,6 +170,20 @@ impl HeightBySpeed {
     /// calf passed its stop in a 0.5 m/s trot; at 0.31 m a 1.0 m/s trot sinks, at 0.34 m it holds.
     pub const GO2: HeightBySpeed = HeightBySpeed { slow: [0.5, 0.31], fast: [1.0, 0.34] };
 
+    /// Checks that the speeds are finite, non-negative and in order and the heights finite and
+    /// positive; the error names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.slow[0].is_finite() && self.fast[0].is_finite() && 0.0 <= self.slow[0] && self.slow[0] <= self.fast[0]) {
+            return Err(format!("slow, fast: speeds {} and {} m/s are not 0 <= slow <= fast", self.slow[0], self.fast[0]));
+        }
+        for (field, h) in [("slow", self.slow[1]), ("fast", self.fast[1])] {
+            if !(h.is_finite() && h > 0.0) {
+                return Err(format!("{field}: height {h} m is not a finite positive number"));
+            }
+        }
+        Ok(())
+    }
+
     /// One height at every speed.
     pub const fn fixed(height: f64) -> HeightBySpeed {
         HeightBySpeed { slow: [0.0, height], fast: [0.0, height] }
@@ -154,6 +205,29 @@ impl HeightBySpeed {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_bad_setting_or_a_rule_between_settings_is_refused_naming_the_field() {
+        assert_eq!(RuntimeConfig::at_loop_hz(500.0).validate(), Ok(()));
+        let refused = |edit: &dyn Fn(&mut RuntimeConfig), field: &str| {
+            let mut c = RuntimeConfig::at_loop_hz(500.0);
+            edit(&mut c);
+            let e = c.validate().expect_err(field);
+            assert!(e.starts_with(field), "{field}: {e}");
+        };
+        refused(&|c| c.start.forward = 3.5, "start.forward: 3.5 m/s is outside [0, 2.7]");
+        refused(&|c| c.start.yaw_rate = f64::NAN, "start.yaw_rate");
+        refused(&|c| c.walk_after = -1.0, "walk_after");
+        refused(&|c| c.period = 0.0, "period");
+        refused(&|c| c.max_tilt_deg = 120.0, "max_tilt_deg");
+        refused(&|c| c.foot_force_trust = Some([30.0, 10.0]), "foot_force_trust");
+        refused(&|c| c.body_height = HeightBySpeed { slow: [1.0, 0.31], fast: [0.5, 0.34] }, "body_height.slow, fast");
+        refused(&|c| c.body_height = HeightBySpeed::fixed(-0.3), "body_height.slow: height -0.3 m");
+        refused(&|c| c.sequence = vec![(2.0, GaitId::Trot), (1.0, GaitId::Walk)], "sequence");
+        // The controller's MPC step must be a whole number of the runtime's periods.
+        refused(&|c| c.period = 0.0045, "controller.mpc.dt");
+        refused(&|c| c.estimator.position_noise = -1.0, "estimator.position_noise");
+    }
 
     #[test]
     fn the_body_height_follows_the_speed_between_its_two_points() {

@@ -140,18 +140,11 @@ fn smoothstep(s: f64) -> f64 {
 }
 
 impl Runtime {
-    /// The runtime of `model` with `config`, every setting checked: the start command within the
-    /// command limits, the controller's and estimator's settings, the scripted sequence.
+    /// The runtime of `model` with `config`, every setting checked ([`RuntimeConfig::validate`], and
+    /// the controller's model of this robot).
     pub fn new(model: &RobotModel, config: RuntimeConfig) -> Result<Runtime, String> {
-        config.limits.check(&DriveCommand { forward: Some(config.start.forward), lateral: Some(config.start.lateral), yaw_rate: Some(config.start.yaw_rate), gait: None }).map_err(|e| format!("start command {e}"))?;
-        if !(config.walk_after.is_finite() && config.walk_after >= 0.0) {
-            return Err(format!("walk_after: {} s is not a finite non-negative time", config.walk_after));
-        }
-        if !config.sequence.is_empty() {
-            GaitSequence::new(config.sequence.clone()).map_err(|e| format!("sequence: {e}"))?;
-        }
-        ControllerModel::new(model, config.controller_settings()).map_err(|e| format!("controller: {e}"))?;
-        config.estimator.validate().map_err(|e| format!("estimator: {e}"))?;
+        config.validate()?;
+        ControllerModel::new(model, config.controller_settings()).map_err(|e| format!("controller.{}: {}", e.field, e.reason))?;
         let limits = SafetyLimits::new(model, config.joint_margin, config.max_tilt_deg.to_radians(), config.state_timeout);
         Ok(Runtime { config, model: model.clone(), limits })
     }
