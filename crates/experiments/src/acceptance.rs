@@ -195,7 +195,7 @@ pub fn markdown(cells: &[Cell], seeds: u64, duration: f64) -> String {
     let speeds = swept_speeds();
     let mut out = String::new();
     if let Some(c) = cells.first() {
-        out.push_str(&format!("Actuators: **{}** (docs/actuators.md). State: **{}** (docs/estimation.md). Behaviour: **{}** (docs/decisions/runtime-behaviour.md).\n", c.actuators, c.state, c.behaviour));
+        out.push_str(&format!("Actuators: **{}** (docs/actuators.md). State: **{}** (docs/estimation.md). Behaviour: **{}** (docs/decisions/0004-the-studies-keep-their-own-behaviour.md).\n", c.actuators, c.state, c.behaviour));
     }
     let mut terrains: Vec<TerrainSpec> = Vec::new();
     for c in cells {

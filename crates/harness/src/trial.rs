@@ -128,7 +128,7 @@ impl TrialConfig {
             perturbations: Perturbations::default(),
             start_gait: GaitId::Trot,
             push: None,
-            behaviour: Behaviour::Study,
+            behaviour: Behaviour::STUDY,
         }
     }
 

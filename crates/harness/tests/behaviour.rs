@@ -27,8 +27,8 @@ fn walk(behaviour: Behaviour) -> (Vec<(GaitId, f64)>, f64) {
 
 #[test]
 fn the_daemons_behaviour_begins_a_walk_as_a_trot_and_carries_the_body_lower() {
-    let (study, study_height) = walk(Behaviour::Study);
-    let (daemon, daemon_height) = walk(Behaviour::Daemon);
+    let (study, study_height) = walk(Behaviour::STUDY);
+    let (daemon, daemon_height) = walk(Behaviour::DAEMON);
     // The studies' own: the walk from the start (after the transition from the start gait).
     assert_eq!(study.iter().map(|g| g.0).collect::<Vec<_>>(), [GaitId::Walk], "{study:?}");
     assert!(study[0].1 < 1.0, "{study:?}");

@@ -278,9 +278,10 @@ pub struct MatrixArgs {
     /// and terrain); docs/estimation.md.
     #[arg(long, default_value = "estimated")]
     state: StateSource,
-    /// The runtime's behaviour: study (the studies' own) or daemon (the daemon's: standing over the
-    /// feet, the body's height by speed, a walk begun as a trot, the swing PD on the motors);
-    /// docs/decisions/runtime-behaviour.md.
+    /// The runtime's behaviour: study (the studies' own), daemon (the daemon's: standing over the
+    /// feet, the body's height by speed, a walk begun as a trot, the swing PD on the motors), or
+    /// study+ELEMENT[+ELEMENT...] with the elements over-feet, height-by-speed, walk-as-trot,
+    /// swing-on-motors; docs/decisions/0004-the-studies-keep-their-own-behaviour.md.
     #[arg(long, default_value = "study")]
     behaviour: Behaviour,
     /// Print the cells as JSON.
