@@ -23,7 +23,8 @@
 //! (its estimator, controller and gait policy; or, on ground-truth state, the simulator's state and
 //! terrain given instead of the estimate), its motor commands drive the next step. Observers
 //! (`FnMut(&TrialRun, bool)`) see every period, the last one flagged, for recordings and time series
-//! ([`TimeseriesCollector`]).
+//! ([`TimeseriesCollector`]). The runtime runs the studies' behaviour unless the trial's
+//! [`Behaviour`] asks for the daemon's, or some of its elements.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 

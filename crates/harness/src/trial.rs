@@ -234,6 +234,8 @@ pub struct TrialOutcome {
     pub actuators: Actuators,
     /// Where the controller's state came from.
     pub state: StateSource,
+    /// The runtime's behaviour (the studies', the daemon's, or some of its elements).
+    pub behaviour: Behaviour,
     /// How far the estimate was from the truth (estimated state only).
     pub estimation: Option<EstimationErrors>,
     /// Electrical CoT over the window, E_el / (m g Δs) (8 for a fall).
@@ -634,6 +636,7 @@ impl TrialRun {
             energy: metrics.energy,
             actuators: self.config.sim.actuators.kind,
             state: self.config.state,
+            behaviour: self.config.behaviour,
             estimation: self.estimation_errors(),
             cot_electrical: metrics.cot_electrical,
             motors: metrics.motors,

@@ -57,6 +57,11 @@ pub struct RunArgs {
     /// 0.02 m/s; standard deviations). On estimated state the simulated sensors have their own noise.
     #[arg(long)]
     noise: bool,
+    /// The runtime's behaviour: study (the studies' own), daemon (the daemon's), or
+    /// study+ELEMENT[+ELEMENT...] with the elements over-feet, height-by-speed, walk-as-trot,
+    /// swing-on-motors; docs/decisions/0004-the-studies-keep-their-own-behaviour.md.
+    #[arg(long, default_value = "study")]
+    behaviour: Behaviour,
     /// Record every channel to this MCAP file (open it in Foxglove; see the README).
     #[arg(long)]
     record: Option<PathBuf>,
@@ -100,6 +105,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     }
     config.sensor_delay = args.sensor_delay * 1e-3;
     config.state = args.state;
+    config.behaviour = args.behaviour;
     if args.noise {
         if args.state == StateSource::Estimated {
             return Err(CliError::Input("--noise: adds noise to the true state, so it needs --state ground-truth (the estimated state's simulated sensors have their own noise; docs/estimation.md)".into()));
