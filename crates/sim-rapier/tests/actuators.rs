@@ -160,6 +160,14 @@ fn a_free_joint_under_full_torque_reaches_and_never_exceeds_the_no_load_speed() 
     assert!((m.available_torque(1.0, between) - m.stall_torque() * (1.0 - between / m.no_load_speed)).abs() < 1e-12);
     assert_eq!(m.available_torque(1.0, 1.1 * m.no_load_speed), 0.0);
     assert_eq!(m.available_torque(-1.0, 1.1 * m.no_load_speed), m.peak_torque);
+    // A torque held at the envelope and sent as LowCmd's f32 is at the envelope, not limited; asked
+    // for beyond it, it is.
+    let at = m.available_torque(1.0, between);
+    let sent = f64::from((at * (1.0 + 1e-7)) as f32).max(f64::from(at as f32));
+    assert!(sent > at, "{sent} rounds above {at}");
+    assert_eq!(m.limit(sent, between), (sent.min(at), false), "{sent} against the envelope's {at}");
+    assert_eq!(m.limit(1.01 * at, between), (at, true));
+    assert_eq!(m.limit(-1.01 * m.peak_torque, 0.0), (-m.peak_torque, true));
 }
 
 /// The knee of the floating robot under a constant torque for 0.5 s: how far it moved.

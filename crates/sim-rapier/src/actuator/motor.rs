@@ -129,11 +129,14 @@ impl MotorParameters {
         voltage_limited.clamp(0.0, self.peak_torque)
     }
 
-    /// `tau` limited to the envelope at joint speed `qd`, and whether it was limited.
+    /// `tau` limited to the envelope at joint speed `qd`, and whether it was limited: asked for beyond
+    /// the envelope by more than a command's precision. (A torque a controller holds at the envelope
+    /// reaches the motor as LowCmd's f32, which rounds above it in about half the steps; that is at
+    /// the envelope, not beyond it.)
     pub fn limit(&self, tau: f64, qd: f64) -> (f64, bool) {
         let max = self.available_torque(tau.signum(), qd);
         if tau.abs() > max {
-            (max.copysign(tau), true)
+            (max.copysign(tau), tau.abs() > max * (1.0 + f64::from(f32::EPSILON)))
         } else {
             (tau, false)
         }
