@@ -22,10 +22,12 @@ mod lookahead;
 mod policy;
 mod runtime;
 mod safety;
+mod scan;
 
 pub use command::{Action, CommandLimits, CommandMessage, CommandRefused, DriveCommand, Motion};
 pub use frame::SensorFrame;
-pub use lookahead::{ahead_of_scan, HeightScan, LookaheadMap, PreviewConfig, View};
+pub use lookahead::{ahead_of_scan, LookaheadMap, PreviewConfig, View};
+pub use scan::HeightScan;
 pub use runtime::{GaitsWalked, HeightBySpeed, Perception, Phase, Runtime, RuntimeConfig, RuntimeSnapshot, RuntimeState, Telemetry, LIE_DOWN_HEIGHT};
 pub use safety::{damping, joint_pd, Fault, SafetyLimits, JOINT_NAMES};
 pub use policy::{AdaptiveMap, GaitPolicy, GaitSequence, PaperMap, PolicyError, PolicyInput, WangList};

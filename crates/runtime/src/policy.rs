@@ -11,7 +11,7 @@ use std::path::Path;
 use quadgait_gait_core::{GaitId, GaitMap, GaitSelector, InclineMap, SelectorConfig, SelectorCounts, TerrainClass};
 use quadgait_model::GroundPlane;
 
-use crate::lookahead::HeightScan;
+use crate::scan::HeightScan;
 
 /// What a gait policy sees in a period of walking.
 #[derive(Clone, Copy, Debug)]

@@ -19,7 +19,7 @@ use quadgait_model::{home_pose, Ground, GroundPlane, RobotModel, RobotState, JOI
 use crate::command::{Action, CommandRefused, DriveCommand, Motion};
 use crate::frame::SensorFrame;
 use crate::safety::{damping, joint_pd, Fault, SafetyLimits};
-use crate::lookahead::HeightScan;
+use crate::scan::HeightScan;
 use crate::policy::{GaitPolicy, GaitSequence, PolicyInput};
 
 mod config;
