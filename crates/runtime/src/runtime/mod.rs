@@ -40,6 +40,9 @@ pub const LIE_DOWN_HEIGHT: f64 = 0.22;
 pub struct Runtime {
     config: RuntimeConfig,
     model: RobotModel,
+    /// The controller's model of the robot at the runtime's period (each state's controller starts
+    /// from a copy).
+    controller: ControllerModel,
     limits: SafetyLimits,
 }
 
@@ -144,9 +147,9 @@ impl Runtime {
     /// the controller's model of this robot).
     pub fn new(model: &RobotModel, config: RuntimeConfig) -> Result<Runtime, String> {
         config.validate()?;
-        ControllerModel::new(model, config.controller_settings()).map_err(|e| format!("controller.{}: {}", e.field, e.reason))?;
+        let controller = ControllerModel::new(model, config.controller_settings()).map_err(|e| format!("controller.{}: {}", e.field, e.reason))?;
         let limits = SafetyLimits::new(model, config.joint_margin, config.max_tilt_deg.to_radians(), config.state_timeout);
-        Ok(Runtime { config, model: model.clone(), limits })
+        Ok(Runtime { config, model: model.clone(), controller, limits })
     }
 
     /// Its settings.
@@ -211,8 +214,7 @@ impl RuntimeState {
             (None, true) => None,
         };
         let gait = config.start_gait;
-        let model = ControllerModel::new(&runtime.model, config.controller_settings()).map_err(|e| format!("controller: {e}"))?;
-        let controller = LocomotionController::from_model(model, gait).map_err(|e| format!("controller: {e}"))?;
+        let controller = LocomotionController::from_model(runtime.controller.clone(), gait).map_err(|e| format!("controller: {e}"))?;
         // Built now, restarted where the robot stands at the take-over (the loop allocates nothing).
         let imu = ImuReading { orientation: nalgebra::UnitQuaternion::identity(), gyroscope: Vector3::zeros(), accelerometer: Vector3::new(0.0, 0.0, 9.81) };
         let placeholder = StartPose { position: Vector3::new(0.0, 0.0, 0.3), imu, joints: JointReading { q: home_pose(), qd: [0.0; JOINT_COUNT] } };
