@@ -166,7 +166,7 @@ fn load_map(text: &str) {
 }
 
 fn results_text() -> String {
-    let config = SweepConfig { speeds: vec![0.5, 1.5], gaits: vec![quadgait_gait_core::GaitId::Trot], terrains: vec![quadgait_model::TerrainSpec::Flat], repetitions: 1, duration: 2.0, seed: 0, actuators: quadgait_sim_rapier::Actuators::Go2, state: quadgait_experiments::StateSource::Estimated };
+    let config = SweepConfig { speeds: vec![0.5, 1.5], gaits: vec![quadgait_gait_core::GaitId::Trot], terrains: vec![quadgait_model::TerrainSpec::Flat], repetitions: 1, duration: 2.0, seed: 0, actuators: quadgait_sim_rapier::Actuators::Go2, state: quadgait_experiments::StateSource::Estimated, settings: Default::default() };
     let mut text = serde_json::to_string(&SweepHeader::new(&config)).unwrap() + "\n";
     for key in config.trials() {
         let row = SweepRow {

@@ -94,6 +94,25 @@ class TrialResult:
         return f"TrialResult({state}, mean_speed={s['mean_speed']:.3f} m/s, cot={s['cot']:.3f}, stb={s['stb']:.3f}, {len(self.timeseries['time'])} samples)"
 
 
+Settings = Optional[Dict[str, Any]]
+
+
+def _sections_json(**sections: Settings) -> Optional[str]:
+    """The keyword arguments' settings sections as JSON for the native layer (None: none given)."""
+    given = {name: table for name, table in sections.items() if table is not None}
+    for name, table in given.items():
+        if not isinstance(table, dict):
+            raise ConfigError(f"{name}: a dict of settings (docs/settings.md), not {type(table).__name__}")
+    return json.dumps(given, allow_nan=False) if given else None
+
+
+def _settings_text(config: Optional[PathLike], sections_json: Optional[str]) -> Optional[Dict[str, Any]]:
+    """The settings document of ``config`` and the keyword sections, resolved by the native layer."""
+    if config is None and sections_json is None:
+        return None
+    return json.loads(_native.resolve_settings(None if config is None else os.fspath(config), sections_json))
+
+
 def run_trial(
     gait: str = "trot",
     speed: float = 1.0,
@@ -105,6 +124,11 @@ def run_trial(
     sample_hz: Optional[float] = None,
     actuators: str = "go2",
     state: str = "estimated",
+    config: Optional[PathLike] = None,
+    controller: Settings = None,
+    estimator: Settings = None,
+    plant: Settings = None,
+    sensors: Settings = None,
 ) -> TrialResult:
     """Runs one trial: stand, ramp up to ``speed`` (m/s) in ``gait`` on ``terrain``, then ``duration``
     seconds of evaluation window.
@@ -120,10 +144,16 @@ def run_trial(
     summary's ``estimation`` holds the estimate's errors (velocity RMSE, position drift, height,
     attitude and incline errors). ``noise`` adds noise to the true state and needs ``"ground-truth"``.
 
+    Settings (docs/settings.md) as the command line's ``--config``: ``config`` is a TOML settings file;
+    ``controller``, ``estimator``, ``plant`` and ``sensors`` are dicts laid over it and over Rust's
+    defaults (e.g. ``controller={"mu": 0.5, "swing": {"laws": {"trot": "cartesian"}}}``); a field
+    left out keeps its default. The summary's ``settings`` holds what the trial ran with.
+
     Raises ValueError for bad arguments, FileExistsError if ``record`` exists, KeyboardInterrupt on
     Ctrl-C (a recording is then complete up to the interruption).
     """
-    summary, series = _native.run_trial(gait, float(speed), terrain, float(duration), _count("seed", seed), None if record is None else os.fspath(record), bool(noise), sample_hz, str(actuators), str(state))
+    sections = _sections_json(controller=controller, estimator=estimator, plant=plant, sensors=sensors)
+    summary, series = _native.run_trial(gait, float(speed), terrain, float(duration), _count("seed", seed), None if record is None else os.fspath(record), bool(noise), sample_hz, str(actuators), str(state), None if config is None else os.fspath(config), sections)
     return TrialResult(json.loads(summary), series)
 
 
@@ -136,6 +166,7 @@ def _sweep_config(
     seed: int,
     actuators: str = "go2",
     state: str = "estimated",
+    settings: Optional[Dict[str, Any]] = None,
 ) -> str:
     if actuators not in ("go2", "ideal"):
         raise ConfigError(f"actuators: '{actuators}' is neither go2 nor ideal")
@@ -148,6 +179,8 @@ def _sweep_config(
         config["gaits"] = [str(g) for g in ([gaits] if isinstance(gaits, str) else gaits)]
     if terrains is not None:
         config["terrains"] = [str(t) for t in ([terrains] if isinstance(terrains, str) else terrains)]
+    if settings:
+        config["settings"] = settings
     return json.dumps(config)
 
 
@@ -194,6 +227,11 @@ def sweep(
     resume: bool = False,
     actuators: str = "go2",
     state: str = "estimated",
+    config: Optional[PathLike] = None,
+    controller: Settings = None,
+    estimator: Settings = None,
+    plant: Settings = None,
+    sensors: Settings = None,
 ) -> "pandas.DataFrame":  # noqa: F821
     """Runs every gait at every speed on every terrain, ``reps`` times, and returns a pandas DataFrame
     with one row per trial, in a fixed order (terrain, gait, speed, rep).
@@ -213,9 +251,12 @@ def sweep(
     cot, stb, energy, cot_electrical, electrical_energy, joint_speed_peak (hip, thigh, knee),
     velocity_rmse (the velocity estimate's error, on estimated state), stride_cot_median, strides,
     sim_time, wall_time, mpc_failures, saturated_ticks. ``actuators``: ``"go2"`` (default) or
-    ``"ideal"``; ``state``: ``"estimated"`` (default) or ``"ground-truth"``.
+    ``"ideal"``; ``state``: ``"estimated"`` (default) or ``"ground-truth"``. ``config`` (a TOML settings
+    file) and the ``controller``, ``estimator``, ``plant`` and ``sensors`` dicts are laid over every
+    trial's defaults, as in :func:`run_trial`; a results file's header records them.
     """
-    config = _sweep_config(speeds, gaits, terrains, reps, duration, seed, actuators, state)
+    settings = _settings_text(config, _sections_json(controller=controller, estimator=estimator, plant=plant, sensors=sensors))
+    config = _sweep_config(speeds, gaits, terrains, reps, duration, seed, actuators, state, settings)
     if client is not None:
         if out is not None:
             raise ConfigError("out: a results folder is for local sweeps; with a Dask client the rows come back to you")
@@ -283,6 +324,12 @@ def strategy(
     state: str = "estimated",
     incline_map: Any = None,
     methods: Optional[Sequence[str]] = None,
+    config: Optional[PathLike] = None,
+    controller: Settings = None,
+    estimator: Settings = None,
+    plant: Settings = None,
+    sensors: Settings = None,
+    policy: Settings = None,
 ) -> "pandas.DataFrame":  # noqa: F821
     """A strategy comparison on ``course``, ``runs`` runs per method on the same seeded speeds and seeds.
 
@@ -304,6 +351,10 @@ def strategy(
     too near a corner in view; quadgait's strategies only, 0 for the others). ``.attrs["comparisons"]``: the strategy against each other method, run by run on J_e (wins,
     mean difference and its interval, sign test, significance); ``.attrs["speeds"]``, ``.attrs["runs"]``.
 
+    ``config`` (a TOML settings file) and the ``controller``, ``estimator``, ``plant`` and ``sensors``
+    dicts are laid over every run's defaults as in :func:`run_trial`; ``policy`` (``selector``,
+    ``preview``) over the map methods' selector and lookahead's reading of its scans.
+
     ``sweep`` (a :func:`sweep` DataFrame) gives Wang's terrain-agnostic map; without it, the map's
     c = 0.5 rows stand in. ``state``: ``"estimated"`` (default; the terrain then comes from the
     estimator's ground plane under the feet) or ``"ground-truth"``, where ``estimate_terrain`` takes it
@@ -324,7 +375,8 @@ def strategy(
         except (OSError, TypeError) as e:
             raise ConfigError(f"incline_map: {incline_map!r}: {e}") from None
     names = None if methods is None else [str(m) for m in methods]
-    table, result = _native.run_strategy(map, course, _count("runs", runs, 1), _count("seed", seed), sweep_json, bool(estimate_terrain), None if jobs is None else _count("jobs", jobs, 1), str(actuators), str(state), incline_json, names)
+    sections = _sections_json(controller=controller, estimator=estimator, plant=plant, sensors=sensors, policy=policy)
+    table, result = _native.run_strategy(map, course, _count("runs", runs, 1), _count("seed", seed), sweep_json, bool(estimate_terrain), None if jobs is None else _count("jobs", jobs, 1), str(actuators), str(state), incline_json, names, None if config is None else os.fspath(config), sections)
     rows = json.loads(table)
     full = json.loads(result)
     stats = {s["method"]: s for s in full["statistics"]["methods"]}

@@ -111,6 +111,8 @@ def run_trial(
     sample_hz: Optional[float] = None,
     actuators: str = "go2",
     state: str = "estimated",
+    config: Optional[str] = None,
+    sections_json: Optional[str] = None,
 ) -> Tuple[str, Dict[str, npt.NDArray[np.generic]]]:
     """(summary JSON, time series arrays)."""
 
@@ -138,8 +140,13 @@ def run_strategy(
     state: str = "estimated",
     incline_map_json: Optional[str] = None,
     methods: Optional[List[str]] = None,
+    config: Optional[str] = None,
+    sections_json: Optional[str] = None,
 ) -> Tuple[str, str]:
     """(table JSON, full result JSON)."""
+
+def resolve_settings(config: Optional[str] = None, sections_json: Optional[str] = None) -> str:
+    """The settings document of a TOML file with keyword sections laid over it, checked, as JSON."""
 
 def build_incline_map(records_json: str, coefficients: Optional[List[float]] = None) -> str:
     """quadgait's incline map of sweep rows (with mean_speed), as the map file's JSON."""

@@ -157,7 +157,7 @@ pub fn build_map(records_json: &str, coefficients: Option<Vec<f64>>) -> PyResult
 /// `seed` is a development seed (run i has `seed + i`); the held-out evaluation seeds (docs/strategy.md)
 /// are `quadgait reproduce`'s alone and raise ValueError.
 #[pyfunction]
-#[pyo3(signature = (map, course="flat-slope", runs=30, seed=0, sweep_json=None, estimate_terrain=false, jobs=None, actuators="go2", state="estimated", incline_map_json=None, methods=None))]
+#[pyo3(signature = (map, course="flat-slope", runs=30, seed=0, sweep_json=None, estimate_terrain=false, jobs=None, actuators="go2", state="estimated", incline_map_json=None, methods=None, config=None, sections_json=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn run_strategy(
     py: Python<'_>,
@@ -172,7 +172,11 @@ pub fn run_strategy(
     state: &str,
     incline_map_json: Option<&str>,
     methods: Option<Vec<String>>,
+    config: Option<std::path::PathBuf>,
+    sections_json: Option<&str>,
 ) -> PyResult<(String, String)> {
+    let settings = crate::settings::settings(config, sections_json)?;
+    let policy = settings.policy().map_err(|e| value_error(e.to_string()))?;
     let state: quadgait_harness::StateSource = state.parse().map_err(|e| value_error(format!("state: {e}")))?;
     let actuators: quadgait_harness::Actuators = actuators.parse().map_err(|e| value_error(format!("actuators: {e}")))?;
     if runs == 0 {
@@ -190,6 +194,7 @@ pub fn run_strategy(
         },
         None => maps,
     };
+    let maps = StrategyMaps { policy, ..maps };
     let methods: Vec<Method> = match methods {
         Some(names) => names.iter().map(|n| n.parse::<Method>().map_err(|e| value_error(format!("methods: {e}")))).collect::<PyResult<_>>()?,
         None if maps.incline.is_some() => Method::comparison(0.5).into_iter().filter(|m| maps.preview.is_some() || !matches!(m, Method::Lookahead { .. })).collect(),
@@ -201,7 +206,7 @@ pub fn run_strategy(
     let jobs = default_jobs(jobs)?;
     let sensing = TerrainSensing::for_state(state, estimate_terrain);
     let model = RobotModel::go2();
-    let (result, signal) = interruptible(py, |stop| strategy_result(&model, &maps, &methods, &StrategyPlan { course, runs, seed, seeds: SeedSet::Development, sensing, actuators, state, jobs }, stop, None))?;
+    let (result, signal) = interruptible(py, |stop| strategy_result(&model, &maps, &methods, &StrategyPlan { course, runs, seed, seeds: SeedSet::Development, sensing, actuators, state, jobs, settings: settings.clone() }, stop, None))?;
     if let Some(signal) = signal {
         return Err(signal);
     }

@@ -121,6 +121,7 @@ pub fn trial_error(e: &TrialError) -> PyErr {
         TrialError::Config(c) => value_error(format!("{}: {}", c.field, c.reason)),
         TrialError::Sim(s) => sim_error(s),
         TrialError::Control(_) => runtime_error(e.to_string()),
+        TrialError::Settings(_) => value_error(e.to_string()),
     }
 }
 

@@ -11,6 +11,7 @@ mod errors;
 mod estimation;
 mod gaits;
 mod interrupt;
+mod settings;
 mod sim;
 mod trial;
 
@@ -33,5 +34,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(batch::build_map, m)?)?;
     m.add_function(wrap_pyfunction!(batch::build_incline_map, m)?)?;
     m.add_function(wrap_pyfunction!(batch::run_strategy, m)?)?;
+    m.add_function(wrap_pyfunction!(settings::resolve_settings, m)?)?;
     Ok(())
 }

@@ -38,7 +38,7 @@ fn timeseries_dict<'py>(py: Python<'py>, ts: &TrialTimeseries) -> PyResult<Bound
 
 /// Runs one trial and returns `(summary_json, timeseries)`; see `quadgait.run_trial`.
 #[pyfunction]
-#[pyo3(signature = (gait="trot", speed=1.0, terrain="flat", duration=10.0, seed=0, record=None, noise=false, sample_hz=None, actuators="go2", state="estimated"))]
+#[pyo3(signature = (gait="trot", speed=1.0, terrain="flat", duration=10.0, seed=0, record=None, noise=false, sample_hz=None, actuators="go2", state="estimated", config=None, sections_json=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn run_trial<'py>(
     py: Python<'py>,
@@ -52,14 +52,20 @@ pub fn run_trial<'py>(
     sample_hz: Option<f64>,
     actuators: &str,
     state: &str,
+    config: Option<PathBuf>,
+    sections_json: Option<&str>,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
     let state: quadgait_harness::StateSource = state.parse().map_err(|e| value_error(format!("state: {e}")))?;
     let actuators: quadgait_harness::Actuators = actuators.parse().map_err(|e| value_error(format!("actuators: {e}")))?;
     let gait = parse_gait("gait", gait)?;
     let terrain: TerrainSpec = terrain.parse().map_err(|e| value_error(format!("terrain: {e}")))?;
+    let settings_file = config;
     let mut config = TrialConfig::new(gait, speed, terrain).with_actuators(actuators).with_state(state);
     config.duration = duration;
     config.seed = seed;
+    let settings = crate::settings::settings(settings_file, sections_json)?;
+    settings.apply_to_trial(&mut config).map_err(|e| value_error(e.to_string()))?;
+    let resolved = quadgait_harness::StudySettings::of(&config);
     if noise && state == quadgait_harness::StateSource::Estimated {
         return Err(value_error("noise: adds noise to the true state, so it needs state=\"ground-truth\" (on estimated state the simulated sensors have their own noise)"));
     }
@@ -98,6 +104,8 @@ pub fn run_trial<'py>(
     if let Some(signal) = signal {
         return Err(signal);
     }
-    let summary = serde_json::to_string(&outcome).expect("an outcome serialises");
+    let mut summary = serde_json::to_value(&outcome).expect("an outcome serialises");
+    summary["settings"] = serde_json::to_value(&resolved).expect("settings serialise");
+    let summary = summary.to_string();
     Ok((summary, timeseries_dict(py, &series)?))
 }

@@ -1,5 +1,7 @@
 """Sweeps as DataFrames (threads, a results folder, a Dask cluster on 127.0.0.1), maps and the strategy."""
 
+import json
+
 import pytest
 
 import quadgait
@@ -134,3 +136,14 @@ def test_bad_sweep_arguments_raise_value_error(local):
         quadgait.sweep(speeds=[1.0], gaits=["trot"], terrains=["flat"], reps=1, actuators="real")
     with pytest.raises(TypeError, match="GaitMap"):
         quadgait.strategy("map.json")
+
+
+def test_a_sweeps_settings_reach_its_trials_and_its_results_header(tmp_path):
+    df = quadgait.sweep(speeds=[0.5], gaits=["trot"], terrains=["flat"], reps=1, duration=0.5, jobs=1, out=tmp_path, controller={"mu": 0.5}, sensors={"imu_rate": 250.0})
+    assert len(df) == 1
+    header = json.loads((tmp_path / "results.jsonl").read_text().splitlines()[0])
+    assert header["config"]["settings"] == {"controller": {"mu": 0.5}, "sensors": {"imu_rate": 250.0}}
+    assert header["settings"]["controller"]["mu"] == 0.5 and header["settings"]["sensors"]["imu_rate"] == 250.0
+    assert header["settings"]["controller"]["f_max"] == 220.0
+    with pytest.raises(quadgait.ConfigError, match="unknown field `imu_rat`"):
+        quadgait.sweep(speeds=[0.5], gaits=["trot"], terrains=["flat"], reps=1, duration=0.5, sensors={"imu_rat": 250.0})

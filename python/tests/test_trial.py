@@ -145,3 +145,31 @@ def test_the_world_is_a_choice_recorded_in_the_summary(trot):
     assert trot.motors["friction_energy"] > 0 and ideal.motors["friction_energy"] == 0
     with pytest.raises(quadgait.ConfigError, match="actuators"):
         quadgait.run_trial(duration=1.0, actuators="real")
+
+
+def test_settings_from_keywords_and_a_file_lay_over_rusts_defaults(tmp_path):
+    base = quadgait.run_trial(gait="trot", speed=0.8, duration=0.5, seed=1)
+    lowered = quadgait.run_trial(gait="trot", speed=0.8, duration=0.5, seed=1, controller={"body_height": 0.30, "swing": {"apex_height": 0.07}})
+    settings = lowered.settings
+    assert settings["controller"]["body_height"] == 0.30 and settings["controller"]["swing"]["apex_height"] == 0.07
+    # What the keywords leave out keeps Rust's defaults (not copied into Python).
+    assert settings["controller"]["swing"]["laws"] == base.settings["controller"]["swing"]["laws"]
+    assert settings["sensors"] == base.settings["sensors"]
+    assert lowered.energy != base.energy
+    file = tmp_path / "s.toml"
+    file.write_text("[controller]\nbody_height = 0.30\nmu = 0.5\n")
+    both = quadgait.run_trial(gait="trot", speed=0.8, duration=0.5, seed=1, config=file, controller={"mu": 0.45})
+    assert (both.settings["controller"]["body_height"], both.settings["controller"]["mu"]) == (0.30, 0.45)
+
+
+def test_a_bad_setting_raises_naming_its_section_and_field(tmp_path):
+    with pytest.raises(quadgait.ConfigError, match=r"keyword arguments: \[controller\]: unknown field `mew`"):
+        quadgait.run_trial(duration=0.5, controller={"mew": 0.5})
+    with pytest.raises(quadgait.ConfigError, match=r"controller.mu: -1"):
+        quadgait.run_trial(duration=0.5, controller={"mu": -1.0})
+    with pytest.raises(quadgait.ConfigError, match="sensors: a dict"):
+        quadgait.run_trial(duration=0.5, sensors=250)
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[sensors]\nimu_rat = 250\n")
+    with pytest.raises(quadgait.ConfigError, match=r"bad.toml:2: \[sensors\]: unknown field `imu_rat`"):
+        quadgait.run_trial(duration=0.5, config=bad)

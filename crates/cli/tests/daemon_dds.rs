@@ -127,6 +127,33 @@ fn trots_at_1_m_s_against_sim_serve_bit_identically_in_lock_step() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 #[test]
+fn one_settings_document_serves_the_daemon_and_its_simulator() {
+    if !private_network("one_settings_document_serves_the_daemon_and_its_simulator") {
+        return;
+    }
+    let dir = scratch("settings");
+    std::fs::write(dir.join("go2.toml"), "[runtime]\nmax_tilt_deg = 40.0\n\n[controller]\nmu = 0.55\n\n[plant]\nfriction = 0.7\n\n[sensors]\nimu_rate = 500.0\n").unwrap();
+    let script = format!(
+        "$Q sim-serve --lockstep --config go2.toml > serve.json 2> serve.err &\nSP=$!\n\
+         $Q daemon --lockstep --speed 0.5 --gait trot --duration 2 --state-timeout {TIMEOUT} --config go2.toml --summary summary.json > daemon.json 2> daemon.err; echo \"daemon $?\" > daemon.code\n\
+         kill -INT $SP; wait $SP"
+    );
+    let out = in_namespace(&script, &dir);
+    let code = std::fs::read_to_string(dir.join("daemon.code")).unwrap_or_default();
+    assert_eq!(code.trim(), "daemon 0", "{}", show(&out, &dir));
+    let summary = json(&dir.join("summary.json"));
+    let settings = &summary["settings"];
+    assert_eq!(settings["runtime"]["max_tilt_deg"], 40.0, "{settings}");
+    assert_eq!(settings["controller"]["mu"], 0.55);
+    assert_eq!(settings["controller"]["stand_over_feet"], true, "the daemon's own defaults under the document");
+    let daemon_err = std::fs::read_to_string(dir.join("daemon.err")).unwrap();
+    assert!(daemon_err.contains("[plant], [sensors] not used by quadgait daemon"), "{daemon_err}");
+    let serve_err = std::fs::read_to_string(dir.join("serve.err")).unwrap();
+    assert!(serve_err.contains("[runtime], [controller] not used by quadgait sim-serve"), "{serve_err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn lost_low_state_over_dds_means_damping_and_a_fault_exit() {
     if !private_network("lost_low_state_over_dds_means_damping_and_a_fault_exit") {
         return;

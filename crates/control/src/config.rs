@@ -17,14 +17,17 @@ use quadgait_mpc::{MpcConfig, MpcWeights};
 ///
 /// A stance foot sweeps v·β·T under the body; the period is the one that keeps that sweep at
 /// `stance_sweep`, bounded by the gait's longest and shortest period: T(v) = clamp(L / (β·v), T_min, T_max).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PeriodRule {
     /// Target stance sweep L (m). Default 0.2.
     pub stance_sweep: f64,
     /// Longest period of each gait (s), used at low speed: walk 0.6, trot 0.4, bound 0.26, run 0.3,
     /// trot-run 0.3 (a pair of feet cannot hold the body up for long).
+    #[serde(with = "quadgait_gait_core::per_gait")]
     pub longest: [f64; 5],
     /// Shortest period of each gait (s): walk 0.3, trot 0.17, bound 0.2, run 0.2, trot-run 0.2.
+    #[serde(with = "quadgait_gait_core::per_gait")]
     pub shortest: [f64; 5],
 }
 
@@ -50,7 +53,8 @@ impl PeriodRule {
 }
 
 /// Swing-leg settings.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SwingConfig {
     /// Apex height of the foot above the straight line from lift-off to touch-down (m). Default 0.08.
     pub apex_height: f64,
@@ -69,6 +73,7 @@ pub struct SwingConfig {
     /// ties: the lower mean J_e), except run, whose joint law fails the acceptance matrix's run 2.7 m/s
     /// flat cell (docs/locomotion.md). Trot-run lifts its legs off stretched far behind, where the
     /// Cartesian law straightens the knee.
+    #[serde(with = "quadgait_gait_core::per_gait")]
     pub laws: [SwingLaw; 5],
     /// Whether a [`SwingLaw::Joint`] leg's PD runs in its motor drivers: the tick gives each motor the
     /// targets q*, q̇* and the gains K, D ([`MotorCommand`](quadgait_model::MotorCommand)), and the driver closes
@@ -87,11 +92,14 @@ impl SwingConfig {
 }
 
 /// The feedback law of a swing leg.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum SwingLaw {
     /// A Cartesian PD at the foot, τ = Jᵀ(Kp·e + Kd·ė) (the MIT Cheetah software's). It knows nothing
     /// of the knee: a leg that lifts off nearly straight and far behind (a fast trot's rear leg) is
     /// pushed further straight by the force that should lift it, up to the calf's extension limit.
+    /// The default.
+    #[default]
     Cartesian,
     /// A joint PD about the inverse kinematics of the trajectory, τ = K(q* − q) + D(q̇* − q̇) with
     /// q̇* = J(q*)⁻¹v*, where K and D are the diagonals of JᵀKpJ and JᵀKdJ at the home pose (the
@@ -118,7 +126,8 @@ impl Default for SwingConfig {
 }
 
 /// Which rotational inertia the MPC's single rigid body gets (its mass is always the robot's total).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum InertiaModel {
     /// The whole robot frozen in the home pose (controller.md's single rigid body). With the feet planted
     /// the legs do not turn with the body, so this overstates the inertia the stance forces meet (about
@@ -148,7 +157,8 @@ impl InertiaModel {
 }
 
 /// Everything the locomotion controller needs to know.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ControllerConfig {
     /// Control period (s): one tick per simulator step. Default 0.001.
     pub dt: f64,
@@ -161,6 +171,7 @@ pub struct ControllerConfig {
     /// of the two gaits' weights (elementwise) applies. The MIT weights are far softer still: with them
     /// (and the position reference this controller integrates) the Go2 drifts sideways and rolls over
     /// within seconds of standing.
+    #[serde(with = "quadgait_gait_core::per_gait")]
     pub weights: [MpcWeights; 5],
     /// Friction coefficient the MPC plans with (below the ground's, for margin). Default 0.6.
     pub mu: f64,
@@ -259,6 +270,34 @@ impl ControllerConfig {
         let bad = |field, reason: String| Err(ConfigError { field, reason });
         if !(self.dt.is_finite() && self.dt > 0.0) {
             return bad("dt", format!("{} s is not positive", self.dt));
+        }
+        if let Err((field, reason)) = self.mpc.validate() {
+            let field = match field {
+                "horizon" => "mpc.horizon",
+                "dt" => "mpc.dt",
+                "max_iterations" => "mpc.max_iterations",
+                "tolerance" => "mpc.tolerance",
+                _ => "mpc.cache_capacity",
+            };
+            return bad(field, reason);
+        }
+        for gait in GaitId::ALL {
+            if let Err((field, reason)) = self.weights[gait.index()].validate() {
+                return bad(if field == "state" { "weights.state" } else { "weights.force" }, format!("{}: {reason}", gait.name()));
+            }
+            let (longest, shortest) = (self.periods.longest[gait.index()], self.periods.shortest[gait.index()]);
+            if !(shortest.is_finite() && shortest > 0.0 && longest.is_finite() && longest >= shortest) {
+                return bad("periods", format!("{}: shortest {shortest} s and longest {longest} s are not 0 < shortest <= longest", gait.name()));
+            }
+        }
+        if !(self.periods.stance_sweep.is_finite() && self.periods.stance_sweep > 0.0) {
+            return bad("periods.stance_sweep", format!("{} m is not a positive number", self.periods.stance_sweep));
+        }
+        let swing = &self.swing;
+        for (field, values) in [("swing.kp", &swing.kp[..]), ("swing.kd", &swing.kd[..]), ("swing.max_offset", &swing.max_offset[..]), ("swing.apex_height", &[swing.apex_height][..]), ("swing.velocity_feedback", &[swing.velocity_feedback][..])] {
+            if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+                return bad(field, format!("{v} is not a finite non-negative number"));
+            }
         }
         if ((self.mpc.dt / self.dt) - self.ticks_per_mpc() as f64).abs() > 1e-6 {
             return bad("mpc.dt", format!("{} s is not a whole number of {} s ticks", self.mpc.dt, self.dt));

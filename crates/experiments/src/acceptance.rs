@@ -84,7 +84,7 @@ pub struct Cell {
 }
 
 /// How a matrix is run.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct MatrixPlan {
     /// Seeds per cell.
     pub seeds: u64,
@@ -100,11 +100,26 @@ pub struct MatrixPlan {
     pub state: quadgait_harness::StateSource,
     /// The runtime's behaviour (the studies' own, or the daemon's).
     pub behaviour: quadgait_harness::Behaviour,
+    /// The settings document laid over every trial's defaults.
+    pub settings: quadgait_harness::Settings,
+}
+
+impl MatrixPlan {
+    /// The settings every trial runs with: a trial's defaults with the plan's actuators, state and
+    /// settings document.
+    pub fn resolved_settings(&self) -> Result<quadgait_harness::StudySettings, quadgait_harness::SettingsError> {
+        let mut config = TrialConfig::new(GaitId::Trot, 1.0, TerrainSpec::Flat);
+        config.sim.actuators = self.actuators;
+        config.state = self.state;
+        self.settings.apply_to_trial(&mut config)?;
+        Ok(quadgait_harness::StudySettings::of(&config))
+    }
 }
 
 /// Runs every (gait, speed, terrain) of `gaits` × [`swept_speeds`] × `terrains` as `plan` says.
 pub fn run_matrix(model: &RobotModel, gaits: &[GaitId], terrains: &[TerrainSpec], plan: &MatrixPlan) -> Result<Vec<Cell>, ExperimentError> {
-    let MatrixPlan { seeds, duration, jobs, required_only, actuators, state, behaviour } = *plan;
+    let MatrixPlan { seeds, duration, jobs, required_only, actuators, state, behaviour, ref settings } = *plan;
+    plan.resolved_settings().map_err(|e| ExperimentError::Trial(e.into()))?;
     let mut cells = Vec::new();
     for terrain in terrains {
         for &gait in gaits {
@@ -129,6 +144,7 @@ pub fn run_matrix(model: &RobotModel, gaits: &[GaitId], terrains: &[TerrainSpec]
                 config.sim.actuators = actuators;
                 config.state = state;
                 config.behaviour = behaviour;
+                settings.apply_to_trial(&mut config)?;
                 run_trial(model, config)
             })
             .collect()
@@ -191,7 +207,8 @@ pub fn run_matrix(model: &RobotModel, gaits: &[GaitId], terrains: &[TerrainSpec]
 
 /// The matrix as Markdown: one table per terrain, gaits by speed, each cell "successes/trials";
 /// required cells in bold, cells not run as "·".
-pub fn markdown(cells: &[Cell], seeds: u64, duration: f64) -> String {
+/// The matrix as Markdown, the resolved `settings` its trials ran with at the end.
+pub fn markdown(cells: &[Cell], seeds: u64, duration: f64, settings: &quadgait_harness::StudySettings) -> String {
     let speeds = swept_speeds();
     let mut out = String::new();
     if let Some(c) = cells.first() {
@@ -230,6 +247,8 @@ pub fn markdown(cells: &[Cell], seeds: u64, duration: f64) -> String {
         out.push_str(&joint_speed_table(cells, &terrain, &speeds));
         out.push_str(&energy_table(cells, &terrain, &speeds));
     }
+    let toml = toml::to_string(settings).unwrap_or_else(|e| format!("# the settings do not serialise: {e}\n"));
+    out.push_str(&format!("\n<details><summary>The settings every trial ran with (docs/settings.md)</summary>\n\n```toml\n{toml}```\n\n</details>\n"));
     out
 }
 

@@ -46,22 +46,26 @@ pub struct PushTrial {
     pub recovery: f64,
     /// Seed.
     pub seed: u64,
+    /// The settings document laid over the trial's defaults.
+    pub settings: quadgait_harness::Settings,
 }
 
 impl PushTrial {
     /// A push trial with the defaults: lateral, 1 s into the steady gait, 3 s to recover, seed 0.
     pub fn new(gait: GaitId, speed: f64, terrain: TerrainSpec) -> PushTrial {
-        PushTrial { gait, speed, terrain, direction: PushDirection::Lateral, after: 1.0, recovery: 3.0, seed: 0 }
+        PushTrial { gait, speed, terrain, direction: PushDirection::Lateral, after: 1.0, recovery: 3.0, seed: 0, settings: quadgait_harness::Settings::default() }
     }
 
-    /// The trial's configuration for a push of `impulse` N·s.
-    pub fn config(&self, impulse: f64) -> TrialConfig {
+    /// The trial's configuration for a push of `impulse` N·s; an error if the settings document
+    /// cannot be laid over it.
+    pub fn config(&self, impulse: f64) -> Result<TrialConfig, ExperimentError> {
         let mut config = TrialConfig::new(self.gait, self.speed, self.terrain);
+        self.settings.apply_to_trial(&mut config).map_err(|e| ExperimentError::Trial(e.into()))?;
         config.seed = self.seed;
         config.duration = self.after + self.recovery;
         let time = config.window_start() + self.after;
         config.push = Some(Push { time, impulse: self.direction.unit().map(|u| u * impulse) });
-        config
+        Ok(config)
     }
 
     /// Runs the trial with a push of `impulse` N·s.
@@ -69,7 +73,7 @@ impl PushTrial {
         if !(impulse.is_finite() && impulse >= 0.0) {
             return Err(ExperimentError::config("impulse", format!("{impulse} N·s is not a non-negative number")));
         }
-        Ok(run_trial(model, self.config(impulse))?)
+        Ok(run_trial(model, self.config(impulse)?)?)
     }
 }
 

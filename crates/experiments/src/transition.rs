@@ -72,6 +72,9 @@ pub struct TransitionOutcome {
     /// Where the controller's state came from (absent from files before it existed: ground truth).
     #[serde(default)]
     pub state: Option<quadgait_harness::StateSource>,
+    /// The settings the trial ran with (`None` in files written before they were recorded).
+    #[serde(default)]
+    pub settings: Option<quadgait_harness::StudySettings>,
     /// True if the robot reached every gait of the sequence without falling.
     pub success: bool,
     /// Why it fell, if it did.
@@ -194,6 +197,7 @@ pub fn run_transition_observed(model: &RobotModel, config: &TransitionConfig, ob
     Ok(TransitionOutcome {
         actuators: Some(config.trial.sim.actuators.kind),
         state: Some(config.trial.state),
+        settings: Some(quadgait_harness::StudySettings::of(&config.trial)),
         success: fall_reason.is_none() && all_reached,
         fall_reason,
         reached,

@@ -12,7 +12,7 @@ use quadgait_harness::{Actuators, run_trial, TrialConfig, TrialRun};
 fn a_trot_at_1_m_s_recovers_from_a_10_n_s_lateral_push() {
     let model = RobotModel::go2();
     let trial = PushTrial::new(GaitId::Trot, 1.0, "flat".parse().unwrap());
-    let config = trial.config(10.0);
+    let config = trial.config(10.0).unwrap();
     let push_time = config.push.unwrap().time;
     // Watch the lateral velocity around the push: it jumps, then the controller brings it back.
     let mut peak: f64 = 0.0;
@@ -88,7 +88,7 @@ fn when_every_mpc_solve_fails_the_balance_fallback_keeps_trotting_and_every_fail
 #[test]
 fn a_simulation_that_diverges_ends_the_trial_as_failed_with_the_reason() {
     let model = RobotModel::go2();
-    let mut config = PushTrial::new(GaitId::Trot, 1.0, "flat".parse().unwrap()).config(0.0);
+    let mut config = PushTrial::new(GaitId::Trot, 1.0, "flat".parse().unwrap()).config(0.0).unwrap();
     // An absurd shove: the state leaves the finite numbers within a few ticks.
     config.push = Some(quadgait_harness::Push { time: config.push.unwrap().time, impulse: [0.0, 1e300, -1e300] });
     let outcome = run_trial(&model, config).expect("a failed trial, not an error");

@@ -30,7 +30,7 @@ fn every_method_runs_on_the_same_speeds_and_the_table_has_one_row_each() {
     let speeds = strategy_speeds(2, 7);
     assert_eq!(speeds, strategy_speeds(2, 7), "the speeds are seeded");
     assert!(speeds.iter().all(|v| (0.3..=2.7).contains(v)));
-    let plan = StrategyPlan { course: short_course(), runs: 2, seed: 7, seeds: SeedSet::Development, sensing: TerrainSensing::StanceFeet, actuators: Actuators::Go2, state: StateSource::Estimated, jobs: 2 };
+    let plan = StrategyPlan { course: short_course(), runs: 2, seed: 7, seeds: SeedSet::Development, sensing: TerrainSensing::StanceFeet, actuators: Actuators::Go2, state: StateSource::Estimated, jobs: 2, settings: Default::default() };
     assert_eq!(plan.speeds(), speeds);
     let runs = run_strategy(&model, &maps(), &methods, &plan, &AtomicBool::new(false), None).unwrap();
     assert_eq!(runs.len(), methods.len() * speeds.len());
@@ -57,7 +57,7 @@ fn every_method_runs_on_the_same_speeds_and_the_table_has_one_row_each() {
 #[test]
 fn ours_switches_gait_where_the_terrain_changes_and_the_others_do_not() {
     let model = RobotModel::go2();
-    let run = |method| run_course(&model, &maps(), &CourseConfig { method, course: short_course(), speed: 1.5, seed: 1, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth }).unwrap();
+    let run = |method| run_course(&model, &maps(), &CourseConfig { method, course: short_course(), speed: 1.5, seed: 1, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, settings: Default::default() }).unwrap();
     let ours = run(Method::MultiGait { c: 0.5 });
     assert!(ours.success, "{:?}", ours.fall_reason);
     assert_eq!(ours.switches, 1, "trot-run on flat, trot on the slope");
@@ -66,14 +66,14 @@ fn ours_switches_gait_where_the_terrain_changes_and_the_others_do_not() {
     assert!(ours.samples.iter().any(|s| s.gait == GaitId::TrotRun && s.x < 2.0));
     let fixed = run(Method::Fixed(GaitId::TrotRun));
     assert_eq!(fixed.switches, 0);
-    let estimated = run_course(&model, &maps(), &CourseConfig { method: Method::MultiGait { c: 0.5 }, course: short_course(), speed: 1.5, seed: 1, sensing: TerrainSensing::for_state(StateSource::Estimated, false), actuators: Actuators::Go2, state: StateSource::Estimated }).unwrap();
+    let estimated = run_course(&model, &maps(), &CourseConfig { method: Method::MultiGait { c: 0.5 }, course: short_course(), speed: 1.5, seed: 1, sensing: TerrainSensing::for_state(StateSource::Estimated, false), actuators: Actuators::Go2, state: StateSource::Estimated, settings: Default::default() }).unwrap();
     assert!(estimated.success, "{:?}", estimated.fall_reason);
     assert_eq!(estimated.switches, 1, "on estimated state the ground plane under the feet sees the slope too");
 }
 
 #[test]
 fn an_interrupted_experiment_resumes_from_its_journal_with_the_same_result() {
-    let plan = |seed| StrategyPlan { course: short_course(), runs: 2, seed, seeds: SeedSet::Development, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, jobs: 2 };
+    let plan = |seed| StrategyPlan { course: short_course(), runs: 2, seed, seeds: SeedSet::Development, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, jobs: 2, settings: Default::default() };
     let model = RobotModel::go2();
     let dir = std::env::temp_dir().join(format!("quadgait-strategy-journal-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -126,7 +126,7 @@ fn the_adaptive_strategy_follows_the_speed_profile_and_the_incline_with_one_swit
         terrain: "sections:4/0,3/10".parse().unwrap(),
         speeds: SpeedPlan::Profile(vec![SpeedStep { from: 0.0, speed: 0.5 }, SpeedStep { from: 1.0, speed: 1.5 }]),
     };
-    let config = CourseConfig { method: Method::Adaptive { c: 0.5 }, course, speed: 0.5, seed: 3, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth };
+    let config = CourseConfig { method: Method::Adaptive { c: 0.5 }, course, speed: 0.5, seed: 3, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, settings: Default::default() };
     let o = run_course(&model, &incline_maps(), &config).unwrap();
     assert!(o.success, "{:?}", o.fall_reason);
     assert_eq!(o.switches, 2, "up to trot-run, back to trot on the climb");
@@ -164,7 +164,7 @@ fn the_lookahead_strategy_switches_for_a_climb_it_sees_before_reaching_it() {
     // 6 m level then 4 m up 10° at 1.5 m/s: the 3.75 m horizon (2.5 s) shows level ground at the start
     // (trot-run), then the climb: trot, switched on the level ground before the corner.
     let course = Course { name: "climb".into(), terrain: "sections:6/0,4/10".parse().unwrap(), speeds: SpeedPlan::Profile(vec![SpeedStep { from: 0.0, speed: 1.5 }]) };
-    let config = CourseConfig { method: Method::Lookahead { c: 0.5 }, course, speed: 1.5, seed: 3, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth };
+    let config = CourseConfig { method: Method::Lookahead { c: 0.5 }, course, speed: 1.5, seed: 3, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, settings: Default::default() };
     let maps = preview_maps();
     let o = run_course(&model, &maps, &config).unwrap();
     assert!(o.success, "{:?}", o.fall_reason);
@@ -188,7 +188,7 @@ fn methods_that_choose_alike_share_one_run_and_it_is_the_run_each_would_make() {
     let model = RobotModel::go2();
     // Below 1 m/s the hand-made map trots on both terrains: the paper's strategy is fixed trot there.
     let course = short_course();
-    let plan = StrategyPlan { course: course.clone(), runs: 1, seed: 5, seeds: SeedSet::Development, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, jobs: 2 };
+    let plan = StrategyPlan { course: course.clone(), runs: 1, seed: 5, seeds: SeedSet::Development, sensing: TerrainSensing::GroundTruth, actuators: Actuators::Go2, state: StateSource::GroundTruth, jobs: 2, settings: Default::default() };
     let maps = maps();
     let speed = plan.speeds()[0];
     let (ours, trot) = (Method::MultiGait { c: 0.5 }, Method::Fixed(GaitId::Trot));

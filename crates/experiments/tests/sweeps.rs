@@ -12,7 +12,7 @@ use quadgait_experiments::sweep_maps::Energy;
 use quadgait_experiments::sweep::{read_results, run_sweep, SweepConfig, SweepOptions, SweepRow, RESULTS_FILE};
 
 fn tiny() -> SweepConfig {
-    SweepConfig { speeds: vec![0.5, 1.1], gaits: vec![GaitId::Trot, GaitId::TrotRun], terrains: vec![quadgait_model::TerrainSpec::Flat], repetitions: 2, duration: 1.0, seed: 9, actuators: quadgait_harness::Actuators::Go2, state: quadgait_harness::StateSource::Estimated }
+    SweepConfig { speeds: vec![0.5, 1.1], gaits: vec![GaitId::Trot, GaitId::TrotRun], terrains: vec![quadgait_model::TerrainSpec::Flat], repetitions: 2, duration: 1.0, seed: 9, actuators: quadgait_harness::Actuators::Go2, state: quadgait_harness::StateSource::Estimated, settings: Default::default() }
 }
 
 fn dir(name: &str) -> PathBuf {

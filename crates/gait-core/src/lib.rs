@@ -40,6 +40,8 @@
 mod fsm;
 mod gait;
 mod leg;
+#[cfg(feature = "serde")]
+pub mod per_gait;
 mod gait_map;
 mod incline_map;
 mod phase;

@@ -28,6 +28,8 @@ use crate::preview::{Ahead, PreviewMaps};
 
 /// How a [`GaitSelector`] keeps gaits from chattering.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct SelectorConfig {
     /// How far past the midpoint between two swept inclines the estimate must go to change row (deg).
     pub incline_margin: f64,

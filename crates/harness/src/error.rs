@@ -15,6 +15,19 @@ pub struct TrialConfigError {
     pub reason: String,
 }
 
+/// A settings document that cannot be used: where (the file, and the line when the reason is the
+/// document's syntax or shape) and why (naming the field).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{file}{}: {reason}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+pub struct SettingsError {
+    /// The file, or what else the settings came from (e.g. "keyword arguments").
+    pub file: String,
+    /// The line (1-based) the reason is found on, where the document's text is known.
+    pub line: Option<usize>,
+    /// Why, naming the field.
+    pub reason: String,
+}
+
 /// Why a trial could not run.
 #[derive(Debug, thiserror::Error)]
 pub enum TrialError {
@@ -27,6 +40,9 @@ pub enum TrialError {
     /// The controller refused.
     #[error(transparent)]
     Control(#[from] ControlError),
+    /// The settings document cannot be laid over the trial.
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
 }
 
 impl TrialError {

@@ -37,6 +37,7 @@ mod plant;
 mod rng;
 mod robot_sensors;
 mod sensors;
+mod settings;
 mod stand;
 mod terrain_scan;
 mod timeseries;
@@ -52,6 +53,7 @@ pub use quadgait_estimation::{Estimate, EstimatorConfig, EstimatorStats, GroundE
 pub use falls::{fall_check, FallThresholds};
 pub use rng::SeededRng;
 pub use sensors::SensorNoise;
+pub use settings::{PolicySettings, Settings, SettingsError, StudySettings, SECTIONS};
 pub use stand::{pd_torques, run_stand, StandError, StandReport, StandRequest, STAND_KD, STAND_KP};
 pub use terrain_scan::{ScanConfig, TerrainScanner};
 pub use timeseries::{TimeseriesCollector, TrialTimeseries};

@@ -1,7 +1,8 @@
 //! MPC settings: horizon, step, weights, solver options.
 
 /// What the force term of the cost pulls each stance force toward.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum ForceRegularization {
     /// α |f|², as in Di Carlo et al. Over a finite horizon the last steps' forces barely move the
     /// penalised states, so the plan lets them go slack and pushes harder early: at rest with the MIT
@@ -13,7 +14,8 @@ pub enum ForceRegularization {
 }
 
 /// Weights of the MPC cost.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct MpcWeights {
     /// Diagonal of Q on (roll, pitch, yaw, x, y, z, ωx, ωy, ωz, vx, vy, vz).
     pub state: [f64; 12],
@@ -36,7 +38,8 @@ impl Default for MpcWeights {
 }
 
 /// Settings fixed when the controller is built.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct MpcConfig {
     /// Horizon length N in steps (default 10, at most 32).
     pub horizon: usize,
@@ -58,6 +61,41 @@ pub struct MpcConfig {
 impl Default for MpcConfig {
     fn default() -> Self {
         MpcConfig { horizon: 10, dt: 0.03, max_iterations: 50, tolerance: 1e-5, cache_capacity: 64, fixed_structure: false }
+    }
+}
+
+impl MpcConfig {
+    /// Checks every setting: the field and why, if one cannot work.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        if !(1..=MAX_HORIZON).contains(&self.horizon) {
+            return Err(("horizon", format!("{} is outside 1..={MAX_HORIZON}", self.horizon)));
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return Err(("dt", format!("{} s is not a positive number", self.dt)));
+        }
+        if self.max_iterations == 0 {
+            return Err(("max_iterations", "must be at least 1".into()));
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(("tolerance", format!("{} is outside (0, 1)", self.tolerance)));
+        }
+        if self.cache_capacity == 0 {
+            return Err(("cache_capacity", "must be at least 1".into()));
+        }
+        Ok(())
+    }
+}
+
+impl MpcWeights {
+    /// Checks the weights: every one finite and non-negative.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        if let Some(w) = self.state.iter().find(|w| !(w.is_finite() && **w >= 0.0)) {
+            return Err(("state", format!("{w} is not a finite non-negative weight")));
+        }
+        if !(self.force.is_finite() && self.force >= 0.0) {
+            return Err(("force", format!("{} is not a finite non-negative weight", self.force)));
+        }
+        Ok(())
     }
 }
 

@@ -6,7 +6,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus};
 use nalgebra::{Matrix3, Vector3};
 
-use crate::config::{ForceRegularization, MpcConfig, MpcWeights, MAX_HORIZON};
+use crate::config::{ForceRegularization, MpcConfig, MpcWeights};
 use crate::dynamics::{discrete_dynamics, DiscreteDynamics};
 use crate::layout::{Layout, StepData, NX};
 
@@ -269,22 +269,7 @@ fn finite(field: &'static str, values: impl IntoIterator<Item = f64>) -> Result<
 impl ConvexMpc {
     /// A controller with `config` (checked).
     pub fn new(config: MpcConfig) -> Result<ConvexMpc, MpcError> {
-        let bad = |field, reason: String| Err(MpcError::Config { field, reason });
-        if !(1..=MAX_HORIZON).contains(&config.horizon) {
-            return bad("horizon", format!("{} is outside 1..={MAX_HORIZON}", config.horizon));
-        }
-        if !(config.dt.is_finite() && config.dt > 0.0) {
-            return bad("dt", format!("{} s is not a positive number", config.dt));
-        }
-        if config.max_iterations == 0 {
-            return bad("max_iterations", "must be at least 1".into());
-        }
-        if !(config.tolerance.is_finite() && config.tolerance > 0.0 && config.tolerance < 1.0) {
-            return bad("tolerance", format!("{} is outside (0, 1)", config.tolerance));
-        }
-        if config.cache_capacity == 0 {
-            return bad("cache_capacity", "must be at least 1".into());
-        }
+        config.validate().map_err(|(field, reason)| MpcError::Config { field, reason })?;
         let n = config.horizon;
         Ok(ConvexMpc {
             config,

@@ -51,7 +51,7 @@ pub struct ReproduceReport {
     pub findings: usize,
 }
 
-fn transitions(model: &RobotModel, out: &Path, quick: bool, actuators: Actuators, state: StateSource, stop: &AtomicBool) -> Result<Vec<(String, TransitionOutcome)>, ReproduceError> {
+fn transitions(model: &RobotModel, out: &Path, quick: bool, actuators: Actuators, state: StateSource, settings: &quadgait_harness::Settings, stop: &AtomicBool) -> Result<Vec<(String, TransitionOutcome)>, ReproduceError> {
     let cases = [("fig5a", vec![GaitId::Trot, GaitId::Walk, GaitId::Trot, GaitId::TrotRun], 1.2), ("fig5b", vec![GaitId::Trot, GaitId::Bound, GaitId::Trot, GaitId::Run], 1.9)];
     let mut done = Vec::new();
     for (name, sequence, speed) in cases {
@@ -61,6 +61,8 @@ fn transitions(model: &RobotModel, out: &Path, quick: bool, actuators: Actuators
         let json = out.join(format!("{name}.json"));
         let mut config = TransitionConfig::new(sequence.clone(), speed);
         config.trial = config.trial.with_actuators(actuators).with_state(state);
+        settings.apply_to_trial(&mut config.trial).map_err(|e| stage("transitions")(e.to_string()))?;
+        let resolved = quadgait_harness::StudySettings::of(&config.trial);
         if quick {
             config.hold = 1.5;
         }
@@ -70,6 +72,7 @@ fn transitions(model: &RobotModel, out: &Path, quick: bool, actuators: Actuators
             .ok()
             .and_then(|t| serde_json::from_str::<TransitionOutcome>(&t).ok())
             .filter(|o| o.actuators == Some(actuators) && o.state.unwrap_or(StateSource::GroundTruth) == state)
+            .filter(|o| o.settings.as_ref().map_or(settings.is_empty(), |s| *s == resolved))
             .filter(|_| out.join(format!("{name}.png")).exists());
         let outcome = match kept {
             Some(o) => o,
@@ -101,10 +104,10 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
     };
 
     say("transitions (Fig. 5)");
-    let fig5 = transitions(model, out, config.quick, config.actuators, config.state, stop)?;
+    let fig5 = transitions(model, out, config.quick, config.actuators, config.state, &config.settings, stop)?;
 
     say("sweep (Fig. 6)");
-    let sweep_config = SweepConfig { actuators: config.actuators, state: config.state, ..if config.quick { SweepConfig::reproduce_quick() } else { SweepConfig::default() } };
+    let sweep_config = SweepConfig { actuators: config.actuators, state: config.state, settings: config.settings.clone(), ..if config.quick { SweepConfig::reproduce_quick() } else { SweepConfig::default() } };
     let sweep_dir = out.join("sweep");
     let options = SweepOptions { jobs: config.jobs, resume: true, progress: config.progress, stop: stop.clone() };
     set_aside_other_sweep(&sweep_dir, &sweep_config, "sweep")?;
@@ -119,7 +122,7 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
     std::fs::write(out.join("map.json"), text).map_err(|e| stage("maps")(e.to_string()))?;
     crate::plot::sweep_figures(&cells, &map, out).map_err(|e| stage("maps")(e.to_string()))?;
     let findings = sweep_findings(&cells, &map);
-    let maps = StrategyMaps::from_cells(map, &cells);
+    let maps = StrategyMaps { policy: config.settings.policy().map_err(|e| stage("maps")(e.to_string()))?, ..StrategyMaps::from_cells(map, &cells) };
 
     say("sweep over inclines and the incline map (quadgait's strategy)");
     let inclines = crate::reproduce_strategy::incline_stage(model, config, &sweep_dir, &options)?;
@@ -170,6 +173,12 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
         config.seeds.first_seed(),
         args_text(config)
     );
+    if config.settings.is_empty() {
+        let _ = writeln!(report, "Settings: quadgait's defaults (no `--config`). Every results file's header holds the settings its trials ran with, resolved.\n");
+    } else {
+        let text = toml::to_string(&config.settings).unwrap_or_default();
+        let _ = writeln!(report, "Settings: the document `{}` laid over quadgait's defaults (docs/settings.md); every results file's header holds the settings its trials ran with, resolved.\n\n```toml\n{text}```\n", config.settings.source());
+    }
     let _ = writeln!(report, "## Gait transitions (Fig. 5)\n");
     for (name, o) in &fig5 {
         let _ = writeln!(report, "![{name}]({name}.png)\n");
@@ -205,7 +214,10 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
         }
     }
     let _ = writeln!(report, "{}", crate::reproduce_strategy::adaptive_section(&inclines, &strategies, &new_courses, family.as_ref(), config.seeds, ours));
-    let world = format!("{} / {} / {}", config.actuators, config.energy, config.state);
+    let mut world = format!("{} / {} / {}", config.actuators, config.energy, config.state);
+    if !config.settings.is_empty() {
+        world.push_str(&format!(" / {}", config.settings.source()));
+    }
     let file = FindingsFile { world: world.clone(), quick: config.quick, findings: all_findings.iter().map(|f| (f.claim.to_string(), f.holds)).collect() };
     std::fs::write(out.join("findings.json"), serde_json::to_string_pretty(&file).expect("serialisable") + "\n").map_err(|e| stage("report")(e.to_string()))?;
     if !config.compare.is_empty() {
@@ -228,6 +240,9 @@ fn args_text(config: &ReproduceConfig) -> String {
         s.push_str(" --development");
     }
     let _ = write!(s, " --actuators {} --energy {} --state {}", config.actuators, config.energy, config.state);
+    if !config.settings.is_empty() {
+        let _ = write!(s, " --config {}", config.settings.source());
+    }
     s
 }
 

@@ -31,6 +31,9 @@ pub struct ReproduceConfig {
     pub seeds: SeedSet,
     /// Finished reproductions whose findings the report's ablation table sets beside this one's.
     pub compare: Vec<PathBuf>,
+    /// The settings document laid over every trial's defaults, and the policy settings of the maps'
+    /// methods.
+    pub settings: quadgait_harness::Settings,
 }
 
 /// Why the reproduction stopped.

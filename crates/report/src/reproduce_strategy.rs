@@ -34,7 +34,7 @@ pub(crate) struct CourseRuns {
 /// the maps, speeds, seeds and world they came from, and is replaced if any differs: runs of another
 /// map are never reused).
 pub(crate) fn course_stage(model: &RobotModel, maps: &StrategyMaps, course: Course, methods: &[Method], runs: CourseRuns, config: &ReproduceConfig, stop: &AtomicBool) -> Result<StrategyResult, ReproduceError> {
-    let plan = StrategyPlan { course, runs: runs.runs, seed: runs.first, seeds: config.seeds, sensing: TerrainSensing::for_state(config.state, false), actuators: config.actuators, state: config.state, jobs: config.jobs };
+    let plan = StrategyPlan { course, runs: runs.runs, seed: runs.first, seeds: config.seeds, sensing: TerrainSensing::for_state(config.state, false), actuators: config.actuators, state: config.state, jobs: config.jobs, settings: config.settings.clone() };
     strategy_experiment(model, maps, methods, &plan, &config.out.join("strategy"), stop).map_err(|e| if stop.load(Ordering::Relaxed) { ReproduceError::Interrupted } else { stage("strategy")(e.to_string()) })
 }
 
@@ -95,7 +95,7 @@ pub(crate) struct InclineStage {
 /// another configuration is set aside first), and builds quadgait's incline map from them and the
 /// paper's sweep in `paper_sweep` (at the incline sweep's speeds) into `out/map-inclines.json`.
 pub(crate) fn incline_stage(model: &RobotModel, config: &ReproduceConfig, paper_sweep: &Path, options: &SweepOptions) -> Result<InclineStage, ReproduceError> {
-    let world = |c: SweepConfig| SweepConfig { actuators: config.actuators, state: config.state, ..c };
+    let world = |c: SweepConfig| SweepConfig { actuators: config.actuators, state: config.state, settings: config.settings.clone(), ..c };
     let uniform = world(if config.quick { SweepConfig::inclines_quick() } else { SweepConfig::inclines() });
     let crossings: Vec<(SweepConfig, PathBuf)> = uniform.speeds.iter().map(|&speed| (world(SweepConfig::crossings(speed, config.quick)), config.out.join("sweep-crossings").join(format!("{speed}")))).collect();
     let sweeps = InclineSweeps { paper: paper_sweep.to_path_buf(), uniform: (uniform, config.out.join("sweep-inclines")), crossings, energy: config.energy };

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 /// The ranges a command must lie in.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct CommandLimits {
     /// Forward speed range (m/s): the speeds the acceptance matrix covers on the Go2 in simulation.
     pub forward: [f64; 2],
@@ -110,7 +111,8 @@ impl CommandLimits {
 }
 
 /// The motion the robot is to follow: speeds, yaw rate, and the gait (`None`: the strategy's choice).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Motion {
     /// Forward speed (m/s).
     pub forward: f64,

@@ -22,7 +22,8 @@ use crate::policy::{GaitPolicy, PolicyError, PolicyInput, Switches};
 use crate::scan::HeightScan;
 
 /// How the `lookahead` policy reads a scan.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PreviewConfig {
     /// The horizon in time: the scan is read to the distance the speed covers in it (s).
     pub time: f64,

@@ -5,7 +5,8 @@ use crate::error::SimError;
 
 /// Simulation settings. Defaults: dt 1 ms, μ 0.8, 2 solver substeps of 3 PGS iterations each, no extra
 /// joint damping, g 9.81.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SimConfig {
     /// Time step in seconds (default 0.001).
     pub dt: f64,

@@ -6,7 +6,7 @@ use clap::Args;
 use quadgait_experiments::acceptance;
 use quadgait_experiments::transition::{run_transition_observed, TransitionConfig};
 use quadgait_gait_core::GaitId;
-use quadgait_harness::{ActuatorConfig, Actuators, Behaviour, StateSource, TrialConfig, TrialRun};
+use quadgait_harness::{ActuatorConfig, Actuators, Behaviour, Settings, StateSource, StudySettings, TrialConfig, TrialRun};
 use quadgait_model::{RobotModel, TerrainSpec};
 use quadgait_record::{LiveServer, Pacer, Recorder, RecorderOptions};
 
@@ -62,6 +62,10 @@ pub struct RunArgs {
     /// swing-on-motors; docs/decisions/0004-the-studies-keep-their-own-behaviour.md.
     #[arg(long, default_value = "study")]
     behaviour: Behaviour,
+    /// A settings document (TOML): its [controller], [estimator], [plant] and [sensors] laid over the
+    /// defaults, before the options above (docs/settings.md).
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
     /// Record every channel to this MCAP file (open it in Foxglove; see the README).
     #[arg(long)]
     record: Option<PathBuf>,
@@ -100,6 +104,8 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     config.duration = args.duration;
     config.seed = args.seed;
     config.sim.actuators = ActuatorConfig::of(args.actuators);
+    let settings = super::load_settings(args.config.as_deref(), "quadgait run", &Settings::STUDY)?;
+    settings.apply_to_trial(&mut config).map_err(super::settings_error)?;
     if let Some(ms) = args.command_delay {
         config.sim.actuators.command_delay = ms * 1e-3;
     }
@@ -132,6 +138,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     }
     let pacer = args.live.then(|| Pacer::new(args.time_scale));
     let stop = super::sweep::stop_flag();
+    let resolved = StudySettings::of(&config);
     let run = TrialRun::new(&model, config).map_err(trial_error)?;
     let (outcome, stopped) = run
         .run_observed(&stop, &mut |r, last| {
@@ -151,7 +158,13 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         return Err(CliError::Interrupted(format!("interrupted at t = {:.2} s{}", outcome.sim_time, args.record.as_ref().map(|p| format!("; {} is complete up to there", p.display())).unwrap_or_default())));
     }
     if args.json {
-        return print_json(&outcome);
+        #[derive(serde::Serialize)]
+        struct WithSettings<'a> {
+            #[serde(flatten)]
+            outcome: &'a quadgait_harness::TrialOutcome,
+            settings: StudySettings,
+        }
+        return print_json(&WithSettings { outcome: &outcome, settings: resolved });
     }
     outln!("{} at {:.2} m/s on {} (seed {})", args.gait, args.speed, args.terrain, args.seed);
     match &outcome.fall_reason {
@@ -210,6 +223,10 @@ pub struct TransitionArgs {
     /// Record every channel to this MCAP file.
     #[arg(long)]
     record: Option<PathBuf>,
+    /// A settings document (TOML): its [controller], [estimator], [plant] and [sensors] laid over the
+    /// defaults (docs/settings.md); the JSON records the settings the trial ran with.
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -221,6 +238,7 @@ pub fn transition(args: &TransitionArgs) -> Result<(), CliError> {
     }
     let mut config = TransitionConfig::new(args.sequence.clone(), args.speed);
     config.trial = config.trial.with_actuators(args.actuators).with_state(args.state);
+    super::load_settings(args.config.as_deref(), "quadgait transition", &Settings::STUDY)?.apply_to_trial(&mut config.trial).map_err(super::settings_error)?;
     config.ts = args.ts;
     config.hold = args.hold;
     config.trial.seed = args.seed;
@@ -290,6 +308,10 @@ pub struct MatrixArgs {
     /// swing-on-motors; docs/decisions/0004-the-studies-keep-their-own-behaviour.md.
     #[arg(long, default_value = "study")]
     behaviour: Behaviour,
+    /// A settings document (TOML): its [controller], [estimator], [plant] and [sensors] laid over every
+    /// trial's defaults (docs/settings.md). The Markdown ends with the settings the trials ran with.
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
     /// Print the cells as JSON.
     #[arg(long)]
     json: bool,
@@ -306,9 +328,11 @@ pub fn matrix(args: &MatrixArgs) -> Result<(), CliError> {
         super::check_output_file("--out", path)?;
     }
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let cells = acceptance::run_matrix(&RobotModel::go2(), &GaitId::ALL, &acceptance::MATRIX_TERRAINS, &acceptance::MatrixPlan { seeds: args.seeds, duration: args.duration, jobs, required_only: !args.all, actuators: ActuatorConfig::of(args.actuators), state: args.state, behaviour: args.behaviour })
-        .map_err(experiment_error)?;
-    let text = acceptance::markdown(&cells, args.seeds, args.duration);
+    let settings = super::load_settings(args.config.as_deref(), "quadgait matrix", &Settings::STUDY)?;
+    let plan = acceptance::MatrixPlan { seeds: args.seeds, duration: args.duration, jobs, required_only: !args.all, actuators: ActuatorConfig::of(args.actuators), state: args.state, behaviour: args.behaviour, settings };
+    let resolved = plan.resolved_settings().map_err(super::settings_error)?;
+    let cells = acceptance::run_matrix(&RobotModel::go2(), &GaitId::ALL, &acceptance::MATRIX_TERRAINS, &plan).map_err(experiment_error)?;
+    let text = acceptance::markdown(&cells, args.seeds, args.duration, &resolved);
     if let Some(path) = &args.out {
         std::fs::write(path, &text).map_err(|e| CliError::Input(format!("--out: {}: {e}", path.display())))?;
     }

@@ -19,6 +19,24 @@ pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The settings document of `--config FILE` (none: the command's defaults), checked; the sections a
+/// command reading only `used` leaves alone are named on standard error.
+pub fn load_settings(path: Option<&std::path::Path>, command: &str, used: &[&str]) -> Result<quadgait_harness::Settings, CliError> {
+    let Some(path) = path else {
+        return Ok(quadgait_harness::Settings::default());
+    };
+    let settings = quadgait_harness::Settings::load(path).map_err(|e| CliError::Input(format!("--config {e}")))?;
+    if let Some(note) = settings.unused_note(command, used) {
+        eprintln!("{note}");
+    }
+    Ok(settings)
+}
+
+/// A settings error as the CLI reports it: bad input, naming --config.
+pub fn settings_error(e: quadgait_harness::SettingsError) -> CliError {
+    CliError::Input(format!("--config {e}"))
+}
+
 /// Refuses, before any work, an output folder that cannot be made: one whose path passes through a file.
 /// Creates nothing, so a later input error leaves no empty folder behind.
 pub fn check_output_dir(argument: &str, path: &std::path::Path) -> Result<(), CliError> {

@@ -44,6 +44,11 @@ pub struct ReproduceArgs {
     /// Finished reproductions (folders) to compare with in the report's ablation table.
     #[arg(long, value_delimiter = ',')]
     compare: Vec<PathBuf>,
+    /// A settings document (TOML): its [controller], [estimator], [plant] and [sensors] laid over every
+    /// trial's defaults, its [policy] over the maps' methods' (docs/settings.md). Every results file
+    /// records the settings its trials ran with.
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
@@ -55,9 +60,12 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<(), CliError> {
     if jobs == 0 {
         return Err(CliError::Input("--jobs: must be at least 1".into()));
     }
+    let settings = super::load_settings(args.config.as_deref(), "quadgait reproduce", &quadgait_harness::Settings::STRATEGY)?;
+    settings.policy().map_err(super::settings_error)?;
+    settings.study(args.actuators, args.state).map_err(super::settings_error)?;
     // An unusable output folder is the user's input, found before any work.
     super::check_output_dir("--out", &out)?;
-    let config = ReproduceConfig { quick: args.quick, out: out.clone(), jobs, progress: !args.json, actuators: args.actuators, energy: args.energy, state: args.state, seeds: if args.development { SeedSet::Development } else { SeedSet::Evaluation }, compare: args.compare.clone() };
+    let config = ReproduceConfig { quick: args.quick, out: out.clone(), jobs, progress: !args.json, actuators: args.actuators, energy: args.energy, state: args.state, seeds: if args.development { SeedSet::Development } else { SeedSet::Evaluation }, compare: args.compare.clone(), settings };
     let stop = stop_flag();
     let report = run(&RobotModel::go2(), &config, &stop).map_err(|e| match e {
         ReproduceError::Interrupted => CliError::Interrupted(format!("interrupted: run the same command again to resume into {}", out.display())),

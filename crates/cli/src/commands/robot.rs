@@ -14,20 +14,21 @@ use quadgait_model::{RobotModel, TerrainSpec};
 use quadgait_robot::daemon::{Daemon, DaemonConfig};
 use quadgait_robot::dds::DdsNetwork;
 use quadgait_sim_serve::{serve, Pacing, ServeConfig, SimServer};
-use quadgait_runtime::{Action, AdaptiveMap, CommandMessage, GaitPolicy, Motion, PaperMap, RuntimeConfig};
+use quadgait_harness::Settings;
+use quadgait_runtime::{Action, AdaptiveMap, CommandMessage, GaitPolicy, PaperMap, RuntimeConfig};
 
 use super::introspect::parse_gait;
 use super::print_json;
 use crate::CliError;
 
 /// The gait policy of `--strategy path --method method`; an error names the option and why.
-fn gait_policy(path: &std::path::Path, method: quadgait_experiments::strategy::Method) -> Result<Box<dyn GaitPolicy>, CliError> {
+fn gait_policy(path: &std::path::Path, method: quadgait_experiments::strategy::Method, selector: quadgait_gait_core::SelectorConfig) -> Result<Box<dyn GaitPolicy>, CliError> {
     use quadgait_experiments::strategy::Method;
     let input = |e: String| CliError::Input(format!("--strategy {e}"));
     match method {
         // At most one switch a second on the robot (the hysteresis aside).
         Method::MultiGait { c } => Ok(Box::new(PaperMap::load(path, c).and_then(|p| p.with_dwell(1.0)).map_err(input)?)),
-        Method::Adaptive { c } => Ok(Box::new(AdaptiveMap::load(path, c, quadgait_gait_core::SelectorConfig::default()).map_err(input)?)),
+        Method::Adaptive { c } => Ok(Box::new(AdaptiveMap::load(path, c, selector).map_err(input)?)),
         Method::Fixed(g) => Err(CliError::Input(format!("--method {g}: a fixed gait is --gait {g}, without --strategy"))),
         Method::Wang { .. } => Err(CliError::Input(format!("--method {method}: Wang's list is built from a sweep's cells (`quadgait strategy --sweep`), not read from a map file; on the robot: multi-gait c=C or adaptive c=C"))),
         Method::Lookahead { .. } => Err(CliError::Input(format!("--method {method}: needs a height scan of the ground ahead, which the daemon has no sensor for; on the robot: multi-gait c=C or adaptive c=C"))),
@@ -52,26 +53,28 @@ pub struct DaemonArgs {
     net: NetworkArgs,
     /// Control loop frequency (Hz); its period divides the MPC's 30 ms step: 500, 333.33333, 200, ...
     /// (against unitree_mujoco on a 2-core machine: 333.33333, see docs/daemon.md).
-    #[arg(long, default_value_t = 500.0)]
-    loop_hz: f64,
+    /// Default 500 (or the settings document's `runtime.period`).
+    #[arg(long)]
+    loop_hz: Option<f64>,
     /// The gait to walk in (without --strategy; a remote's or a client's command changes it).
     #[arg(long, value_parser = parse_gait)]
     gait: Option<GaitId>,
     /// Walk at this forward speed once standing (m/s); without it the robot stands until told to walk.
     #[arg(long)]
     speed: Option<f64>,
-    /// Lateral speed (m/s, positive left).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    lateral: f64,
-    /// Yaw rate (rad/s, positive left).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    yaw_rate: f64,
+    /// Lateral speed (m/s, positive left). Default 0.
+    #[arg(long, allow_negative_numbers = true)]
+    lateral: Option<f64>,
+    /// Yaw rate (rad/s, positive left). Default 0.
+    #[arg(long, allow_negative_numbers = true)]
+    yaw_rate: Option<f64>,
     /// Stop, lie down and exit after walking this long (s).
     #[arg(long)]
     duration: Option<f64>,
     /// After lying down, hold the crouch this long before exiting (s); a second SIGINT ends it sooner.
-    #[arg(long, default_value_t = 1.0)]
-    rest: f64,
+    /// Default 1.
+    #[arg(long)]
+    rest: Option<f64>,
     /// A scripted gait sequence while walking, GAIT:START (s after walking began), e.g. trot:0,walk:4,trot:8.
     #[arg(long, value_delimiter = ',', value_parser = parse_step)]
     sequence: Vec<(f64, GaitId)>,
@@ -103,9 +106,9 @@ pub struct DaemonArgs {
     /// run both in real time. The loop's period, the timeouts and the walk's duration are robot time.
     #[arg(long, default_value_t = 1.0)]
     time_scale: f64,
-    /// Damping and exit when no LowState came for this long (ms).
-    #[arg(long, default_value_t = 50.0)]
-    state_timeout: f64,
+    /// Damping and exit when no LowState came for this long (ms). Default 50.
+    #[arg(long)]
+    state_timeout: Option<f64>,
     /// How long to wait for the first LowState (s).
     #[arg(long, default_value_t = 10.0)]
     wait: f64,
@@ -128,6 +131,11 @@ pub struct DaemonArgs {
     /// Write the run summary as JSON to this file too.
     #[arg(long)]
     summary: Option<PathBuf>,
+    /// A settings document (TOML): its [runtime], [controller], [estimator] and [policy] laid over the
+    /// daemon's defaults, before the options above (docs/settings.md). The summary records the
+    /// settings the daemon ran with.
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
 }
 
 /// The COM heights `--body-height` takes (m): from 0.25 (the lie-down, which the controller carries
@@ -160,24 +168,45 @@ fn interrupt_flag() -> Arc<AtomicBool> {
 }
 
 pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
-    if !(args.loop_hz.is_finite() && (50.0..=2000.0).contains(&args.loop_hz)) {
-        return Err(input(format!("--loop-hz: {} Hz is outside [50, 2000] Hz", args.loop_hz)));
+    if let Some(hz) = args.loop_hz
+        && !(hz.is_finite() && (50.0..=2000.0).contains(&hz))
+    {
+        return Err(input(format!("--loop-hz: {hz} Hz is outside [50, 2000] Hz")));
     }
     if args.duration.is_some_and(|d| !(d.is_finite() && d > 0.0)) {
         return Err(input("--duration: must be a positive number of seconds"));
     }
-    let mut runtime = RuntimeConfig::at_loop_hz(args.loop_hz);
-    runtime.start = Motion { forward: args.speed.unwrap_or(0.0), lateral: args.lateral, yaw_rate: args.yaw_rate, gait: args.gait.or(if args.strategy.is_some() { None } else { Some(GaitId::Trot) }) };
-    runtime.walk_at_start = args.speed.is_some();
-    runtime.walk_duration = args.duration;
-    if !(args.rest.is_finite() && args.rest >= 0.0) {
-        return Err(input(format!("--rest: {} s is not a non-negative time", args.rest)));
+    // The daemon's defaults, the settings document over them, then the options given.
+    let settings = super::load_settings(args.config.as_deref(), "quadgait daemon", &Settings::DAEMON)?;
+    let mut runtime = settings.runtime(&RuntimeConfig::at_loop_hz(args.loop_hz.unwrap_or(500.0))).map_err(super::settings_error)?;
+    if let Some(hz) = args.loop_hz {
+        runtime.period = 1.0 / hz;
+        runtime.controller.dt = 1.0 / hz;
     }
-    runtime.rest_time = args.rest;
-    runtime.sequence = args.sequence.clone();
-    runtime.state_timeout = args.state_timeout / 1e3;
-    runtime.remote = !args.no_remote;
-    runtime.foot_force_trust = args.foot_force_trust.as_ref().map(|v| [v[0], v[1]]);
+    let start = &mut runtime.start;
+    start.forward = args.speed.unwrap_or(start.forward);
+    start.lateral = args.lateral.unwrap_or(start.lateral);
+    start.yaw_rate = args.yaw_rate.unwrap_or(start.yaw_rate);
+    // A strategy picks the gait unless one is given.
+    start.gait = args.gait.or(if args.strategy.is_some() { None } else { start.gait });
+    runtime.walk_at_start |= args.speed.is_some();
+    runtime.walk_duration = args.duration.or(runtime.walk_duration);
+    if let Some(rest) = args.rest {
+        if !(rest.is_finite() && rest >= 0.0) {
+            return Err(input(format!("--rest: {rest} s is not a non-negative time")));
+        }
+        runtime.rest_time = rest;
+    }
+    if !args.sequence.is_empty() {
+        runtime.sequence = args.sequence.clone();
+    }
+    if let Some(ms) = args.state_timeout {
+        runtime.state_timeout = ms / 1e3;
+    }
+    runtime.remote &= !args.no_remote;
+    if let Some(v) = &args.foot_force_trust {
+        runtime.foot_force_trust = Some([v[0], v[1]]);
+    }
     if let Some(h) = args.body_height {
         if !(h.is_finite() && (BODY_HEIGHT_RANGE[0]..=BODY_HEIGHT_RANGE[1]).contains(&h)) {
             return Err(input(format!("--body-height: {h} m is outside [{}, {}] m (refused, not clamped)", BODY_HEIGHT_RANGE[0], BODY_HEIGHT_RANGE[1])));
@@ -187,10 +216,12 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
     // Refused before anything joins a network: the settings and the rules between them (the start
     // command within the command limits, the sequence) are the runtime's to check.
     runtime.validate().map_err(|e| input(format!("the runtime's settings: {e}")))?;
+    let policy = settings.policy().map_err(super::settings_error)?;
     let strategy = match &args.strategy {
-        Some(path) => Some(gait_policy(path, args.method)?),
+        Some(path) => Some(gait_policy(path, args.method, policy.selector)?),
         None => None,
     };
+    let resolved = serde_json::json!({ "runtime": runtime, "controller": runtime.controller, "estimator": runtime.estimator, "policy": policy });
     let mut config = DaemonConfig::new(runtime);
     config.lockstep = args.lockstep;
     config.confirm_readings = args.confirm_readings;
@@ -254,11 +285,14 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
         "quadgait daemon: {} — loop period p50 {:.3} / p99 {:.3} / max {:.3} ms, jitter p99 {:.3} ms, {} overruns; MPC {} solves, mean {:.2} ms, max {:.2} ms; {:.1} m in {:.1} s walking; {:.0} J",
         summary.exit, summary.period.p50, summary.period.p99, summary.period.max, summary.jitter.p99, summary.overruns, summary.mpc_solves, summary.mpc_mean_ms, summary.mpc_max_ms, summary.distance, summary.walk_time, summary.energy
     );
+    let (fault, exit) = (summary.fault, summary.exit.clone());
+    let mut summary = serde_json::to_value(&summary).expect("serialisable");
+    summary["settings"] = resolved;
     if let Some(p) = &args.summary {
         std::fs::write(p, serde_json::to_string_pretty(&summary).expect("serialisable") + "\n").map_err(|e| CliError::Run(format!("--summary {}: {e}", p.display())))?;
     }
     print_json(&summary)?;
-    if summary.fault { Err(CliError::Run(format!("damping: {}", summary.exit))) } else { Ok(()) }
+    if fault { Err(CliError::Run(format!("damping: {exit}"))) } else { Ok(()) }
 }
 
 #[derive(Args, Debug)]
@@ -295,6 +329,10 @@ pub struct SimServeArgs {
     /// Write the true base state at 50 Hz as JSON lines (t, pos, vel).
     #[arg(long)]
     log: Option<PathBuf>,
+    /// A settings document (TOML): its [plant] and [sensors] laid over the server's defaults, before
+    /// the options above (docs/settings.md).
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
 }
 
 pub fn sim_serve(args: &SimServeArgs) -> Result<(), CliError> {
@@ -305,9 +343,12 @@ pub fn sim_serve(args: &SimServeArgs) -> Result<(), CliError> {
         super::check_output_file("--log", p)?;
     }
     let mut config = ServeConfig { pacing: if args.lockstep { Pacing::LockStep } else { Pacing::WallClock { time_scale: args.time_scale } }, terrain: args.terrain, seed: args.seed, duration: args.duration, pause_at: args.pause_at, pause_for: args.pause_for, fall_grace: args.grace, ..ServeConfig::default() };
-    config.sensors.foot_forces = args.foot_forces;
-    // The LowCmd's way over DDS is the command's delay now: the motors' own 2 ms is not added again.
-    config.sim.actuators.command_delay = 0.0;
+    // The server's defaults (the LowCmd's way over DDS is the command's delay: the motors' own 2 ms
+    // is not added again), the settings document over them, then the options given.
+    let settings = super::load_settings(args.config.as_deref(), "quadgait sim-serve", &Settings::PLANT)?;
+    config.sim = settings.plant(&config.sim).map_err(super::settings_error)?;
+    config.sensors = settings.sensors(&config.sensors).map_err(super::settings_error)?;
+    config.sensors.foot_forces |= args.foot_forces;
     let model = RobotModel::go2();
     let server = SimServer::new(&model, config).map_err(input)?;
     let dds = network(&args.net)?;

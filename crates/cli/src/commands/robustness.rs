@@ -43,6 +43,10 @@ pub struct PushArgs {
     /// Seed.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// A settings document (TOML): its [controller], [estimator], [plant] and [sensors] laid over the
+    /// trial's defaults (docs/settings.md).
+    #[arg(long, value_name = "FILE")]
+    config: Option<std::path::PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -51,6 +55,8 @@ pub struct PushArgs {
 pub fn push(args: &PushArgs) -> Result<(), CliError> {
     let mut trial = PushTrial::new(args.gait, args.speed, args.terrain);
     trial.seed = args.seed;
+    trial.settings = super::load_settings(args.config.as_deref(), "quadgait push", &quadgait_harness::Settings::STUDY)?;
+    trial.settings.study(quadgait_harness::Actuators::Go2, quadgait_harness::StateSource::Estimated).map_err(super::settings_error)?;
     trial.direction = match args.direction {
         Direction::Lateral => PushDirection::Lateral,
         Direction::Forward => PushDirection::Forward,

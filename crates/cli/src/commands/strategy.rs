@@ -71,6 +71,11 @@ pub struct StrategyArgs {
     /// paper's "ours c=0.5").
     #[arg(long, default_value = "multi-gait c=0.5", requires = "record")]
     record_method: Method,
+    /// A settings document (TOML): its [controller], [estimator], [plant] and [sensors] laid over every
+    /// run's defaults, and [policy] (the selector, lookahead's scan reading) for the maps' methods
+    /// (docs/settings.md).
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
     /// Print the result as JSON.
     #[arg(long)]
     json: bool,
@@ -82,6 +87,9 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
     if args.runs == 0 {
         return Err(CliError::Input("--runs: must be at least 1".into()));
     }
+    let settings = super::load_settings(args.config.as_deref(), "quadgait strategy", &quadgait_harness::Settings::STRATEGY)?;
+    let policy = settings.policy().map_err(super::settings_error)?;
+    settings.study(args.actuators, args.state).map_err(super::settings_error)?;
     let course = if args.course.ends_with(".toml") { Course::from_toml_file(std::path::Path::new(&args.course)) } else { Course::named(&args.course) }.map_err(|e| CliError::Input(format!("--course: {e}")))?;
     super::check_output_dir("--out", &args.out)?;
     let text = std::fs::read_to_string(&args.map).map_err(|e| CliError::Input(format!("--map: {}: {e}", args.map.display())))?;
@@ -103,6 +111,7 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
         }
         None => maps,
     };
+    let maps = StrategyMaps { policy, ..maps };
     let methods = match (args.methods.is_empty(), maps.incline.is_some()) {
         (false, _) => args.methods.clone(),
         // An incline-map file from before the views of the ground ahead: the comparison without lookahead.
@@ -116,7 +125,8 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let sensing = TerrainSensing::for_state(args.state, args.estimate_terrain);
     let stop = stop_flag();
-    let plan = StrategyPlan { course: course.clone(), runs: args.runs, seed: args.seed, seeds: SeedSet::Development, sensing, actuators: args.actuators, state: args.state, jobs };
+    let plan = StrategyPlan { course: course.clone(), runs: args.runs, seed: args.seed, seeds: SeedSet::Development, sensing, actuators: args.actuators, state: args.state, jobs, settings };
+    plan.resolved_settings().map_err(super::settings_error)?;
     let result = strategy_experiment(&model, &maps, &methods, &plan, &args.out, &stop).map_err(|e| {
         if stop.load(std::sync::atomic::Ordering::Relaxed) { CliError::Interrupted("interrupted: finished runs are kept; run the same command again to resume".into()) } else { experiment_error(e) }
     })?;

@@ -37,7 +37,9 @@ fn sweep_error(e: SweepError) -> CliError {
 
 #[derive(Args, Debug)]
 pub struct SweepArgs {
-    /// A TOML file with the grid (speeds, gaits, terrains, repetitions, duration, seed).
+    /// A TOML file with the grid (speeds, gaits, terrains, repetitions, duration, seed) and, in
+    /// sections, the settings laid over every trial's defaults ([controller], [estimator], [plant],
+    /// [sensors]; docs/settings.md).
     #[arg(long, conflicts_with = "quick")]
     config: Option<PathBuf>,
     /// The small CI subset (trot and trot-run at 0.5 and 1.5 m/s on flat, 1 repetition, 2 s).
@@ -63,7 +65,13 @@ pub struct SweepArgs {
 
 pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     let mut config = match (&args.config, args.quick) {
-        (Some(path), _) => SweepConfig::from_toml_file(path).map_err(|e| CliError::Input(e.to_string()))?,
+        (Some(path), _) => {
+            let config = SweepConfig::from_toml_file(path).map_err(|e| CliError::Input(e.to_string()))?;
+            if let Some(note) = config.settings.unused_note("quadgait sweep", &quadgait_harness::Settings::STUDY) {
+                eprintln!("{note}");
+            }
+            config
+        }
         (None, true) => SweepConfig::quick(),
         (None, false) => SweepConfig::default(),
     };

@@ -34,7 +34,8 @@ struct Header<'a> {
     map: &'a quadgait_gait_core::GaitMap,
     wang: &'a [(f64, Vec<(f64, quadgait_gait_core::GaitId)>)],
     incline: Option<&'a quadgait_gait_core::InclineMap>,
-    selector: String,
+    policy: &'a quadgait_harness::PolicySettings,
+    settings: quadgait_harness::StudySettings,
 }
 
 /// One finished run: method and run index, its outcome and (for the figure's run) its samples.
@@ -80,7 +81,8 @@ impl RunJournal {
             map: &maps.map,
             wang: &maps.wang,
             incline: maps.incline.as_ref(),
-            selector: format!("{:?}", maps.selector),
+            policy: &maps.policy,
+            settings: plan.resolved_settings().map_err(|e| ExperimentError::Trial(e.into()))?,
         };
         let expected = serde_json::to_value(&header).expect("a header serialises");
         let figure_run = super::figure_run(&speeds);

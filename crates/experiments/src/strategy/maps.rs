@@ -1,8 +1,9 @@
 //! The maps the methods look their gaits up in: the paper's two-class map, Wang's terrain-agnostic
 //! lists, and quadgait's incline map.
 
-use quadgait_gait_core::{GaitId, GaitMap, InclineMap, PreviewMaps, SelectorConfig, TerrainClass};
-use quadgait_runtime::{AdaptiveMap, GaitPolicy, LookaheadMap, PaperMap, PreviewConfig, WangList};
+use quadgait_gait_core::{GaitId, GaitMap, InclineMap, PreviewMaps, TerrainClass};
+use quadgait_harness::PolicySettings;
+use quadgait_runtime::{AdaptiveMap, GaitPolicy, LookaheadMap, PaperMap, WangList};
 use quadgait_metrics::{combined_index, CellMean};
 
 use super::{Course, Method, SpeedPlan};
@@ -58,8 +59,9 @@ pub struct StrategyMaps {
     /// quadgait's incline maps per view of the ground ahead (for [`Method::Lookahead`]); `None`
     /// without them.
     pub preview: Option<Box<PreviewMaps>>,
-    /// How [`Method::Adaptive`] keeps from chattering.
-    pub selector: SelectorConfig,
+    /// How [`Method::Adaptive`] and [`Method::Lookahead`] keep from chattering, and how lookahead
+    /// reads its scans.
+    pub policy: PolicySettings,
 }
 
 impl StrategyMaps {
@@ -70,7 +72,7 @@ impl StrategyMaps {
         cs.sort_by(f64::total_cmp);
         cs.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
         let wang = cs.into_iter().map(|c| (c, wang_map(cells, c))).collect();
-        StrategyMaps { map, wang, incline: None, preview: None, selector: SelectorConfig::default() }
+        StrategyMaps { map, wang, incline: None, preview: None, policy: PolicySettings::default() }
     }
 
     /// The maps from a map alone (Wang's list for c = 0.5 then uses the map's c = 0.5 rows, the
@@ -88,7 +90,7 @@ impl StrategyMaps {
             })?;
             wang.push((v, pick));
         }
-        Ok(StrategyMaps { map, wang: vec![(0.5, wang)], incline: None, preview: None, selector: SelectorConfig::default() })
+        Ok(StrategyMaps { map, wang: vec![(0.5, wang)], incline: None, preview: None, policy: PolicySettings::default() })
     }
 
     /// These maps with quadgait's incline map.
@@ -147,9 +149,9 @@ impl StrategyMaps {
         let config = |e: String| ExperimentError::config("method", format!("{method}: {e}"));
         Ok(match method {
             Method::MultiGait { c } => Some(Box::new(PaperMap::new(self.map.clone(), c).map_err(config)?)),
-            Method::Adaptive { c } => Some(Box::new(AdaptiveMap::new(self.incline_map(method)?.clone(), c, self.selector).map_err(config)?)),
+            Method::Adaptive { c } => Some(Box::new(AdaptiveMap::new(self.incline_map(method)?.clone(), c, self.policy.selector).map_err(config)?)),
             Method::Wang { c } => Some(Box::new(WangList::new(self.wang_for(c)?.to_vec(), c).map_err(config)?)),
-            Method::Lookahead { c } => Some(Box::new(LookaheadMap::new(self.preview_maps(method)?.clone(), c, self.selector, PreviewConfig::default()).map_err(config)?)),
+            Method::Lookahead { c } => Some(Box::new(LookaheadMap::new(self.preview_maps(method)?.clone(), c, self.policy.selector, self.policy.preview).map_err(config)?)),
             Method::Fixed(_) => None,
         })
     }

@@ -68,6 +68,8 @@ pub struct CourseConfig {
     pub actuators: Actuators,
     /// Where the controller's state comes from.
     pub state: StateSource,
+    /// The settings document laid over the trial's defaults.
+    pub settings: quadgait_harness::Settings,
 }
 
 /// A sample of a course run, every 20 ms.
@@ -211,9 +213,17 @@ pub struct StrategyPlan {
     pub state: StateSource,
     /// Worker threads.
     pub jobs: usize,
+    /// The settings document laid over every run's defaults.
+    pub settings: quadgait_harness::Settings,
 }
 
 impl StrategyPlan {
+    /// The settings every run's trial has: a trial's defaults in the plan's world with the settings
+    /// document laid over them.
+    pub fn resolved_settings(&self) -> Result<quadgait_harness::StudySettings, quadgait_harness::SettingsError> {
+        self.settings.study(self.actuators, self.state)
+    }
+
     /// The plan's speeds: [`strategy_speeds`] on a course that draws them; on one with a speed profile,
     /// its first step's for every run (the runs differ by their seeds).
     pub fn speeds(&self) -> Vec<f64> {
@@ -336,7 +346,7 @@ pub fn figure_run(speeds: &[f64]) -> usize {
 
 /// The configuration of run `index` of a method in [`run_strategy`] (the same speed and seed for every method).
 pub fn course_config(method: Method, plan: &StrategyPlan, speeds: &[f64], index: usize) -> CourseConfig {
-    CourseConfig { method, course: plan.course.clone(), speed: speeds[index], seed: plan.seed.wrapping_add(index as u64), sensing: plan.sensing, actuators: plan.actuators, state: plan.state }
+    CourseConfig { method, course: plan.course.clone(), speed: speeds[index], seed: plan.seed.wrapping_add(index as u64), sensing: plan.sensing, actuators: plan.actuators, state: plan.state, settings: plan.settings.clone() }
 }
 
 /// A strategy experiment's results on one course.

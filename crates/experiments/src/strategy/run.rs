@@ -95,6 +95,7 @@ pub fn run_course_observed(model: &RobotModel, maps: &StrategyMaps, config: &Cou
     let mut trial = TrialConfig::new(GaitId::Trot, start_speed, course.terrain).with_actuators(config.actuators).with_state(config.state);
     trial.seed = config.seed;
     trial.settle_time = 0.0;
+    config.settings.apply_to_trial(&mut trial).map_err(|e| ExperimentError::Trial(e.into()))?;
     let mut run = TrialRun::with_policy(model, trial.clone(), maps.gait_policy(method)?)?;
     // The terrain class from the stance feet on ground-truth state: the runtime's policy reads the
     // estimator's plane (on estimated state it does anyway).

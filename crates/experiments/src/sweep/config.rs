@@ -1,7 +1,7 @@
 //! What a sweep covers, read from TOML (unknown fields are rejected, not ignored).
 
 use quadgait_gait_core::{GaitId, TerrainClass};
-use quadgait_harness::{Actuators, StateSource};
+use quadgait_harness::{Actuators, Settings, StateSource};
 use quadgait_model::{Section, Sections, Terrain, TerrainSpec};
 use serde::{Deserialize, Serialize};
 
@@ -27,6 +27,9 @@ pub const CROSSING_REPETITIONS: u32 = 3;
 /// seed = 0                           # base seed; each trial's seed derives from it and its key
 /// actuators = "go2"                  # or "ideal" (docs/actuators.md)
 /// state = "estimated"                # or "ground-truth" (docs/estimation.md)
+///
+/// [controller]                       # any section of a settings document (docs/settings.md),
+/// mu = 0.5                           # laid over every trial's defaults
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -57,6 +60,10 @@ pub struct SweepConfig {
     /// written before the choice existed holds ground-truth trials and reads as ground truth.
     #[serde(default = "results_before_estimation")]
     pub state: StateSource,
+    /// The settings document laid over every trial's defaults (`--config`; docs/settings.md). Default
+    /// none; a results header records it when it sets anything.
+    #[serde(default, skip_serializing_if = "Settings::is_empty")]
+    pub settings: Settings,
 }
 
 /// What a results header without `state` was run with.
@@ -106,6 +113,7 @@ impl Default for SweepConfig {
             seed: 0,
             actuators: Actuators::default(),
             state: StateSource::default(),
+            settings: Settings::default(),
         }
     }
 }
@@ -123,6 +131,7 @@ pub struct SweepConfigError {
 /// Raw form accepting either a speed list or a range.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
+#[allow(dead_code)] // the sections are read by `Settings::parse_sections`
 struct RawSweepConfig {
     speeds: Option<Vec<f64>>,
     speed_min: Option<f64>,
@@ -135,9 +144,22 @@ struct RawSweepConfig {
     seed: Option<u64>,
     actuators: Option<Actuators>,
     state: Option<StateSource>,
+    // The settings document's sections, read by `Settings::parse_sections`.
+    runtime: Option<toml::Value>,
+    controller: Option<toml::Value>,
+    estimator: Option<toml::Value>,
+    policy: Option<toml::Value>,
+    plant: Option<toml::Value>,
+    sensors: Option<toml::Value>,
 }
 
 impl SweepConfig {
+    /// The settings every trial runs with: a trial's defaults in this sweep's world with the settings
+    /// document laid over them.
+    pub fn resolved_settings(&self) -> Result<quadgait_harness::StudySettings, quadgait_harness::SettingsError> {
+        self.settings.study(self.actuators, self.state)
+    }
+
     /// The CI subset: trot and trot-run at 0.5 and 1.5 m/s on flat ground, one repetition, 2 s windows.
     pub fn quick() -> SweepConfig {
         SweepConfig {
@@ -149,6 +171,7 @@ impl SweepConfig {
             seed: 0,
             actuators: Actuators::default(),
             state: StateSource::default(),
+            settings: Settings::default(),
         }
     }
 
@@ -164,6 +187,7 @@ impl SweepConfig {
             seed: 0,
             actuators: Actuators::default(),
             state: StateSource::default(),
+            settings: Settings::default(),
         }
     }
 
@@ -269,6 +293,7 @@ impl SweepConfig {
             seed: raw.seed.unwrap_or(0),
             actuators: raw.actuators.unwrap_or_default(),
             state: raw.state.unwrap_or_default(),
+            settings: Settings::parse_sections(text, file).map_err(|e| err(e.line.map_or(e.reason.clone(), |l| format!("line {l}: {}", e.reason))))?,
         };
         config.validate().map_err(err)?;
         Ok(config)
@@ -276,6 +301,7 @@ impl SweepConfig {
 
     /// Checks every field; the message names it.
     pub fn validate(&self) -> Result<(), String> {
+        self.resolved_settings().map_err(|e| e.to_string())?;
         if self.speeds.is_empty() {
             return Err("speeds: the list is empty".into());
         }

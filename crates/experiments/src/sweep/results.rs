@@ -23,12 +23,15 @@ pub struct SweepHeader {
     pub version: u32,
     /// The sweep's configuration.
     pub config: SweepConfig,
+    /// The settings its trials ran with, resolved (absent in files written before they were recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settings: Option<quadgait_harness::StudySettings>,
 }
 
 impl SweepHeader {
     /// The header of a sweep of `config`.
     pub fn new(config: &SweepConfig) -> SweepHeader {
-        SweepHeader { format: FORMAT.into(), version: VERSION, config: config.clone() }
+        SweepHeader { format: FORMAT.into(), version: VERSION, config: config.clone(), settings: config.resolved_settings().ok() }
     }
 }
 

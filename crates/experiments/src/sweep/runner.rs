@@ -84,6 +84,7 @@ pub fn run_sweep_trial(model: &RobotModel, config: &SweepConfig, key: &TrialKey,
         let mut trial = TrialConfig::new(key.gait, key.speed, key.terrain).with_actuators(config.actuators).with_state(config.state);
         trial.duration = config.duration;
         trial.seed = key.seed;
+        config.settings.apply_to_trial(&mut trial)?;
         TrialRun::new(model, trial)?.run_until_stopped(stop)
     })
 }

@@ -7,8 +7,11 @@ use quadgait_gait_core::GaitId;
 use crate::command::{CommandLimits, DriveCommand, Motion};
 use crate::policy::GaitSequence;
 
-/// How the robot stands up, walks and stops.
-#[derive(Clone, Debug)]
+/// How the robot stands up, walks and stops. In a settings file (the `[runtime]` section) the
+/// controller's and the estimator's settings are sections of their own (`[controller]`,
+/// `[estimator]`), so they are not read or written with the rest.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct RuntimeConfig {
     /// The control period (s).
     pub period: f64,
@@ -64,9 +67,18 @@ pub struct RuntimeConfig {
     /// `body_height` is not used once the runtime has taken over).
     pub body_height: HeightBySpeed,
     /// The controller's settings (its `dt` is set to `period`).
+    #[serde(skip)]
     pub controller: ControllerConfig,
     /// The estimator's settings.
+    #[serde(skip)]
     pub estimator: EstimatorConfig,
+}
+
+impl Default for RuntimeConfig {
+    /// The defaults at the Go2's 500 Hz low-level loop.
+    fn default() -> Self {
+        RuntimeConfig::at_loop_hz(500.0)
+    }
 }
 
 impl RuntimeConfig {
@@ -156,12 +168,19 @@ impl RuntimeConfig {
 /// The COM height over the ground (m, level ground; the controller lowers it on inclines) as a
 /// function of the speed command's magnitude: `slow[1]` at and below `slow[0]` m/s, `fast[1]` at and
 /// above `fast[0]` m/s, linear between.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct HeightBySpeed {
     /// Speed (m/s) and height (m) at and below it.
     pub slow: [f64; 2],
     /// Speed (m/s) and height (m) at and above it.
     pub fast: [f64; 2],
+}
+
+impl Default for HeightBySpeed {
+    fn default() -> Self {
+        HeightBySpeed::GO2
+    }
 }
 
 impl HeightBySpeed {

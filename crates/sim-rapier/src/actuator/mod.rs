@@ -67,13 +67,15 @@ impl std::str::FromStr for Actuators {
 }
 
 /// The actuator settings of a simulation.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ActuatorConfig {
     /// The world: ideal or the Go2's motors.
     pub kind: Actuators,
     /// Motor of each joint of a leg: hip (abduction), thigh (hip pitch), calf (knee). Used by the go2
     /// world for everything, and by both worlds for the electrical power (so an ideal run can be
-    /// costed in watts too).
+    /// costed in watts too). In a settings file: a table keyed by joint (`hip`, `thigh`, `calf`).
+    #[serde(with = "motor::per_joint")]
     pub motors: [MotorParameters; 3],
     /// Time from a command to its action (s), a whole number of simulator steps. The go2 default,
     /// 2 ms, is one period of the Go2's 500 Hz low-level command loop (docs/actuators.md); the ideal

@@ -178,3 +178,64 @@ impl MotorParameters {
         MotorPower { mechanical, copper, electrical }
     }
 }
+
+/// Serde for the three motors of a leg (`[MotorParameters; 3]`: hip, thigh, calf) as a table keyed by
+/// joint name. A joint, or a field of one, that the table leaves out takes the Go2's value
+/// ([`MotorParameters::GO2`]); a settings file laid over a base keeps the base's instead.
+pub(crate) mod per_joint {
+    use serde::ser::SerializeMap;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    use super::MotorParameters;
+
+    const JOINTS: [&str; 3] = ["hip", "thigh", "calf"];
+
+    /// Some of a motor's fields.
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Partial {
+        peak_torque: Option<f64>,
+        no_load_speed: Option<f64>,
+        gear_ratio: Option<f64>,
+        armature: Option<f64>,
+        viscous: Option<f64>,
+        coulomb: Option<f64>,
+        torque_constant: Option<f64>,
+        resistance: Option<f64>,
+    }
+
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Leg {
+        hip: Option<Partial>,
+        thigh: Option<Partial>,
+        calf: Option<Partial>,
+    }
+
+    pub fn serialize<S: Serializer>(motors: &[MotorParameters; 3], s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(3))?;
+        for (name, m) in JOINTS.iter().zip(motors) {
+            map.serialize_entry(name, m)?;
+        }
+        map.end()
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[MotorParameters; 3], D::Error> {
+        let leg = Leg::deserialize(d)?;
+        let fill = |p: Option<Partial>, base: MotorParameters| match p {
+            None => base,
+            Some(p) => MotorParameters {
+                peak_torque: p.peak_torque.unwrap_or(base.peak_torque),
+                no_load_speed: p.no_load_speed.unwrap_or(base.no_load_speed),
+                gear_ratio: p.gear_ratio.unwrap_or(base.gear_ratio),
+                armature: p.armature.unwrap_or(base.armature),
+                viscous: p.viscous.unwrap_or(base.viscous),
+                coulomb: p.coulomb.unwrap_or(base.coulomb),
+                torque_constant: p.torque_constant.unwrap_or(base.torque_constant),
+                resistance: p.resistance.unwrap_or(base.resistance),
+            },
+        };
+        let go2 = MotorParameters::GO2;
+        Ok([fill(leg.hip, go2[0]), fill(leg.thigh, go2[1]), fill(leg.calf, go2[2])])
+    }
+}
