@@ -61,10 +61,10 @@ impl PolicySettings {
 /// The sections a document may have, in the order of the table above.
 pub const SECTIONS: [&str; 6] = ["runtime", "controller", "estimator", "policy", "plant", "sensors"];
 
-/// A document's shape: read once strictly, so that an unknown field or a wrong type is refused with
-/// its line.
+/// A document's sections, read once strictly (each section type refuses a field it does not have),
+/// so that an unknown field or a wrong type is refused with its line. A key that is not a section is
+/// refused by [`unknown_section`] (a sweep file's grid keys are its reader's).
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 #[allow(dead_code)] // read for the errors it gives; the values come from `Settings::section`
 struct Shape {
     runtime: Option<RuntimeConfig>,
@@ -75,16 +75,20 @@ struct Shape {
     sensors: Option<SensorConfig>,
 }
 
-/// [`Shape`] in a file that has keys of its own besides the sections (a sweep's grid).
-#[derive(Deserialize)]
-#[allow(dead_code)]
-struct OpenShape {
-    runtime: Option<RuntimeConfig>,
-    controller: Option<ControllerConfig>,
-    estimator: Option<EstimatorConfig>,
-    policy: Option<PolicySettings>,
-    plant: Option<SimConfig>,
-    sensors: Option<SensorConfig>,
+/// The first key of `table` that is not a section, and why it is refused.
+fn unknown_section(table: &toml::Table) -> Option<(String, String)> {
+    let key = table.keys().find(|k| !SECTIONS.contains(&k.as_ref()))?;
+    let expected: Vec<String> = SECTIONS.iter().map(|s| format!("`{s}`")).collect();
+    Some((key.clone(), format!("unknown section `{key}`, expected one of {}", expected.join(", "))))
+}
+
+/// The line of `text` on which top-level `key` is set or its table begins.
+fn line_of_key(text: &str, key: &str) -> Option<usize> {
+    text.lines().position(|l| {
+        let l = l.trim_start();
+        let rest = l.strip_prefix("[[").or_else(|| l.strip_prefix('[')).unwrap_or(l).trim_start();
+        rest.strip_prefix(key).is_some_and(|r| r.trim_start().starts_with(['=', '.', ']']))
+    }).map(|i| i + 1)
 }
 
 /// A settings document, as written: the sections and fields it sets. [`Settings::default`] sets none.
@@ -126,15 +130,17 @@ impl Settings {
 
     /// Checks the document `text`, read from `source` (the name errors give).
     pub fn parse(text: &str, source: &str) -> Result<Settings, SettingsError> {
-        toml::from_str::<Shape>(text).map_err(|e| located(e, text, source))?;
         let table: toml::Table = toml::from_str(text).map_err(|e| located(e, text, source))?;
-        Settings::from_table(table, source)
+        if let Some((key, reason)) = unknown_section(&table) {
+            return Err(SettingsError { file: source.into(), line: line_of_key(text, &key), reason });
+        }
+        Settings::parse_sections(text, source)
     }
 
     /// The sections of a document that has keys of its own besides them (a sweep file's grid, which
     /// its reader checks), checked; the other keys are left to that reader.
     pub fn parse_sections(text: &str, source: &str) -> Result<Settings, SettingsError> {
-        toml::from_str::<OpenShape>(text).map_err(|e| located(e, text, source))?;
+        toml::from_str::<Shape>(text).map_err(|e| located(e, text, source))?;
         let mut table: toml::Table = toml::from_str(text).map_err(|e| located(e, text, source))?;
         table.retain(|k, _| SECTIONS.contains(&k));
         Settings::from_table(table, source)
@@ -143,6 +149,9 @@ impl Settings {
     /// Checks the sections of `table` (e.g. from Python's keyword arguments), from `source`.
     pub fn from_table(table: toml::Table, source: &str) -> Result<Settings, SettingsError> {
         let settings = Settings { table, source: source.into() };
+        if let Some((_, reason)) = unknown_section(&settings.table) {
+            return Err(settings.error(reason));
+        }
         Shape::deserialize(toml::Value::Table(settings.table.clone())).map_err(|e| settings.error(table_error(&e)))?;
         Ok(settings)
     }

@@ -77,6 +77,14 @@ fn an_unknown_field_or_a_wrong_type_is_refused_with_file_line_and_field() {
     let e = parse("[contoller]\nmu = 0.5\n").unwrap_err();
     assert_eq!(e.line, Some(1), "{e}");
     assert!(e.reason.contains("contoller") && e.reason.contains("controller"), "{e}");
+    let e = parse("[plant]\nfriction = 0.6\n\nmu = 0.5\n").unwrap_err();
+    assert!(e.reason.contains("[plant]") && e.reason.contains("`mu`"), "a key in the wrong table: {e}");
+    let e = parse("# settings\nseed = 3\n").unwrap_err();
+    assert_eq!(e.line, Some(2), "{e}");
+    assert!(e.reason.contains("unknown section `seed`"), "{e}");
+    let kwargs: toml::Table = toml::from_str("[sensor]\nimu_rate = 250\n").unwrap();
+    let e = Settings::from_table(kwargs, "keyword arguments").unwrap_err();
+    assert!(e.reason.contains("unknown section `sensor`") && e.reason.contains("`sensors`"), "{e}");
     let e = parse("[controller.swing.laws]\ngallop = \"cartesian\"\n").unwrap_err();
     assert!(e.reason.contains("gallop"), "{e}");
     let e = parse("[runtime]\ncontroller = { mu = 0.5 }\n").unwrap_err();
