@@ -99,7 +99,9 @@ pub fn run_trial<'py>(
     let (outcome, series) = result.map_err(|e| trial_error(&e))?;
     if let Some(rec) = recorder {
         // Also when interrupted: the recording ends where the run stopped, complete and readable.
-        rec.finish(outcome.sim_time, &outcome).map_err(|e| file_error(format!("record: {e}"), std::io::ErrorKind::Other))?;
+        let mut summary = serde_json::to_value(&outcome).expect("an outcome serialises");
+        summary["settings"] = serde_json::to_value(&resolved).expect("settings serialise");
+        rec.finish(outcome.sim_time, &summary).map_err(|e| file_error(format!("record: {e}"), std::io::ErrorKind::Other))?;
     }
     if let Some(signal) = signal {
         return Err(signal);

@@ -111,6 +111,7 @@ def test_a_recording_reads_back_with_the_python_mcap_package(tmp_path):
     end = tf[0].translation
     assert [end.x, end.y, end.z] == pytest.approx(r.final_position, abs=1e-9)
     assert last["/summary"]["distance"] == r.distance
+    assert last["/summary"]["settings"] == r.settings, "the recording holds the settings the trial ran with"
     assert last["/base"]["position"] == pytest.approx(r.final_position, abs=1e-12)
     assert last["/joint_states"]["name"][0] == "FR_hip_joint"
 

@@ -57,7 +57,10 @@ fn run_and_transition_record_and_refuse_to_overwrite() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let printed: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let (counts, summary) = topic_counts(&file);
-    assert_eq!(summary.unwrap()["distance"], printed["distance"]);
+    let summary = summary.unwrap();
+    assert_eq!(summary["distance"], printed["distance"]);
+    assert_eq!(summary["settings"], printed["settings"], "the recording holds the settings the run ran with");
+    assert_eq!(summary["settings"]["controller"]["body_height"], 0.34);
     // The robot's transforms at 100 Hz over the simulated time, and the last tick's.
     let tf_expected = printed["sim_time"].as_f64().unwrap() * 100.0;
     assert!((counts["/tf"] as f64 - tf_expected).abs() <= 2.0, "{} /tf messages over {} s", counts["/tf"], printed["sim_time"]);
@@ -197,6 +200,7 @@ fn strategy_records_the_figure_run_of_a_method() {
     for field in ["speed", "cot", "stb", "sim_time", "switches", "success"] {
         assert_eq!(summary[field], ours[field], "{field}");
     }
+    assert_eq!(summary["settings"]["controller"]["mu"], 0.6, "the recording holds the settings the run ran with");
     let bad = quadgait(&["strategy", "--map", map.to_str().unwrap(), "--record", dir.join("b.mcap").to_str().unwrap(), "--record-method", "gallop"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--record-method"));

@@ -99,6 +99,16 @@ pub fn recorder_for(record: Option<&std::path::Path>, live: bool, model: &RobotM
     }
 }
 
+/// A result with the settings it ran with beside its fields.
+#[derive(serde::Serialize)]
+pub struct WithSettings<'a, T: serde::Serialize> {
+    /// The result.
+    #[serde(flatten)]
+    pub outcome: &'a T,
+    /// The resolved settings.
+    pub settings: StudySettings,
+}
+
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let mut config = TrialConfig::new(args.gait, args.speed, args.terrain);
     config.duration = args.duration;
@@ -150,21 +160,16 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             }
         })
         .map_err(trial_error)?;
+    let result = WithSettings { outcome: &outcome, settings: resolved };
     if let Some(rec) = recorder {
-        rec.finish(outcome.sim_time, &outcome).map_err(|e| CliError::Run(e.to_string()))?;
+        rec.finish(outcome.sim_time, &result).map_err(|e| CliError::Run(e.to_string()))?;
     }
     drop(server);
     if stopped {
         return Err(CliError::Interrupted(format!("interrupted at t = {:.2} s{}", outcome.sim_time, args.record.as_ref().map(|p| format!("; {} is complete up to there", p.display())).unwrap_or_default())));
     }
     if args.json {
-        #[derive(serde::Serialize)]
-        struct WithSettings<'a> {
-            #[serde(flatten)]
-            outcome: &'a quadgait_harness::TrialOutcome,
-            settings: StudySettings,
-        }
-        return print_json(&WithSettings { outcome: &outcome, settings: resolved });
+        return print_json(&result);
     }
     outln!("{} at {:.2} m/s on {} (seed {})", args.gait, args.speed, args.terrain, args.seed);
     match &outcome.fall_reason {

@@ -134,7 +134,8 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
         // Runs are deterministic: this is the very run of the table and the figure.
         let config = course_config(record_method, &plan, &result.speeds, figure_run(&result.speeds));
         let outcome = run_course_observed(&model, &maps, &config, &mut |r, last| rec.tick(r, last)).map_err(|e| CliError::Run(e.to_string()))?;
-        rec.finish(outcome.sim_time, &outcome).map_err(|e| CliError::Run(e.to_string()))?;
+        let settings = plan.resolved_settings().map_err(super::settings_error)?;
+        rec.finish(outcome.sim_time, &super::locomotion::WithSettings { outcome: &outcome, settings }).map_err(|e| CliError::Run(e.to_string()))?;
         eprintln!("recorded {} at {:.2} m/s to {}", outcome.method, outcome.speed, args.record.as_ref().expect("recording").display());
     }
     if args.json {
