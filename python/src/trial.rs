@@ -97,17 +97,15 @@ pub fn run_trial<'py>(
         result.map(|(outcome, _)| (outcome, collector.finish()))
     })?;
     let (outcome, series) = result.map_err(|e| trial_error(&e))?;
+    // The summary with the settings the trial ran with: returned, and the recording's last message.
+    let mut summary = serde_json::to_value(&outcome).expect("an outcome serialises");
+    summary["settings"] = serde_json::to_value(&resolved).expect("settings serialise");
     if let Some(rec) = recorder {
         // Also when interrupted: the recording ends where the run stopped, complete and readable.
-        let mut summary = serde_json::to_value(&outcome).expect("an outcome serialises");
-        summary["settings"] = serde_json::to_value(&resolved).expect("settings serialise");
         rec.finish(outcome.sim_time, &summary).map_err(|e| file_error(format!("record: {e}"), std::io::ErrorKind::Other))?;
     }
     if let Some(signal) = signal {
         return Err(signal);
     }
-    let mut summary = serde_json::to_value(&outcome).expect("an outcome serialises");
-    summary["settings"] = serde_json::to_value(&resolved).expect("settings serialise");
-    let summary = summary.to_string();
-    Ok((summary, timeseries_dict(py, &series)?))
+    Ok((summary.to_string(), timeseries_dict(py, &series)?))
 }

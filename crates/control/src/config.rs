@@ -272,14 +272,14 @@ impl ControllerConfig {
             return bad("dt", format!("{} s is not positive", self.dt));
         }
         if let Err((field, reason)) = self.mpc.validate() {
-            let field = match field {
-                "horizon" => "mpc.horizon",
-                "dt" => "mpc.dt",
-                "max_iterations" => "mpc.max_iterations",
-                "tolerance" => "mpc.tolerance",
-                _ => "mpc.cache_capacity",
+            return match field {
+                "horizon" => bad("mpc.horizon", reason),
+                "dt" => bad("mpc.dt", reason),
+                "max_iterations" => bad("mpc.max_iterations", reason),
+                "tolerance" => bad("mpc.tolerance", reason),
+                "cache_capacity" => bad("mpc.cache_capacity", reason),
+                other => bad("mpc", format!("{other}: {reason}")),
             };
-            return bad(field, reason);
         }
         for gait in GaitId::ALL {
             if let Err((field, reason)) = self.weights[gait.index()].validate() {

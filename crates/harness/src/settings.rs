@@ -75,6 +75,13 @@ struct Shape {
     sensors: Option<SensorConfig>,
 }
 
+/// The document `text` as a table, its sections checked against their types (an error with its
+/// line and table).
+fn checked_sections(text: &str, source: &str) -> Result<toml::Table, SettingsError> {
+    toml::from_str::<Shape>(text).map_err(|e| located(e, text, source))?;
+    toml::from_str(text).map_err(|e| located(e, text, source))
+}
+
 /// The first key of `table` that is not a section, and why it is refused.
 fn unknown_section(table: &toml::Table) -> Option<(String, String)> {
     let key = table.keys().find(|k| !SECTIONS.contains(&k.as_ref()))?;
@@ -97,7 +104,6 @@ fn line_of_key(text: &str, key: &str) -> Option<usize> {
 #[serde(into = "toml::Table", try_from = "toml::Table")]
 pub struct Settings {
     table: toml::Table,
-    #[serde(skip)]
     source: String,
 }
 
@@ -130,20 +136,19 @@ impl Settings {
 
     /// Checks the document `text`, read from `source` (the name errors give).
     pub fn parse(text: &str, source: &str) -> Result<Settings, SettingsError> {
-        let table: toml::Table = toml::from_str(text).map_err(|e| located(e, text, source))?;
+        let table = checked_sections(text, source)?;
         if let Some((key, reason)) = unknown_section(&table) {
             return Err(SettingsError { file: source.into(), line: line_of_key(text, &key), reason });
         }
-        Settings::parse_sections(text, source)
+        Ok(Settings { table, source: source.into() })
     }
 
     /// The sections of a document that has keys of its own besides them (a sweep file's grid, which
     /// its reader checks), checked; the other keys are left to that reader.
     pub fn parse_sections(text: &str, source: &str) -> Result<Settings, SettingsError> {
-        toml::from_str::<Shape>(text).map_err(|e| located(e, text, source))?;
-        let mut table: toml::Table = toml::from_str(text).map_err(|e| located(e, text, source))?;
+        let mut table = checked_sections(text, source)?;
         table.retain(|k, _| SECTIONS.contains(&k));
-        Settings::from_table(table, source)
+        Ok(Settings { table, source: source.into() })
     }
 
     /// Checks the sections of `table` (e.g. from Python's keyword arguments), from `source`.
