@@ -188,13 +188,14 @@ const RECORDED_CHANNELS: [(&str, f64); 7] = [("/tf", 100.0), ("/joint_states", 1
 
 /// Reads a daemon's MCAP recording back: every channel of [`RECORDED_CHANNELS`] with about the messages
 /// its rate gives over the recording's span (5 %), and `/joint_states` decoding to the Go2's twelve
-/// joints and their positions; the `/loop` count.
-fn check_daemon_recording(path: &Path) -> u64 {
+/// joints and their positions; the `/loop` count and the `/settings` message.
+fn check_daemon_recording(path: &Path) -> (u64, serde_json::Value) {
     use std::collections::BTreeMap;
     let bytes = std::fs::read(path).unwrap();
     assert!(mcap::Summary::read(&bytes).unwrap().is_some(), "{}: no summary section", path.display());
     let mut per_topic: BTreeMap<String, (u64, u64, u64)> = BTreeMap::new();
     let mut joints = None;
+    let mut settings = None;
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
         let e = per_topic.entry(m.channel.topic.clone()).or_insert((0, u64::MAX, 0));
@@ -203,6 +204,10 @@ fn check_daemon_recording(path: &Path) -> u64 {
         e.2 = e.2.max(m.log_time);
         if m.channel.topic == "/joint_states" && joints.is_none() {
             joints = Some(serde_json::from_slice::<serde_json::Value>(&m.data).unwrap());
+        }
+        if m.channel.topic == "/settings" {
+            assert!(settings.is_none(), "{}: /settings more than once", path.display());
+            settings = Some(serde_json::from_slice::<serde_json::Value>(&m.data).unwrap());
         }
     }
     for (topic, rate) in RECORDED_CHANNELS {
@@ -218,7 +223,7 @@ fn check_daemon_recording(path: &Path) -> u64 {
     assert_eq!(positions.len(), 12);
     // The Go2 at rest: a calf folded (about −2.7 rad lying, −1.5 standing), never zero.
     assert!(positions[2] < -1.0 && positions.iter().all(|q| q.abs() < 3.0), "{joints}");
-    per_topic["/loop"].0
+    (per_topic["/loop"].0, settings.unwrap_or_else(|| panic!("{}: no /settings message", path.display())))
 }
 
 #[test]
@@ -250,8 +255,10 @@ fn drive_commands_walk_and_stop_the_daemon_and_out_of_range_ones_are_refused() {
     assert_eq!(served["fell"], false);
     within("estimated distance (m) against sim-serve's true one", walked, served["distance_x"].as_f64().unwrap(), 0.1).unwrap();
     assert_eq!(daemon["record"]["dropped"], 0, "{daemon}");
-    let periods = check_daemon_recording(&dir.join("run.mcap"));
+    let (periods, settings) = check_daemon_recording(&dir.join("run.mcap"));
     assert_eq!(daemon["record"]["written"].as_u64(), Some(periods), "every period the summary counts is in the file");
+    assert_eq!(settings["settings"], daemon["settings"], "the recording holds the settings the summary reports");
+    assert!(settings["settings"]["controller"]["mpc"].is_object() && settings["settings"]["policy"].is_object(), "{settings}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 /// Unitree's SDK and simulator, and a Python that runs them, or `None` (skipped: a failure on CI).

@@ -52,6 +52,9 @@ pub struct DaemonConfig {
     pub clock: RobotClock,
     /// Record every period to this `.mcap` or `.jsonl` file ([`crate::record`]).
     pub record: Option<std::path::PathBuf>,
+    /// The settings the daemon runs with, resolved, as the recording holds them (its `/settings`
+    /// message, or the first line of a `.jsonl`); `Null` records none.
+    pub settings: serde_json::Value,
     /// Called by the loop thread around each period's work (not around its wait): for tests that
     /// count what the loop does (e.g. its heap allocations), and for profilers.
     pub period_hook: Option<fn(PeriodEvent)>,
@@ -74,7 +77,7 @@ pub enum PeriodEvent {
 impl DaemonConfig {
     /// The defaults around `runtime`.
     pub fn new(runtime: RuntimeConfig) -> DaemonConfig {
-        DaemonConfig { runtime, lockstep: false, confirm_readings: false, real_time_priority: Some(80), wait_for_state: Duration::from_secs(10), listen: None, damping_hold: 0.5, state_period: 0.002, clock: RobotClock::REAL_TIME, record: None, period_hook: None }
+        DaemonConfig { runtime, lockstep: false, confirm_readings: false, real_time_priority: Some(80), wait_for_state: Duration::from_secs(10), listen: None, damping_hold: 0.5, state_period: 0.002, clock: RobotClock::REAL_TIME, record: None, settings: serde_json::Value::Null, period_hook: None }
     }
 }
 
@@ -299,7 +302,7 @@ impl Daemon {
         // The recorder.
         let (mut samples_in, samples_out) = rtrb::RingBuffer::<crate::record::LoopSample>::new(crate::record::RING);
         let recorder = match &config.record {
-            Some(path) => Some(crate::record::start(path.clone(), model, samples_out, helpers_stop.clone()).map_err(DaemonError::Config)?),
+            Some(path) => Some(crate::record::start(path.clone(), model, &config.settings, samples_out, helpers_stop.clone()).map_err(DaemonError::Config)?),
             None => None,
         };
         let recording = recorder.is_some();

@@ -2,8 +2,9 @@
 //! lock-free ring the loop fills (a full ring drops samples, counted, and never stalls the loop).
 //! A `.mcap` file gets the channels of a simulated run's recording (`/tf` of the estimated base and
 //! every link, `/joint_states`, `/base`, `/estimate`, `/gait`, `/mpc`, at 100 Hz) and the loop's timing
-//! (`/loop`, every period);
-//! a `.jsonl` file one JSON object per period with the same fields.
+//! (`/loop`, every period), and the settings the daemon runs with (`/settings`, once, at the start);
+//! a `.jsonl` file the settings as its first line (`{"settings": …}`), then one JSON object per
+//! period with the same fields.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -68,6 +69,7 @@ struct McapSink {
     gait: Arc<RawChannel>,
     mpc: Arc<RawChannel>,
     timing: Arc<RawChannel>,
+    settings: Arc<RawChannel>,
     model: RobotModel,
     poses: Vec<Isometry3<f64>>,
     links: Vec<(String, usize, Isometry3<f64>)>,
@@ -96,6 +98,7 @@ impl McapSink {
             gait: raw("/gait", "quadgait.Gait")?,
             mpc: raw("/mpc", "quadgait.Mpc")?,
             timing: raw("/loop", "quadgait.LoopTiming")?,
+            settings: raw("/settings", "quadgait.Settings")?,
             writer,
             _context: ctx,
             poses: vec![Isometry3::identity(); model.bodies.len()],
@@ -155,12 +158,17 @@ pub fn check_path(path: &Path) -> Result<(), String> {
 }
 
 /// Starts the recorder thread on `path`, reading `samples` until `stop` is set and the ring is empty.
-pub fn start(path: PathBuf, model: &RobotModel, mut samples: rtrb::Consumer<LoopSample>, stop: Arc<AtomicBool>) -> Result<JoinHandle<Result<u64, String>>, String> {
+pub fn start(path: PathBuf, model: &RobotModel, settings: &serde_json::Value, mut samples: rtrb::Consumer<LoopSample>, stop: Arc<AtomicBool>) -> Result<JoinHandle<Result<u64, String>>, String> {
     check_path(&path)?;
+    let settings = json!({ "settings": settings });
     let mut sink = if path.extension().and_then(|e| e.to_str()) == Some("mcap") {
-        Sink::Mcap(Box::new(McapSink::new(&path, model)?))
+        let mcap = McapSink::new(&path, model)?;
+        mcap.settings.log_with_meta(settings.to_string().as_bytes(), PartialMetadata::with_log_time(0));
+        Sink::Mcap(Box::new(mcap))
     } else {
-        Sink::Json(BufWriter::new(File::create_new(&path).map_err(|e| format!("{}: {e}", path.display()))?))
+        let mut w = BufWriter::new(File::create_new(&path).map_err(|e| format!("{}: {e}", path.display()))?);
+        writeln!(w, "{settings}").map_err(|e| format!("{}: {e}", path.display()))?;
+        Sink::Json(w)
     };
     std::thread::Builder::new()
         .name("quadgait-record".into())
@@ -194,4 +202,33 @@ pub fn start(path: PathBuf, model: &RobotModel, mut samples: rtrb::Consumer<Loop
             Ok(written)
         })
         .map_err(|e| format!("recorder thread: {e}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A `.jsonl` recording: the settings first, then every sample the ring held, in order.
+    #[test]
+    fn a_jsonl_recording_holds_the_settings_then_every_period() {
+        let path = std::env::temp_dir().join(format!("quadgait-record-{}.jsonl", std::process::id()));
+        let _ = std::fs::remove_file(&path);
+        let (mut ring, samples) = rtrb::RingBuffer::<LoopSample>::new(16);
+        let stop = Arc::new(AtomicBool::new(false));
+        let settings = json!({"runtime": {"period": 0.002}});
+        let recorder = start(path.clone(), &RobotModel::go2(), &settings, samples, stop.clone()).unwrap();
+        for i in 0..3 {
+            let telemetry = Telemetry { time: f64::from(i) * 0.002, ..Telemetry::default() };
+            ring.push(LoopSample { phase: Phase::Balance, period_ms: 2.0, compute_ms: 0.1, overruns: 0, state_age_ms: 0.5, telemetry }).unwrap();
+        }
+        stop.store(true, Ordering::Release);
+        assert_eq!(recorder.join().unwrap().unwrap(), 3);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let lines: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        assert_eq!(lines.len(), 4, "{text}");
+        assert_eq!(lines[0], json!({"settings": settings}));
+        let times: Vec<f64> = lines[1..].iter().map(|l| l["telemetry"]["time"].as_f64().unwrap()).collect();
+        assert_eq!(times, [0.0, 0.002, 0.004]);
+        let _ = std::fs::remove_file(&path);
+    }
 }

@@ -223,6 +223,7 @@ pub fn daemon(args: &DaemonArgs) -> Result<(), CliError> {
     };
     let resolved = serde_json::json!({ "runtime": runtime, "controller": runtime.controller, "estimator": runtime.estimator, "policy": policy });
     let mut config = DaemonConfig::new(runtime);
+    config.settings = resolved.clone();
     config.lockstep = args.lockstep;
     config.confirm_readings = args.confirm_readings;
     config.real_time_priority = (!args.no_realtime).then_some(80);
