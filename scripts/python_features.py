@@ -30,7 +30,7 @@ def resolved(*selection):
 
 
 workspace = resolved("--workspace", "--all-features")
-python = resolved("-p", "quadgait-python")
+python = resolved("-p", "quadgait-python", "--all-features")
 differ = sorted(python - workspace)
 if differ:
     print("error: maturin's build of quadgait-python resolves these dependencies with other features than the workspace's (package|features):", file=sys.stderr)

@@ -106,6 +106,18 @@ def _sections_json(**sections: Settings) -> Optional[str]:
     return json.dumps(given, allow_nan=False) if given else None
 
 
+def _world(engine: Optional[str], friction: Optional[float], plant: Settings) -> Dict[str, Settings]:
+    """The ``engine`` and ``friction`` keywords as settings sections (``[engine] name``, ``[plant]
+    friction``), ``plant`` kept."""
+    if friction is not None:
+        if not isinstance(friction, (int, float)) or isinstance(friction, bool):
+            raise ConfigError(f"friction: a number (the world's μ), not {type(friction).__name__}")
+        plant = {**(plant or {}), "friction": float(friction)}
+    if engine is not None and not isinstance(engine, str):
+        raise ConfigError(f"engine: 'rapier' or 'mujoco', not {type(engine).__name__}")
+    return {"engine": None if engine is None else {"name": engine}, "plant": plant}
+
+
 def _settings_text(config: Optional[PathLike], sections_json: Optional[str]) -> Optional[Dict[str, Any]]:
     """The settings document of ``config`` and the keyword sections, resolved by the native layer."""
     if config is None and sections_json is None:
@@ -129,6 +141,8 @@ def run_trial(
     estimator: Settings = None,
     plant: Settings = None,
     sensors: Settings = None,
+    engine: Optional[str] = None,
+    friction: Optional[float] = None,
 ) -> TrialResult:
     """Runs one trial: stand, ramp up to ``speed`` (m/s) in ``gait`` on ``terrain``, then ``duration``
     seconds of evaluation window.
@@ -149,10 +163,15 @@ def run_trial(
     defaults (e.g. ``controller={"mu": 0.5, "swing": {"laws": {"trot": "cartesian"}}}``); a field
     left out keeps its default. The summary's ``settings`` holds what the trial ran with.
 
+    ``engine`` is ``"rapier"`` (quadgait's Go2, the default) or ``"mujoco"`` (Unitree's MJCF in MuJoCo
+    3.17, stepping 2 ms; a package built with the ``mujoco`` feature); ``friction`` the world's μ
+    (Rapier's ground, MuJoCo's feet and ground; default the engine's model: 0.8, 0.4). The summary's
+    ``engine`` and ``friction`` name them (docs/engines.md).
+
     Raises ValueError for bad arguments, FileExistsError if ``record`` exists, KeyboardInterrupt on
     Ctrl-C (a recording is then complete up to the interruption).
     """
-    sections = _sections_json(controller=controller, estimator=estimator, plant=plant, sensors=sensors)
+    sections = _sections_json(controller=controller, estimator=estimator, sensors=sensors, **_world(engine, friction, plant))
     summary, series = _native.run_trial(gait, float(speed), terrain, float(duration), _count("seed", seed), None if record is None else os.fspath(record), bool(noise), sample_hz, str(actuators), str(state), None if config is None else os.fspath(config), sections)
     return TrialResult(json.loads(summary), series)
 
@@ -232,6 +251,8 @@ def sweep(
     estimator: Settings = None,
     plant: Settings = None,
     sensors: Settings = None,
+    engine: Optional[str] = None,
+    friction: Optional[float] = None,
 ) -> "pandas.DataFrame":  # noqa: F821
     """Runs every gait at every speed on every terrain, ``reps`` times, and returns a pandas DataFrame
     with one row per trial, in a fixed order (terrain, gait, speed, rep).
@@ -253,9 +274,10 @@ def sweep(
     sim_time, wall_time, mpc_failures, saturated_ticks. ``actuators``: ``"go2"`` (default) or
     ``"ideal"``; ``state``: ``"estimated"`` (default) or ``"ground-truth"``. ``config`` (a TOML settings
     file) and the ``controller``, ``estimator``, ``plant`` and ``sensors`` dicts are laid over every
-    trial's defaults, as in :func:`run_trial`; a results file's header records them.
+    trial's defaults, as in :func:`run_trial`; a results file's header records them. ``engine`` and
+    ``friction`` as in :func:`run_trial`.
     """
-    settings = _settings_text(config, _sections_json(controller=controller, estimator=estimator, plant=plant, sensors=sensors))
+    settings = _settings_text(config, _sections_json(controller=controller, estimator=estimator, sensors=sensors, **_world(engine, friction, plant)))
     config = _sweep_config(speeds, gaits, terrains, reps, duration, seed, actuators, state, settings)
     if client is not None:
         if out is not None:
@@ -330,6 +352,8 @@ def strategy(
     plant: Settings = None,
     sensors: Settings = None,
     policy: Settings = None,
+    engine: Optional[str] = None,
+    friction: Optional[float] = None,
 ) -> "pandas.DataFrame":  # noqa: F821
     """A strategy comparison on ``course``, ``runs`` runs per method on the same seeded speeds and seeds.
 
@@ -375,7 +399,7 @@ def strategy(
         except (OSError, TypeError) as e:
             raise ConfigError(f"incline_map: {incline_map!r}: {e}") from None
     names = None if methods is None else [str(m) for m in methods]
-    sections = _sections_json(controller=controller, estimator=estimator, plant=plant, sensors=sensors, policy=policy)
+    sections = _sections_json(controller=controller, estimator=estimator, sensors=sensors, policy=policy, **_world(engine, friction, plant))
     table, result = _native.run_strategy(map, course, _count("runs", runs, 1), _count("seed", seed), sweep_json, bool(estimate_terrain), None if jobs is None else _count("jobs", jobs, 1), str(actuators), str(state), incline_json, names, None if config is None else os.fspath(config), sections)
     rows = json.loads(table)
     full = json.loads(result)

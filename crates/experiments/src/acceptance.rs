@@ -63,6 +63,10 @@ pub struct Cell {
     pub required: bool,
     /// The first failure's reason, if any.
     pub first_failure: Option<String>,
+    /// The physics engine the cell was run on.
+    pub engine: quadgait_harness::Engine,
+    /// The world's nominal friction μ.
+    pub friction: f64,
     /// The actuators (the world the cell was run in).
     pub actuators: Actuators,
     /// Where the controller's state came from.
@@ -108,17 +112,28 @@ impl MatrixPlan {
     /// The settings every trial runs with: a trial's defaults with the plan's actuators, state and
     /// settings document.
     pub fn resolved_settings(&self) -> Result<quadgait_harness::StudySettings, quadgait_harness::SettingsError> {
-        let mut config = TrialConfig::new(GaitId::Trot, 1.0, TerrainSpec::Flat);
+        Ok(quadgait_harness::StudySettings::of(&self.trial(GaitId::Trot, 1.0, TerrainSpec::Flat, 0)?))
+    }
+
+    /// The trial of one seed of a cell: the plan's actuators, state and behaviour, the settings
+    /// document (its engine first) over them.
+    pub fn trial(&self, gait: GaitId, speed: f64, terrain: TerrainSpec, seed: u64) -> Result<TrialConfig, quadgait_harness::SettingsError> {
+        let mut config = TrialConfig::new(gait, speed, terrain);
+        config.duration = self.duration;
+        config.seed = seed;
         config.sim.actuators = self.actuators;
         config.state = self.state;
+        config.behaviour = self.behaviour;
         self.settings.apply_to_trial(&mut config)?;
-        Ok(quadgait_harness::StudySettings::of(&config))
+        Ok(config)
     }
 }
 
 /// Runs every (gait, speed, terrain) of `gaits` × [`swept_speeds`] × `terrains` as `plan` says.
 pub fn run_matrix(model: &RobotModel, gaits: &[GaitId], terrains: &[TerrainSpec], plan: &MatrixPlan) -> Result<Vec<Cell>, ExperimentError> {
-    let MatrixPlan { seeds, duration, jobs, required_only, actuators, state, behaviour, ref settings } = *plan;
+    let MatrixPlan { seeds, jobs, required_only, actuators, state, behaviour, .. } = *plan;
+    let resolved = plan.resolved_settings().map_err(|e| ExperimentError::Trial(e.into()))?;
+    let (engine, friction) = (resolved.engine, resolved.plant.friction);
     plan.resolved_settings().map_err(|e| ExperimentError::Trial(e.into()))?;
     let mut cells = Vec::new();
     for terrain in terrains {
@@ -138,14 +153,7 @@ pub fn run_matrix(model: &RobotModel, gaits: &[GaitId], terrains: &[TerrainSpec]
         work.par_iter()
             .map(|&(c, seed)| {
                 let (gait, terrain, speed, _) = &cells[c];
-                let mut config = TrialConfig::new(*gait, *speed, *terrain);
-                config.duration = duration;
-                config.seed = seed;
-                config.sim.actuators = actuators;
-                config.state = state;
-                config.behaviour = behaviour;
-                settings.apply_to_trial(&mut config)?;
-                run_trial(model, config)
+                run_trial(model, plan.trial(*gait, *speed, *terrain, seed)?)
             })
             .collect()
     });
@@ -160,6 +168,8 @@ pub fn run_matrix(model: &RobotModel, gaits: &[GaitId], terrains: &[TerrainSpec]
             mean_speed: 0.0,
             required: *required,
             first_failure: None,
+            engine,
+            friction,
             actuators: actuators.kind,
             state,
             behaviour,
@@ -212,6 +222,7 @@ pub fn markdown(cells: &[Cell], seeds: u64, duration: f64, settings: &quadgait_h
     let speeds = swept_speeds();
     let mut out = String::new();
     if let Some(c) = cells.first() {
+        out.push_str(&format!("Engine: **{}**, friction μ = {}. ", c.engine, c.friction));
         out.push_str(&format!("Actuators: **{}** (docs/actuators.md). State: **{}** (docs/estimation.md). Behaviour: **{}** (docs/decisions/0004-the-studies-keep-their-own-behaviour.md).\n", c.actuators, c.state, c.behaviour));
     }
     let mut terrains: Vec<TerrainSpec> = Vec::new();

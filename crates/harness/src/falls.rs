@@ -1,7 +1,7 @@
 //! When a trial counts as a fall (SPEC §5).
 
 use quadgait_model::Ground;
-use quadgait_sim_rapier::Simulator;
+use crate::physics::Physics;
 use serde::Serialize;
 
 /// Fall thresholds. Defaults: base origin below 0.12 m above the ground, roll or pitch relative to the
@@ -21,7 +21,7 @@ impl Default for FallThresholds {
 }
 
 /// A fall, if the robot's state says so, with its reason and time.
-pub fn fall_check(sim: &Simulator, falls: &FallThresholds) -> Option<String> {
+pub fn fall_check(sim: &dyn Physics, falls: &FallThresholds) -> Option<String> {
     let s = sim.state();
     let t = sim.terrain();
     let p = s.base_position;

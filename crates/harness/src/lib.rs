@@ -33,7 +33,10 @@ mod closed_loop;
 mod error;
 mod estimated;
 mod falls;
+mod physics;
 mod plant;
+#[cfg(feature = "mujoco")]
+mod mujoco_plant;
 mod rng;
 mod robot_sensors;
 mod sensors;
@@ -45,15 +48,18 @@ mod trial;
 
 pub use closed_loop::ClosedLoop;
 pub use error::{TrialConfigError, TrialError};
-pub use plant::{lying_pose, Plant, RapierPlant, RapierPlantConfig, Spawn};
+pub use plant::{lying_pose, Plant, RapierPlant, RapierPlantConfig, Spawn, StudyPlant};
+pub use physics::{Engine, Physics};
+#[cfg(feature = "mujoco")]
+pub use mujoco_plant::MujocoPlant;
 pub use estimated::{EncoderSpike, EstimationErrors, Faults, FootSlip, ImuDropout, LateContact, StateSource};
-pub use robot_sensors::{SensorConfig, SensorReadings, SimulatedSensors};
+pub use robot_sensors::{IdealImu, SensorConfig, SensorReadings, SimulatedSensors};
 /// The state estimator's settings and its types (from quadgait-estimation), for studies and front ends.
 pub use quadgait_estimation::{Estimate, EstimatorConfig, EstimatorStats, GroundEstimator};
 pub use falls::{fall_check, FallThresholds};
 pub use rng::SeededRng;
 pub use sensors::SensorNoise;
-pub use settings::{PolicySettings, Settings, SettingsError, StudySettings, SECTIONS};
+pub use settings::{EngineSettings, PolicySettings, Settings, SettingsError, StudySettings, SECTIONS};
 pub use stand::{pd_torques, run_stand, StandError, StandReport, StandRequest, STAND_KD, STAND_KP};
 pub use terrain_scan::{ScanConfig, TerrainScanner};
 pub use timeseries::{TimeseriesCollector, TrialTimeseries};

@@ -8,7 +8,7 @@ use quadgait_model::{MotorCommand, RobotModel, RobotState, Terrain, TerrainSpec,
 use quadgait_runtime::SensorFrame;
 use quadgait_sim_rapier::{SimConfig, SimError, Simulator};
 
-use crate::robot_sensors::{SensorConfig, SimulatedSensors};
+use crate::robot_sensors::{SensorConfig, SensorReadings, SimulatedSensors};
 
 /// A simulated robot: physics, actuators and sensors.
 pub trait Plant {
@@ -122,29 +122,39 @@ fn f32_precision(v: f64) -> f64 {
     f64::from(v as f32)
 }
 
+/// The commands as MotorCmd carries them (f32).
+pub(crate) fn at_motor_precision(commands: &[MotorCommand; JOINT_COUNT]) -> [MotorCommand; JOINT_COUNT] {
+    commands.map(|c| MotorCommand { tau: f32_precision(c.tau), q: f32_precision(c.q), qd: f32_precision(c.qd), kp: f32_precision(c.kp), kd: f32_precision(c.kd) })
+}
+
+/// The sensor frame LowState carries of `readings`: f32's precision, the foot forces in whole units.
+pub(crate) fn frame_of(readings: &SensorReadings) -> SensorFrame {
+    let mut frame = SensorFrame::default();
+    // The IMU holds its last sample between samples: a reading always has one.
+    if let Some(imu) = readings.imu {
+        let q = imu.orientation.quaternion();
+        frame.quaternion = [q.w, q.i, q.j, q.k].map(f32_precision);
+        frame.gyroscope = [imu.gyroscope.x, imu.gyroscope.y, imu.gyroscope.z].map(f32_precision);
+        frame.accelerometer = [imu.accelerometer.x, imu.accelerometer.y, imu.accelerometer.z].map(f32_precision);
+    }
+    frame.q = readings.joints.q.map(f32_precision);
+    frame.qd = readings.joints.qd.map(f32_precision);
+    if let Some(f) = readings.foot_forces {
+        frame.foot_force = f.map(|n| n.round().clamp(0.0, f64::from(i16::MAX)));
+    }
+    frame
+}
+
 impl Plant for RapierPlant {
     fn read(&mut self) -> SensorFrame {
         let truth = *self.sim.state();
         let forces = if self.sensors.config().foot_forces { self.sim.foot_contacts().map(|c| c.normal_force) } else { [0.0; LEG_COUNT] };
         let readings = self.sensors.read(&truth, &forces, self.sim.config().gravity);
-        let mut frame = SensorFrame::default();
-        // The IMU holds its last sample between samples: a reading always has one.
-        if let Some(imu) = readings.imu {
-            let q = imu.orientation.quaternion();
-            frame.quaternion = [q.w, q.i, q.j, q.k].map(f32_precision);
-            frame.gyroscope = [imu.gyroscope.x, imu.gyroscope.y, imu.gyroscope.z].map(f32_precision);
-            frame.accelerometer = [imu.accelerometer.x, imu.accelerometer.y, imu.accelerometer.z].map(f32_precision);
-        }
-        frame.q = readings.joints.q.map(f32_precision);
-        frame.qd = readings.joints.qd.map(f32_precision);
-        if let Some(f) = readings.foot_forces {
-            frame.foot_force = f.map(|n| n.round().clamp(0.0, f64::from(i16::MAX)));
-        }
-        frame
+        frame_of(&readings)
     }
 
     fn actuate(&mut self, commands: &[MotorCommand; JOINT_COUNT]) {
-        self.commands = commands.map(|c| MotorCommand { tau: f32_precision(c.tau), q: f32_precision(c.q), qd: f32_precision(c.qd), kp: f32_precision(c.kp), kd: f32_precision(c.kd) });
+        self.commands = at_motor_precision(commands);
     }
 
     fn step(&mut self) -> Result<(), SimError> {
@@ -158,5 +168,92 @@ impl Plant for RapierPlant {
 
     fn truth(&self) -> &RobotState {
         self.sim.state()
+    }
+}
+
+/// The plant of a study: the Go2 on one of the engines.
+// One plant per trial, held in place: the variants' sizes do not matter.
+#[allow(clippy::large_enum_variant)]
+pub enum StudyPlant {
+    /// quadgait's Rapier Go2.
+    Rapier(RapierPlant),
+    /// Unitree's MuJoCo Go2.
+    #[cfg(feature = "mujoco")]
+    Mujoco(Box<crate::mujoco_plant::MujocoPlant>),
+}
+
+impl StudyPlant {
+    /// The engine's truth.
+    pub fn physics(&self) -> &dyn crate::physics::Physics {
+        match self {
+            StudyPlant::Rapier(p) => p.simulator(),
+            #[cfg(feature = "mujoco")]
+            StudyPlant::Mujoco(p) => p.as_ref(),
+        }
+    }
+
+    /// The joints whose torque the motors limited in the last physics step (bit i: joint i).
+    pub fn clamped(&self) -> u16 {
+        match self {
+            StudyPlant::Rapier(p) => p.clamped(),
+            #[cfg(feature = "mujoco")]
+            StudyPlant::Mujoco(p) => p.clamped(),
+        }
+    }
+
+    /// Pushes the base with `impulse` (N·s, world frame).
+    pub fn apply_base_impulse(&mut self, impulse: &Vector3<f64>) -> Result<(), SimError> {
+        match self {
+            StudyPlant::Rapier(p) => p.simulator_mut().apply_base_impulse(impulse),
+            #[cfg(feature = "mujoco")]
+            StudyPlant::Mujoco(p) => p.apply_base_impulse(impulse),
+        }
+    }
+
+    /// Sets one foot's friction (`None`: back to the world's); the Rapier engine only.
+    pub fn set_foot_friction(&mut self, leg: usize, friction: Option<f64>) -> Result<(), SimError> {
+        match self {
+            StudyPlant::Rapier(p) => p.simulator_mut().set_foot_friction(leg, friction),
+            #[cfg(feature = "mujoco")]
+            StudyPlant::Mujoco(_) => Err(SimError::Config { field: "faults.foot_slip", reason: "a foot slip is injected on the Rapier engine only".into() }),
+        }
+    }
+}
+
+impl Plant for StudyPlant {
+    fn read(&mut self) -> SensorFrame {
+        match self {
+            StudyPlant::Rapier(p) => p.read(),
+            #[cfg(feature = "mujoco")]
+            StudyPlant::Mujoco(p) => p.read(),
+        }
+    }
+    fn actuate(&mut self, commands: &[MotorCommand; JOINT_COUNT]) {
+        match self {
+            StudyPlant::Rapier(p) => p.actuate(commands),
+            #[cfg(feature = "mujoco")]
+            StudyPlant::Mujoco(p) => p.actuate(commands),
+        }
+    }
+    fn step(&mut self) -> Result<(), SimError> {
+        match self {
+            StudyPlant::Rapier(p) => p.step(),
+            #[cfg(feature = "mujoco")]
+            StudyPlant::Mujoco(p) => p.step(),
+        }
+    }
+    fn dt(&self) -> f64 {
+        match self {
+            StudyPlant::Rapier(p) => p.dt(),
+            #[cfg(feature = "mujoco")]
+            StudyPlant::Mujoco(p) => Plant::dt(p.as_ref()),
+        }
+    }
+    fn truth(&self) -> &RobotState {
+        match self {
+            StudyPlant::Rapier(p) => p.truth(),
+            #[cfg(feature = "mujoco")]
+            StudyPlant::Mujoco(p) => p.truth(),
+        }
     }
 }

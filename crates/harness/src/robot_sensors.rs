@@ -187,36 +187,71 @@ impl SimulatedSensors {
     /// acceleration of the IMU point since its last sample (the velocity change over the sample period:
     /// an ideal anti-aliasing filter; the first reading is at rest).
     pub fn read(&mut self, truth: &RobotState, forces: &[f64; LEG_COUNT], gravity: f64) -> SensorReadings {
-        let c = self.config;
         let r = truth.base_orientation;
         let omega = truth.base_angular_velocity;
-        if self.held.is_none() || truth.time >= self.next_sample - 1e-9 {
-            self.next_sample = truth.time + 1.0 / c.imu_rate;
+        let imu = self.sampling(truth.time).then(|| {
             let v_imu = truth.base_linear_velocity + omega.cross(&(r * self.imu_offset));
             let a_imu = match self.last_sample {
                 Some((t0, v0)) if truth.time > t0 => (v_imu - v0) / (truth.time - t0),
                 _ => Vector3::zeros(),
             };
             self.last_sample = Some((truth.time, v_imu));
-            let specific = r.inverse() * (a_imu + Vector3::new(0.0, 0.0, gravity));
-            let noise = |rng: &mut SeededRng, s: f64| Vector3::from_fn(|_, _| s * rng.normal());
-            let accelerometer = (specific + self.accelerometer_bias + noise(&mut self.rng, c.accelerometer_noise)).map(|v| v.clamp(-c.accelerometer_range, c.accelerometer_range));
-            let gyroscope = r.inverse() * omega + self.gyroscope_bias + noise(&mut self.rng, c.gyroscope_noise);
-            let tilt = UnitQuaternion::from_euler_angles(c.orientation_noise * self.rng.normal(), c.orientation_noise * self.rng.normal(), 0.0);
-            let drift = UnitQuaternion::from_euler_angles(0.0, 0.0, self.yaw_rate * truth.time);
-            self.held = Some(ImuReading { orientation: drift * r * tilt, gyroscope, accelerometer });
+            IdealImu { orientation: r, gyroscope: r.inverse() * omega, accelerometer: r.inverse() * (a_imu + Vector3::new(0.0, 0.0, gravity)) }
+        });
+        self.measure(truth.time, imu, &JointReading { q: truth.q, qd: truth.qd }, forces)
+    }
+
+    /// The readings of an engine's own ideal sensors (`imu`, what the IMU would read at `time` without
+    /// error; `joints`; the normal forces under the feet `forces`), through the same errors, rate and
+    /// hold as [`SimulatedSensors::read`].
+    pub fn read_ideal(&mut self, time: f64, imu: &IdealImu, joints: &JointReading, forces: &[f64; LEG_COUNT]) -> SensorReadings {
+        let imu = self.sampling(time).then_some(*imu);
+        self.measure(time, imu, joints, forces)
+    }
+
+    /// Whether the IMU takes a new sample at `time` (and when the next is due).
+    fn sampling(&mut self, time: f64) -> bool {
+        let due = self.held.is_none() || time >= self.next_sample - 1e-9;
+        if due {
+            self.next_sample = time + 1.0 / self.config.imu_rate;
         }
-        let mut joints = JointReading { q: truth.q, qd: truth.qd };
+        due
+    }
+
+    /// The sensors' errors on the ideal readings: a new IMU sample where `imu` is one (else the held
+    /// one), the encoders, the foot forces.
+    fn measure(&mut self, time: f64, imu: Option<IdealImu>, ideal: &JointReading, forces: &[f64; LEG_COUNT]) -> SensorReadings {
+        let c = self.config;
+        if let Some(imu) = imu {
+            let noise = |rng: &mut SeededRng, s: f64| Vector3::from_fn(|_, _| s * rng.normal());
+            let accelerometer = (imu.accelerometer + self.accelerometer_bias + noise(&mut self.rng, c.accelerometer_noise)).map(|v| v.clamp(-c.accelerometer_range, c.accelerometer_range));
+            let gyroscope = imu.gyroscope + self.gyroscope_bias + noise(&mut self.rng, c.gyroscope_noise);
+            let tilt = UnitQuaternion::from_euler_angles(c.orientation_noise * self.rng.normal(), c.orientation_noise * self.rng.normal(), 0.0);
+            let drift = UnitQuaternion::from_euler_angles(0.0, 0.0, self.yaw_rate * time);
+            self.held = Some(ImuReading { orientation: drift * imu.orientation * tilt, gyroscope, accelerometer });
+        }
+        let mut joints = *ideal;
         for i in 0..JOINT_COUNT {
             if c.encoder_resolution > 0.0 {
-                joints.q[i] = (truth.q[i] / c.encoder_resolution).round() * c.encoder_resolution;
+                joints.q[i] = (ideal.q[i] / c.encoder_resolution).round() * c.encoder_resolution;
             }
             joints.q[i] += c.joint_position_noise * self.rng.normal();
             joints.qd[i] += c.joint_velocity_noise * self.rng.normal();
         }
         let foot_forces = c.foot_forces.then(|| std::array::from_fn(|leg| (forces[leg] * self.force_gain[leg] + c.foot_force_noise * self.rng.normal()).max(0.0)));
-        SensorReadings { time: truth.time, imu: self.held, joints, foot_forces }
+        SensorReadings { time, imu: self.held, joints, foot_forces }
     }
+}
+
+/// What an IMU reads without error at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IdealImu {
+    /// Its orientation in the world (the base's).
+    pub orientation: UnitQuaternion<f64>,
+    /// Angular velocity, IMU frame (rad/s).
+    pub gyroscope: Vector3<f64>,
+    /// Specific force, IMU frame (m/s²).
+    pub accelerometer: Vector3<f64>,
 }
 
 #[cfg(test)]

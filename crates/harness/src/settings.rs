@@ -10,6 +10,7 @@
 //! | `[policy]`     | [`PolicySettings`]                     | the daemon and the strategy runs  |
 //! | `[plant]`      | [`SimConfig`]                          | every study and sim-serve         |
 //! | `[sensors]`    | [`SensorConfig`]                       | every study and sim-serve         |
+//! | `[engine]`     | [`EngineSettings`]                     | every study                       |
 //!
 //! A document is laid over the defaults of the command that reads it (the daemon's controller is not a
 //! study's): every field it leaves out keeps the command's value, which comes from Rust (nothing is
@@ -31,6 +32,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 pub use crate::error::SettingsError;
+use crate::physics::Engine;
 use crate::robot_sensors::SensorConfig;
 use crate::trial::TrialConfig;
 
@@ -58,8 +60,18 @@ impl PolicySettings {
     }
 }
 
+/// The physics engine a study's plant runs on. Laid over a trial first: the engine's own step and
+/// friction ([`TrialConfig::on_engine`]) are then the base that `[plant]` and the command line adjust
+/// (`[plant] friction` is the world's μ on either engine).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EngineSettings {
+    /// `rapier` (default) or `mujoco`.
+    pub name: Engine,
+}
+
 /// The sections a document may have, in the order of the table above.
-pub const SECTIONS: [&str; 6] = ["runtime", "controller", "estimator", "policy", "plant", "sensors"];
+pub const SECTIONS: [&str; 7] = ["runtime", "controller", "estimator", "policy", "plant", "sensors", "engine"];
 
 /// A document's sections, read once strictly (each section type refuses a field it does not have),
 /// so that an unknown field or a wrong type is refused with its line. A key that is not a section is
@@ -73,6 +85,7 @@ struct Shape {
     policy: Option<PolicySettings>,
     plant: Option<SimConfig>,
     sensors: Option<SensorConfig>,
+    engine: Option<EngineSettings>,
 }
 
 /// The document `text` as a table, its sections checked against their types (an error with its
@@ -252,9 +265,39 @@ impl Settings {
         Ok(sensors)
     }
 
-    /// Lays the document over a study's trial: `[controller]`, `[estimator]`, `[plant]` and
-    /// `[sensors]` over its controller, estimator, simulator and sensors, each validated.
+    /// This document with the command line's engine and friction laid over it (`[engine] name`,
+    /// `[plant] friction`), where given.
+    pub fn with_engine(&self, engine: Option<Engine>, friction: Option<f64>) -> Result<Settings, SettingsError> {
+        let mut over = toml::Table::new();
+        if let Some(engine) = engine {
+            over.insert("engine".into(), toml::Value::Table(toml::Table::from_iter([("name".to_string(), toml::Value::String(engine.name().into()))])));
+        }
+        if let Some(mu) = friction {
+            over.insert("plant".into(), toml::Value::Table(toml::Table::from_iter([("friction".to_string(), toml::Value::Float(mu))])));
+        }
+        let source = if self.source.is_empty() { Settings::COMMAND_LINE.to_string() } else { self.source.clone() };
+        self.laid_under(&over, &source)
+    }
+
+    /// The source of settings given on the command line only ([`Settings::with_engine`] over none).
+    pub const COMMAND_LINE: &'static str = "the command line";
+
+    /// The file the settings came from, if they came from one (not only from the command line).
+    pub fn document(&self) -> Option<&str> {
+        (!self.source.is_empty() && self.source != Settings::COMMAND_LINE && !self.is_empty()).then_some(self.source.as_str())
+    }
+
+    /// Lays the document over a study's trial: `[engine]` first (the engine's step and friction), then
+    /// `[controller]`, `[estimator]`, `[plant]` and `[sensors]` over its controller, estimator,
+    /// simulator and sensors, each validated.
     pub fn apply_to_trial(&self, trial: &mut TrialConfig) -> Result<(), SettingsError> {
+        if self.table.contains_key("engine") {
+            let engine = self.section("engine", &EngineSettings { name: trial.engine })?;
+            if !engine.name.available() {
+                return Err(self.error(format!("engine.name: this build has no {} engine: build with the `mujoco` feature (scripts/mujoco cargo build --release --features mujoco)", engine.name)));
+            }
+            *trial = trial.clone().on_engine(engine.name);
+        }
         trial.controller = self.section("controller", &trial.controller)?;
         trial.controller.validate().map_err(|e| self.error(format!("controller.{}: {}", e.field, e.reason)))?;
         trial.estimator = self.section("estimator", &trial.estimator)?;
@@ -274,9 +317,9 @@ impl Settings {
     }
 
     /// The sections a study reads.
-    pub const STUDY: [&'static str; 4] = ["controller", "estimator", "plant", "sensors"];
+    pub const STUDY: [&'static str; 5] = ["controller", "estimator", "plant", "sensors", "engine"];
     /// The sections a strategy run (a study that chooses its gaits) reads.
-    pub const STRATEGY: [&'static str; 5] = ["controller", "estimator", "policy", "plant", "sensors"];
+    pub const STRATEGY: [&'static str; 6] = ["controller", "estimator", "policy", "plant", "sensors", "engine"];
     /// The sections the daemon reads.
     pub const DAEMON: [&'static str; 4] = ["runtime", "controller", "estimator", "policy"];
     /// The sections a simulator serving the robot's interface reads.
@@ -288,6 +331,9 @@ impl Settings {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StudySettings {
+    /// The physics engine of the plant.
+    #[serde(default)]
+    pub engine: crate::physics::Engine,
     /// The controller.
     pub controller: ControllerConfig,
     /// The estimator.
@@ -301,7 +347,7 @@ pub struct StudySettings {
 impl StudySettings {
     /// The settings of `trial`.
     pub fn of(trial: &TrialConfig) -> StudySettings {
-        StudySettings { controller: trial.controller, estimator: trial.estimator, plant: trial.sim, sensors: trial.sensors }
+        StudySettings { engine: trial.engine, controller: trial.controller, estimator: trial.estimator, plant: trial.sim, sensors: trial.sensors }
     }
 }
 

@@ -10,7 +10,7 @@ use quadgait_gait_core::GaitId;
 use quadgait_metrics::{MeterSample, MotorMetrics, MotorSample, TrialMeter, TrialMetrics};
 use quadgait_model::{home_pose, Ground, RobotModel, Terrain, TerrainSpec, JOINT_COUNT};
 use quadgait_runtime::{CommandLimits, DriveCommand, GaitPolicy, HeightBySpeed, Motion, Perception, Runtime, RuntimeConfig, RuntimeState};
-use quadgait_sim_rapier::{ActuatorConfig, Actuators, SimConfig, SimError, Simulator};
+use quadgait_sim_rapier::{ActuatorConfig, Actuators, SimConfig, SimError};
 use serde::Serialize;
 
 use crate::behaviour::Behaviour;
@@ -18,7 +18,8 @@ use crate::closed_loop::ClosedLoop;
 use crate::error::TrialError;
 use crate::estimated::{EstimationErrors, EstimationReferee, FaultySensors, Faults, LateContactFault, StateSource};
 use crate::falls::{fall_check, FallThresholds};
-use crate::plant::{RapierPlant, RapierPlantConfig, Spawn};
+use crate::physics::{Engine, Physics};
+use crate::plant::{RapierPlant, RapierPlantConfig, Spawn, StudyPlant};
 use crate::rng::SeededRng;
 use crate::robot_sensors::SensorConfig;
 use crate::sensors::SensorNoise;
@@ -94,6 +95,11 @@ pub struct TrialConfig {
     pub push: Option<Push>,
     /// The runtime's behaviour: the studies' own, or the daemon's.
     pub behaviour: Behaviour,
+    /// The physics engine of the plant. Default Rapier. With MuJoCo, `sim.dt` is its physics step (and
+    /// the runtime's period), `sim.friction` the feet's and the ground's μ, `sim.actuators` only the
+    /// command delay and the motor model that costs the torques in watts (MuJoCo's motors are the
+    /// MJCF's, ideal within their control ranges). [`TrialConfig::on_engine`] sets the engine's defaults.
+    pub engine: Engine,
 }
 
 /// A shove of the base: an impulse at its centre of mass at one instant.
@@ -129,7 +135,17 @@ impl TrialConfig {
             start_gait: GaitId::Trot,
             push: None,
             behaviour: Behaviour::STUDY,
+            engine: Engine::Rapier,
         }
+    }
+
+    /// This trial on `engine` with the engine's own physics step and friction
+    /// ([`Engine::default_dt`], [`Engine::default_friction`]).
+    pub fn on_engine(mut self, engine: Engine) -> TrialConfig {
+        self.engine = engine;
+        self.sim.dt = engine.default_dt();
+        self.sim.friction = engine.default_friction();
+        self
     }
 
     /// This trial with the default actuators of `kind` (ideal, or the Go2's motors).
@@ -162,6 +178,9 @@ impl TrialConfig {
     /// Checks the trial's own settings (the simulator and controller check theirs when built); the
     /// error names the field.
     pub fn validate(&self) -> Result<(), TrialError> {
+        if !self.engine.available() {
+            return Err(TrialError::config("engine", format!("this build has no {} engine: build with the `mujoco` feature (scripts/mujoco cargo build --release --features mujoco)", self.engine)));
+        }
         if !(self.speed.is_finite() && self.speed >= 0.0 && self.speed <= 5.0) {
             return Err(TrialError::config("speed", format!("{} m/s is outside [0, 5]", self.speed)));
         }
@@ -230,6 +249,11 @@ pub struct TrialOutcome {
     pub stb: f64,
     /// Positive mechanical energy over the window (J).
     pub energy: f64,
+    /// The physics engine the numbers come from.
+    pub engine: Engine,
+    /// The ground's friction μ (nominal; each seed perturbs it): Rapier's ground, MuJoCo's feet and
+    /// ground alike.
+    pub friction: f64,
     /// The actuators of the simulated robot (the world the numbers come from).
     pub actuators: Actuators,
     /// Where the controller's state came from.
@@ -253,7 +277,7 @@ pub struct TrialOutcome {
 
 /// The metrics' view of the simulator's last step; `limited` has bit i set if joint i's torque was
 /// limited in it.
-fn meter_sample(sim: &Simulator, stride_start: bool, limited: u16) -> MeterSample<'_> {
+fn meter_sample(sim: &dyn Physics, stride_start: bool, limited: u16) -> MeterSample<'_> {
     let s = sim.state();
     let ground = sim.terrain();
     let power = sim.motor_power();
@@ -264,7 +288,7 @@ fn meter_sample(sim: &Simulator, stride_start: bool, limited: u16) -> MeterSampl
         limited_joints: limited.count_ones(),
     };
     MeterSample {
-        dt: sim.config().dt,
+        dt: sim.dt(),
         torques: sim.applied_torques(),
         joint_velocities: &s.qd,
         velocity: s.base_linear_velocity,
@@ -278,7 +302,7 @@ fn meter_sample(sim: &Simulator, stride_start: bool, limited: u16) -> MeterSampl
 }
 
 /// Velocity along the ground in the heading direction (m/s).
-pub fn forward_speed(sim: &Simulator) -> f64 {
+pub fn forward_speed(sim: &dyn Physics) -> f64 {
     let s = sim.state();
     let p = s.base_position;
     let along = sim.terrain().along_heading(p.x, p.y, s.roll_pitch_yaw().2);
@@ -323,12 +347,12 @@ struct Referee {
 
 impl Referee {
     /// After a physics step of `plant` under the runtime in `state`.
-    fn after_physics_step(&mut self, plant: &RapierPlant, state: &RuntimeState) {
+    fn after_physics_step(&mut self, plant: &StudyPlant, state: &RuntimeState) {
         if self.fall.is_some() {
             return;
         }
-        let sim = plant.simulator();
-        let dt = sim.config().dt;
+        let sim = plant.physics();
+        let dt = sim.dt();
         let d = forward_speed(sim) * dt;
         self.distance += d;
         let clock = state.controller().scheduler().clock();
@@ -349,7 +373,7 @@ impl Referee {
 pub struct TrialRun {
     /// The configuration.
     pub config: TrialConfig,
-    closed: ClosedLoop<FaultySensors<RapierPlant>>,
+    closed: ClosedLoop<FaultySensors<StudyPlant>>,
     terrain: Terrain,
     /// The noise source of the ground-truth state (`None` without noise).
     sensor_rng: Option<SeededRng>,
@@ -384,8 +408,17 @@ impl TrialRun {
         }
         let (x, y) = (rng.uniform(-p.position, p.position), rng.uniform(-p.position, p.position));
         let yaw = rng.uniform(-p.yaw, p.yaw);
-        let plant_config = RapierPlantConfig { sim: sim_config, sensors: config.sensors, seed: config.seed, imu_position: config.estimator.imu_position };
-        let plant = RapierPlant::new(model, &config.terrain, &plant_config, Spawn::Standing { q, x, y, yaw })?;
+        let spawn = Spawn::Standing { q, x, y, yaw };
+        let plant = match config.engine {
+            Engine::Rapier => {
+                let plant_config = RapierPlantConfig { sim: sim_config, sensors: config.sensors, seed: config.seed, imu_position: config.estimator.imu_position };
+                StudyPlant::Rapier(RapierPlant::new(model, &config.terrain, &plant_config, spawn)?)
+            }
+            #[cfg(feature = "mujoco")]
+            Engine::Mujoco => StudyPlant::Mujoco(Box::new(crate::mujoco_plant::MujocoPlant::new(model, &Terrain::new(&config.terrain), &sim_config, config.sensors, config.seed, spawn)?)),
+            #[cfg(not(feature = "mujoco"))]
+            Engine::Mujoco => unreachable!("validate refuses an engine the build lacks"),
+        };
         let delay = (config.sensor_delay / config.sim.dt).round() as usize;
         let estimated = config.state == StateSource::Estimated;
         let plant = FaultySensors::new(plant, config.faults, if estimated { delay } else { 0 });
@@ -413,9 +446,14 @@ impl TrialRun {
         })
     }
 
-    /// The simulator.
-    pub fn sim(&self) -> &Simulator {
-        self.closed.plant().inner().simulator()
+    /// The plant's physics: the engine's truth (state, terrain, contacts, torques, power).
+    pub fn sim(&self) -> &dyn Physics {
+        self.closed.plant().inner().physics()
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &StudyPlant {
+        self.closed.plant().inner()
     }
 
     /// The runtime's state.
@@ -439,13 +477,13 @@ impl TrialRun {
             && !self.pushed
             && t >= push.time - 1e-9
         {
-            self.closed.plant_mut().inner_mut().simulator_mut().apply_base_impulse(&Vector3::from(push.impulse))?;
+            self.closed.plant_mut().inner_mut().apply_base_impulse(&Vector3::from(push.impulse))?;
             self.pushed = true;
         }
         if let Some(slip) = self.config.faults.foot_slip {
             let on = t >= slip.time - 1e-9 && t < slip.time + slip.duration - 1e-9;
             if self.slipping != Some(on) {
-                self.closed.plant_mut().inner_mut().simulator_mut().set_foot_friction(slip.leg, on.then_some(slip.friction))?;
+                self.closed.plant_mut().inner_mut().set_foot_friction(slip.leg, on.then_some(slip.friction))?;
                 self.slipping = Some(on);
             }
         }
@@ -634,6 +672,8 @@ impl TrialRun {
             cot: metrics.cot,
             stb: metrics.stb,
             energy: metrics.energy,
+            engine: self.config.engine,
+            friction: self.config.sim.friction,
             actuators: self.config.sim.actuators.kind,
             state: self.config.state,
             behaviour: self.config.behaviour,

@@ -252,6 +252,17 @@ impl MujocoSim {
         std::array::from_fn(|i| (m.dof_damping()[self.layout.qvel[i]], m.dof_frictionloss()[self.layout.qvel[i]]))
     }
 
+    /// Gravity's magnitude (m/s²): the model's.
+    pub fn gravity(&self) -> f64 {
+        let g = self.data.model().opt().gravity;
+        Vector3::new(g[0], g[1], g[2]).norm()
+    }
+
+    /// The feet's centres, world frame (FR FL RR RL).
+    pub fn foot_positions(&self) -> [Vector3<f64>; LEG_COUNT] {
+        self.layout.feet.map(|g| Vector3::from(self.data.geom_xpos()[g]))
+    }
+
     /// The MJCF's sensors as MuJoCo computed them in the last step.
     pub fn sensors(&self) -> SensorData {
         let s = self.data.sensordata();

@@ -40,6 +40,8 @@ pub struct RunArgs {
     /// Go2's 500 Hz command loop).
     #[arg(long, allow_negative_numbers = true)]
     command_delay: Option<f64>,
+    #[command(flatten)]
+    engine: EngineArgs,
     /// Age of the state the controller reads (ms, whole 1 ms steps; default 0).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     sensor_delay: f64,
@@ -99,6 +101,32 @@ pub fn recorder_for(record: Option<&std::path::Path>, live: bool, model: &RobotM
     }
 }
 
+/// The engine a study runs on, and the friction of its world.
+#[derive(Args, Debug, Clone, Copy, Default)]
+pub struct EngineArgs {
+    /// The physics engine: rapier (quadgait's Go2; the default) or mujoco (Unitree's MJCF in MuJoCo
+    /// 3.17, stepping 2 ms; a build with `--features mujoco`, through scripts/mujoco; docs/engines.md).
+    /// Over a settings document's `[engine] name`.
+    #[arg(long)]
+    pub engine: Option<quadgait_harness::Engine>,
+    /// Friction μ of the world: Rapier's ground; MuJoCo's feet and ground alike. Default: the engine's
+    /// model (Rapier 0.8, Unitree's MJCF 0.4).
+    #[arg(long, allow_negative_numbers = true)]
+    pub friction: Option<f64>,
+}
+
+impl EngineArgs {
+    /// `settings` with `--engine` and `--friction` laid over it.
+    pub fn settings(&self, settings: Settings) -> Result<Settings, CliError> {
+        if let Some(mu) = self.friction
+            && !(mu.is_finite() && (0.0..=2.0).contains(&mu))
+        {
+            return Err(CliError::Input(format!("--friction: {mu} is outside [0, 2]")));
+        }
+        settings.with_engine(self.engine, self.friction).map_err(super::settings_error)
+    }
+}
+
 /// A result with the settings it ran with beside its fields.
 #[derive(serde::Serialize)]
 pub struct WithSettings<'a, T: serde::Serialize> {
@@ -114,7 +142,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     config.duration = args.duration;
     config.seed = args.seed;
     config.sim.actuators = ActuatorConfig::of(args.actuators);
-    let settings = super::load_settings(args.config.as_deref(), "quadgait run", &Settings::STUDY)?;
+    let settings = args.engine.settings(super::load_settings(args.config.as_deref(), "quadgait run", &Settings::STUDY)?)?;
     settings.apply_to_trial(&mut config).map_err(super::settings_error)?;
     if let Some(ms) = args.command_delay {
         config.sim.actuators.command_delay = ms * 1e-3;
@@ -171,7 +199,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&result);
     }
-    outln!("{} at {:.2} m/s on {} (seed {})", args.gait, args.speed, args.terrain, args.seed);
+    outln!("{} at {:.2} m/s on {} (seed {}; {}, friction {})", args.gait, args.speed, args.terrain, args.seed, outcome.engine, outcome.friction);
     match &outcome.fall_reason {
         None => outln!("success      yes"),
         Some(reason) => outln!("success      no: {reason}"),
@@ -217,6 +245,8 @@ pub struct TransitionArgs {
     /// The robot's actuators: ideal or go2 (docs/actuators.md).
     #[arg(long, default_value = "go2")]
     actuators: Actuators,
+    #[command(flatten)]
+    engine: EngineArgs,
     /// Where the controller's state comes from: estimated (the Go2's simulated IMU and encoders through
     /// the state estimator, and its ground plane under the feet) or ground-truth (the simulator's state
     /// and terrain); docs/estimation.md.
@@ -243,7 +273,7 @@ pub fn transition(args: &TransitionArgs) -> Result<(), CliError> {
     }
     let mut config = TransitionConfig::new(args.sequence.clone(), args.speed);
     config.trial = config.trial.with_actuators(args.actuators).with_state(args.state);
-    super::load_settings(args.config.as_deref(), "quadgait transition", &Settings::STUDY)?.apply_to_trial(&mut config.trial).map_err(super::settings_error)?;
+    args.engine.settings(super::load_settings(args.config.as_deref(), "quadgait transition", &Settings::STUDY)?)?.apply_to_trial(&mut config.trial).map_err(super::settings_error)?;
     config.ts = args.ts;
     config.hold = args.hold;
     config.trial.seed = args.seed;
@@ -266,7 +296,7 @@ pub fn transition(args: &TransitionArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&outcome);
     }
-    outln!("sequence     {} at {:.2} m/s", outcome.reached.join(" → "), args.speed);
+    outln!("sequence     {} at {:.2} m/s ({}, friction {})", outcome.reached.join(" → "), args.speed, config.trial.engine, config.trial.sim.friction);
     match &outcome.fall_reason {
         None if outcome.success => outln!("success      yes"),
         None => outln!("success      no: the sequence was not completed"),
@@ -302,6 +332,8 @@ pub struct MatrixArgs {
     /// The robot's actuators: ideal or go2 (docs/actuators.md).
     #[arg(long, default_value = "go2")]
     actuators: Actuators,
+    #[command(flatten)]
+    engine: EngineArgs,
     /// Where the controller's state comes from: estimated (the Go2's simulated IMU and encoders through
     /// the state estimator, and its ground plane under the feet) or ground-truth (the simulator's state
     /// and terrain); docs/estimation.md.
@@ -333,7 +365,7 @@ pub fn matrix(args: &MatrixArgs) -> Result<(), CliError> {
         super::check_output_file("--out", path)?;
     }
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let settings = super::load_settings(args.config.as_deref(), "quadgait matrix", &Settings::STUDY)?;
+    let settings = args.engine.settings(super::load_settings(args.config.as_deref(), "quadgait matrix", &Settings::STUDY)?)?;
     let plan = acceptance::MatrixPlan { seeds: args.seeds, duration: args.duration, jobs, required_only: !args.all, actuators: ActuatorConfig::of(args.actuators), state: args.state, behaviour: args.behaviour, settings };
     let resolved = plan.resolved_settings().map_err(super::settings_error)?;
     let cells = acceptance::run_matrix(&RobotModel::go2(), &GaitId::ALL, &acceptance::MATRIX_TERRAINS, &plan).map_err(experiment_error)?;
@@ -347,7 +379,7 @@ pub fn matrix(args: &MatrixArgs) -> Result<(), CliError> {
     outln!("{text}");
     let required: Vec<_> = cells.iter().filter(|c| c.required).collect();
     let full = required.iter().filter(|c| c.successes == c.trials).count();
-    outln!("actuators: {}; state: {}; behaviour: {}", args.actuators, args.state, args.behaviour);
+    outln!("engine: {}, friction {}; actuators: {}; state: {}; behaviour: {}", resolved.engine, resolved.plant.friction, args.actuators, args.state, args.behaviour);
     outln!("required cells with every trial successful: {full} of {}", required.len());
     for c in required.iter().filter(|c| c.successes < c.trials) {
         outln!("  {} {:.1} m/s on {}: {}/{} ({})", c.gait, c.speed, c.terrain, c.successes, c.trials, c.first_failure.as_deref().unwrap_or(""));

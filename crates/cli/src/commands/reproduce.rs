@@ -52,6 +52,8 @@ pub struct ReproduceArgs {
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    engine: super::locomotion::EngineArgs,
 }
 
 pub fn reproduce(args: &ReproduceArgs) -> Result<(), CliError> {
@@ -60,7 +62,7 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<(), CliError> {
     if jobs == 0 {
         return Err(CliError::Input("--jobs: must be at least 1".into()));
     }
-    let settings = super::load_settings(args.config.as_deref(), "quadgait reproduce", &quadgait_harness::Settings::STRATEGY)?;
+    let settings = args.engine.settings(super::load_settings(args.config.as_deref(), "quadgait reproduce", &quadgait_harness::Settings::STRATEGY)?)?;
     settings.policy().map_err(super::settings_error)?;
     settings.study(args.actuators, args.state).map_err(super::settings_error)?;
     // An unusable output folder is the user's input, found before any work.

@@ -79,6 +79,8 @@ pub struct StrategyArgs {
     /// Print the result as JSON.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    engine: super::locomotion::EngineArgs,
 }
 
 pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
@@ -87,7 +89,7 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
     if args.runs == 0 {
         return Err(CliError::Input("--runs: must be at least 1".into()));
     }
-    let settings = super::load_settings(args.config.as_deref(), "quadgait strategy", &quadgait_harness::Settings::STRATEGY)?;
+    let settings = args.engine.settings(super::load_settings(args.config.as_deref(), "quadgait strategy", &quadgait_harness::Settings::STRATEGY)?)?;
     let policy = settings.policy().map_err(super::settings_error)?;
     settings.study(args.actuators, args.state).map_err(super::settings_error)?;
     let course = if args.course.ends_with(".toml") { Course::from_toml_file(std::path::Path::new(&args.course)) } else { Course::named(&args.course) }.map_err(|e| CliError::Input(format!("--course: {e}")))?;

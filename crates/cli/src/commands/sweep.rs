@@ -58,6 +58,14 @@ pub struct SweepArgs {
     /// default, or ground-truth; docs/estimation.md).
     #[arg(long)]
     state: Option<quadgait_harness::StateSource>,
+    /// The physics engine, overriding the configuration's `engine`: rapier or mujoco (a build with
+    /// `--features mujoco`; docs/engines.md).
+    #[arg(long)]
+    engine: Option<quadgait_harness::Engine>,
+    /// Friction μ of the world, overriding the configuration's `friction` (Rapier: the ground's;
+    /// MuJoCo: the feet's and the ground's; default the engine's model: 0.8, 0.4).
+    #[arg(long, allow_negative_numbers = true)]
+    friction: Option<f64>,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -78,6 +86,8 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     if let Some(state) = args.state {
         config.state = state;
     }
+    config.settings = config.settings.with_engine(args.engine, args.friction).map_err(super::settings_error)?;
+    config.validate().map_err(|e| CliError::Input(format!("quadgait sweep: {e}")))?;
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if jobs == 0 {
         return Err(CliError::Input("--jobs: must be at least 1".into()));

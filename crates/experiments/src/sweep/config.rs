@@ -1,7 +1,7 @@
 //! What a sweep covers, read from TOML (unknown fields are rejected, not ignored).
 
 use quadgait_gait_core::{GaitId, TerrainClass};
-use quadgait_harness::{Actuators, Settings, StateSource};
+use quadgait_harness::{Actuators, Settings, StateSource, TrialConfig};
 use quadgait_model::{Section, Sections, Terrain, TerrainSpec};
 use serde::{Deserialize, Serialize};
 
@@ -28,8 +28,11 @@ pub const CROSSING_REPETITIONS: u32 = 3;
 /// actuators = "go2"                  # or "ideal" (docs/actuators.md)
 /// state = "estimated"                # or "ground-truth" (docs/estimation.md)
 ///
-/// [controller]                       # any section of a settings document (docs/settings.md),
-/// mu = 0.5                           # laid over every trial's defaults
+/// [engine]                           # any section of a settings document (docs/settings.md),
+/// name = "mujoco"                    # laid over every trial's defaults; "rapier" by default
+///
+/// [controller]
+/// mu = 0.5
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -151,13 +154,24 @@ struct RawSweepConfig {
     policy: Option<toml::Value>,
     plant: Option<toml::Value>,
     sensors: Option<toml::Value>,
+    engine: Option<toml::Value>,
 }
 
 impl SweepConfig {
     /// The settings every trial runs with: a trial's defaults in this sweep's world with the settings
     /// document laid over them.
     pub fn resolved_settings(&self) -> Result<quadgait_harness::StudySettings, quadgait_harness::SettingsError> {
-        self.settings.study(self.actuators, self.state)
+        Ok(quadgait_harness::StudySettings::of(&self.trial(GaitId::Trot, 1.0, TerrainSpec::Flat, 0)?))
+    }
+
+    /// One trial of this sweep: the sweep's actuators, state and duration, the settings document
+    /// (its engine first) over them.
+    pub fn trial(&self, gait: GaitId, speed: f64, terrain: TerrainSpec, seed: u64) -> Result<TrialConfig, quadgait_harness::SettingsError> {
+        let mut trial = TrialConfig::new(gait, speed, terrain).with_actuators(self.actuators).with_state(self.state);
+        trial.duration = self.duration;
+        trial.seed = seed;
+        self.settings.apply_to_trial(&mut trial)?;
+        Ok(trial)
     }
 
     /// The CI subset: trot and trot-run at 0.5 and 1.5 m/s on flat ground, one repetition, 2 s windows.

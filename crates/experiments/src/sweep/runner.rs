@@ -12,7 +12,7 @@ use rayon::prelude::*;
 
 use super::config::{SweepConfig, TrialKey};
 use super::results::{read_results, ResultsError, ResultsWriter, SweepHeader, SweepRow, RESULTS_FILE};
-use quadgait_harness::{TrialConfig, TrialError, TrialOutcome, TrialRun};
+use quadgait_harness::{TrialError, TrialOutcome, TrialRun};
 
 use super::config::SweepConfigError;
 
@@ -81,10 +81,7 @@ pub enum SweepError {
 /// run anywhere (other threads, other processes, other machines) and give the same rows.
 pub fn run_sweep_trial(model: &RobotModel, config: &SweepConfig, key: &TrialKey, stop: &AtomicBool) -> Option<SweepRow> {
     sweep_row(key, || {
-        let mut trial = TrialConfig::new(key.gait, key.speed, key.terrain).with_actuators(config.actuators).with_state(config.state);
-        trial.duration = config.duration;
-        trial.seed = key.seed;
-        config.settings.apply_to_trial(&mut trial)?;
+        let trial = config.trial(key.gait, key.speed, key.terrain, key.seed)?;
         TrialRun::new(model, trial)?.run_until_stopped(stop)
     })
 }
