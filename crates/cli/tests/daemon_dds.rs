@@ -415,12 +415,13 @@ fn stands_the_unitree_mujoco_go2_up_and_lies_it_down_on_sigint_in_lock_step() {
 
 /// A 20 s walk of `gait` at `speed` against unitree_mujoco in lock-step at the daemon's defaults: no
 /// fall, no fault, it stops and lies down, the true mean speed while walking within 10 % of the
-/// command and the estimated distance within 10 % of the true one.
-fn walks_the_unitree_mujoco_go2_for_20_s_in_lock_step(test: &str, gait: &str, speed: f64) {
+/// command and the estimated distance within 10 % of the true one. The true mean speed (m/s), or
+/// `None` where the test could not run.
+fn walks_the_unitree_mujoco_go2_for_20_s_in_lock_step(test: &str, gait: &str, speed: f64) -> Option<f64> {
     let told = speed * breakage().1;
     let args = format!("{LOCKSTEP_DAEMON} --speed {told} --gait {gait} --duration 20");
-    let Some(run) = against_unitree_mujoco(test, LOCKSTEP_SIM, &args, &lockstep_ending(None), true) else { return };
-    let verdict = || -> Result<String, String> {
+    let run = against_unitree_mujoco(test, LOCKSTEP_SIM, &args, &lockstep_ending(None), true)?;
+    let verdict = || -> Result<(String, f64), String> {
         run.ended_well()?;
         let walk_time = run.daemon["walk_time"].as_f64().ok_or("no walk_time in the daemon's summary")?;
         within("walking time (s)", walk_time, 20.0, 0.02)?;
@@ -429,10 +430,13 @@ fn walks_the_unitree_mujoco_go2_for_20_s_in_lock_step(test: &str, gait: &str, sp
         within("true mean speed (m/s)", walked / walk_time, speed, 0.1)?;
         let estimated = run.daemon["distance"].as_f64().ok_or("no distance in the daemon's summary")?;
         within("estimated distance (m)", estimated, walked, 0.1)?;
-        Ok(format!("{gait} {speed} m/s: walked {walked:.2} m (estimated {estimated:.2} m) in {walk_time:.2} s"))
+        Ok((format!("{gait} {speed} m/s: walked {walked:.2} m (estimated {estimated:.2} m) in {walk_time:.2} s"), walked / walk_time))
     };
     match verdict() {
-        Ok(line) => eprintln!("unitree_mujoco, lock-step: {line}"),
+        Ok((line, mean)) => {
+            eprintln!("unitree_mujoco, lock-step: {line}");
+            Some(mean)
+        }
         Err(why) => panic!("{test}: {why}\n{}", run.detail),
     }
 }
@@ -442,9 +446,23 @@ fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_lock_step() {
     walks_the_unitree_mujoco_go2_for_20_s_in_lock_step("trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_lock_step", "trot", 0.5);
 }
 
+/// Beside the run over DDS, the same Go2 in process (`run --engine mujoco`, the MuJoCo plant: the same
+/// MJCF and library, quadgait's own driver law and sensor path) under the daemon's behaviour: the two
+/// true mean speeds agree within 3 %. What differs is the DDS path's: the stand-up from lying, the MPC
+/// a period late, headless.py's sensors without noise.
 #[test]
 fn trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s_in_lock_step() {
-    walks_the_unitree_mujoco_go2_for_20_s_in_lock_step("trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s_in_lock_step", "trot", 1.0);
+    let Some(over_dds) = walks_the_unitree_mujoco_go2_for_20_s_in_lock_step("trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s_in_lock_step", "trot", 1.0) else { return };
+    if !cfg!(feature = "mujoco") {
+        return;
+    }
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_quadgait")).args(["run", "--engine", "mujoco", "--behaviour", "daemon", "--gait", "trot", "--speed", "1.0", "--duration", "20", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let in_process: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(in_process["success"], true, "{in_process}");
+    let mean = in_process["mean_speed"].as_f64().unwrap();
+    within("in-process MuJoCo mean speed (m/s) against unitree_mujoco's over DDS", mean, over_dds, 0.03).unwrap();
+    eprintln!("trot 1.0 m/s: {over_dds:.3} m/s over DDS, {mean:.3} m/s in process");
 }
 
 /// The walk starts as a trot for its first second (the runtime's rule, docs/daemon.md).

@@ -181,6 +181,9 @@ impl TrialConfig {
         if !self.engine.available() {
             return Err(TrialError::config("engine", format!("this build has no {} engine: build with the `mujoco` feature (scripts/mujoco cargo build --release --features mujoco)", self.engine)));
         }
+        if self.engine == Engine::Mujoco && self.faults.foot_slip.is_some() {
+            return Err(TrialError::config("faults.foot_slip", "a foot slip is injected on the Rapier engine only".into()));
+        }
         if !(self.speed.is_finite() && self.speed >= 0.0 && self.speed <= 5.0) {
             return Err(TrialError::config("speed", format!("{} m/s is outside [0, 5]", self.speed)));
         }
