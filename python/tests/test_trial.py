@@ -174,3 +174,20 @@ def test_a_bad_setting_raises_naming_its_section_and_field(tmp_path):
     bad.write_text("[sensors]\nimu_rat = 250\n")
     with pytest.raises(quadgait.ConfigError, match=r"bad.toml:2: \[sensors\]: unknown field `imu_rat`"):
         quadgait.run_trial(duration=0.5, config=bad)
+
+
+def test_a_trial_on_mujoco_names_its_engine_and_friction_and_the_time_series_is_the_engine_s():
+    rapier = quadgait.run_trial(gait="trot", speed=1.0, duration=1.0, seed=2)
+    mujoco = quadgait.run_trial(gait="trot", speed=1.0, duration=1.0, seed=2, engine="mujoco")
+    assert (rapier.engine, rapier.friction) == ("rapier", 0.8)
+    assert (mujoco.engine, mujoco.friction, mujoco.success) == ("mujoco", 0.4, True)
+    assert mujoco.settings["engine"] == "mujoco" and mujoco.settings["plant"]["dt"] == 0.002
+    # MuJoCo steps 2 ms: half the samples of Rapier's 1 ms over the same simulated time.
+    assert abs(len(mujoco.timeseries["time"]) * 2 - len(rapier.timeseries["time"])) <= 2
+    assert mujoco.cot != rapier.cot
+    grippy = quadgait.run_trial(gait="trot", speed=1.0, duration=1.0, seed=2, engine="mujoco", friction=0.8)
+    assert grippy.friction == 0.8 and grippy.cot != mujoco.cot
+    with pytest.raises(quadgait.ConfigError, match="engine"):
+        quadgait.run_trial(duration=0.5, engine="bullet")
+    with pytest.raises(quadgait.ConfigError, match="friction"):
+        quadgait.run_trial(duration=0.5, friction="high")

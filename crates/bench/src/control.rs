@@ -103,6 +103,8 @@ pub fn bench_control(model: &RobotModel, ticks: usize) -> Result<ControlBench, B
 /// The closed loop (simulator + controller + MPC + metrics) of a 1 m/s trot on flat ground.
 #[derive(Clone, Debug, Serialize)]
 pub struct LoopBench {
+    /// The physics engine.
+    pub engine: quadgait_harness::Engine,
     /// Time step of the simulator and the controller (s).
     pub dt: f64,
     /// Rapier solver substeps per step.
@@ -147,8 +149,8 @@ pub struct LoopBench {
 /// Runs the 1 m/s trot (window `duration` s) `repeats` times on the simulator settings `sim` and the
 /// state from `state`; the controller runs at the simulator's time step. On estimated state each repeat
 /// is followed by the same trial on ground-truth state, for the ratio of their real-time factors.
-pub fn bench_loop(model: &RobotModel, sim: SimConfig, duration: f64, repeats: usize, state: StateSource) -> Result<LoopBench, BenchError> {
-    let mut config = TrialConfig::new(GaitId::Trot, 1.0, quadgait_model::TerrainSpec::Flat).with_state(state);
+pub fn bench_loop(model: &RobotModel, sim: SimConfig, engine: quadgait_harness::Engine, duration: f64, repeats: usize, state: StateSource) -> Result<LoopBench, BenchError> {
+    let mut config = TrialConfig::new(GaitId::Trot, 1.0, quadgait_model::TerrainSpec::Flat).with_state(state).on_engine(engine);
     config.duration = duration;
     config.sim = sim;
     config.controller.dt = sim.dt;
@@ -167,6 +169,7 @@ pub fn bench_loop(model: &RobotModel, sim: SimConfig, duration: f64, repeats: us
     let rtf = median(&mut rtfs);
     let o = &outcomes[outcomes.len() / 2];
     Ok(LoopBench {
+        engine,
         dt: sim.dt,
         substeps: sim.substeps,
         pgs_iterations: sim.pgs_iterations,

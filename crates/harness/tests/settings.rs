@@ -148,3 +148,29 @@ fn the_documented_example_is_a_valid_document() {
     settings.apply_to_trial(&mut t).unwrap();
     assert!(t.sensors.foot_forces && t.sim.friction == 0.6);
 }
+
+#[test]
+fn an_engine_section_comes_first_and_the_plant_and_command_line_adjust_it() {
+    let doc = parse("[engine]\nname = \"mujoco\"\n").unwrap();
+    let mut t = trial();
+    let applied = doc.apply_to_trial(&mut t);
+    if !cfg!(feature = "mujoco") {
+        assert!(applied.unwrap_err().reason.contains("this build has no mujoco engine"));
+        return;
+    }
+    applied.unwrap();
+    assert_eq!((t.engine, t.sim.dt, t.sim.friction), (quadgait_harness::Engine::Mujoco, 0.002, 0.4));
+    // `[plant]` is laid over the engine's step and friction; the command line's friction over both.
+    let finer = parse("[engine]\nname = \"mujoco\"\n\n[plant]\ndt = 0.001\nfriction = 0.6\n").unwrap();
+    let mut t = trial();
+    finer.apply_to_trial(&mut t).unwrap();
+    assert_eq!((t.sim.dt, t.sim.friction), (0.001, 0.6));
+    let mut t = trial();
+    finer.with_engine(None, Some(0.9)).unwrap().apply_to_trial(&mut t).unwrap();
+    assert_eq!((t.engine, t.sim.friction), (quadgait_harness::Engine::Mujoco, 0.9));
+    let mut t = trial();
+    Settings::default().with_engine(Some(quadgait_harness::Engine::Mujoco), None).unwrap().apply_to_trial(&mut t).unwrap();
+    assert_eq!(StudySettings::of(&t).engine, quadgait_harness::Engine::Mujoco);
+    let e = parse("[engine]\nname = \"bullet\"\n").unwrap_err();
+    assert!(e.to_string().contains("settings.toml:2") && e.to_string().contains("unknown variant `bullet`"), "{e}");
+}

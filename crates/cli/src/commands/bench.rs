@@ -46,9 +46,13 @@ pub struct BenchArgs {
     /// control: ticks timed.
     #[arg(long, default_value_t = 5000)]
     ticks: usize,
-    /// sim, loop: time step of the simulator (and the controller) (s).
-    #[arg(long, default_value_t = 0.001, allow_negative_numbers = true)]
-    dt: f64,
+    /// sim, loop: time step of the simulator (and the controller) (s; default the engine's: Rapier
+    /// 0.001, MuJoCo 0.002).
+    #[arg(long, allow_negative_numbers = true)]
+    dt: Option<f64>,
+    /// loop: the physics engine, rapier or mujoco (a build with `--features mujoco`; docs/engines.md).
+    #[arg(long, default_value = "rapier")]
+    engine: quadgait_harness::Engine,
     /// sim, loop: Rapier solver substeps per step (default: the simulator's, 2).
     #[arg(long)]
     substeps: Option<usize>,
@@ -95,8 +99,13 @@ fn check(args: &BenchArgs) -> Result<(), CliError> {
     if args.ticks == 0 {
         return bad("--ticks: must be at least 1".into());
     }
-    if !(args.dt.is_finite() && args.dt > 0.0 && args.dt <= 0.005) {
-        return bad(format!("--dt: {} s is outside (0, 0.005]", args.dt));
+    if let Some(dt) = args.dt
+        && !(dt.is_finite() && dt > 0.0 && dt <= 0.005)
+    {
+        return bad(format!("--dt: {dt} s is outside (0, 0.005]"));
+    }
+    if args.engine != quadgait_harness::Engine::Rapier && !matches!(args.target, BenchTarget::Loop) {
+        return bad(format!("--engine {}: only `bench loop` runs on another engine than Rapier", args.engine));
     }
     for (name, value) in [("--substeps", args.substeps), ("--pgs-iterations", args.pgs_iterations)] {
         if let Some(n) = value
@@ -122,7 +131,8 @@ fn run_err(e: impl std::fmt::Display) -> CliError {
 fn sim_config(args: &BenchArgs) -> SimConfig {
     let defaults = SimConfig::default();
     SimConfig {
-        dt: args.dt,
+        dt: args.dt.unwrap_or(args.engine.default_dt()),
+        friction: args.engine.default_friction(),
         substeps: args.substeps.unwrap_or(defaults.substeps),
         pgs_iterations: args.pgs_iterations.unwrap_or(defaults.pgs_iterations),
         actuators: quadgait_harness::ActuatorConfig::of(args.actuators),
@@ -170,14 +180,14 @@ fn control(args: &BenchArgs, model: &RobotModel) -> Result<ControlBench, CliErro
 }
 
 fn closed_loop(args: &BenchArgs, model: &RobotModel) -> Result<LoopBench, CliError> {
-    let b = bench::bench_loop(model, sim_config(args), args.duration, args.repeats, args.state).map_err(run_err)?;
+    let b = bench::bench_loop(model, sim_config(args), args.engine, args.duration, args.repeats, args.state).map_err(run_err)?;
     if !args.json {
         if let (Some(g), Some(r)) = (b.ground_truth_rtf, b.rtf_ratio) {
             outln!("loop on estimated state: real-time factor {:.1} against {:.1} on ground truth (medians, repeats interleaved): ratio {:.2}", b.rtf, g, r);
         }
         outln!(
-            "loop ({} actuators): real-time factor {:.1} median over {} runs (min {:.1}, max {:.1}) of a {:.1} s trial, dt {} s, {} substeps × {} PGS iterations; trot at {:.3} m/s, CoT {:.4}, STB {:.4}{}; MPC {:.1} solves per simulated s, {:.3} ms each, {:.0} % of the wall time",
-            b.actuators, b.rtf, b.repeats, b.rtf_min, b.rtf_max, b.sim_time, b.dt, b.substeps, b.pgs_iterations, b.mean_speed, b.cot, b.stb,
+            "loop ({} engine, {} actuators): real-time factor {:.1} median over {} runs (min {:.1}, max {:.1}) of a {:.1} s trial, dt {} s{}; trot at {:.3} m/s, CoT {:.4}, STB {:.4}{}; MPC {:.1} solves per simulated s, {:.3} ms each, {:.0} % of the wall time",
+            b.engine, b.actuators, b.rtf, b.repeats, b.rtf_min, b.rtf_max, b.sim_time, b.dt, if b.engine == quadgait_harness::Engine::Rapier { format!(", {} substeps × {} PGS iterations", b.substeps, b.pgs_iterations) } else { String::new() }, b.mean_speed, b.cot, b.stb,
             if b.success { "" } else { " (fell)" },
             b.mpc_solves_per_s, b.mpc_mean_ms, 100.0 * b.mpc_share
         );
