@@ -42,6 +42,16 @@ fn a_run_names_its_engine_and_friction_and_a_bad_friction_is_refused() {
     let grippy = json(&quadgait(&["run", "--engine", "mujoco", "--friction", "0.8", "--duration", "1", "--json"]));
     assert_eq!(grippy["friction"].as_f64(), Some(0.8));
     assert_ne!(grippy["cot"], mujoco["cot"], "the friction reaches MuJoCo's contacts");
+    // A recording's summary names the engine too.
+    let dir = temp("record");
+    let file = dir.join("run.mcap");
+    let recorded = json(&quadgait(&["run", "--engine", "mujoco", "--duration", "1", "--record", file.to_str().unwrap(), "--json"]));
+    assert_eq!(recorded["cot"], mujoco["cot"], "a recorded run is the same run");
+    let bytes = std::fs::read(&file).unwrap();
+    let summary = mcap::MessageStream::new(&bytes).unwrap().map(|m| m.unwrap()).find(|m| m.channel.topic == "/summary").expect("a /summary message");
+    let summary: serde_json::Value = serde_json::from_slice(&summary.data).unwrap();
+    assert_eq!((summary["engine"].as_str(), summary["settings"]["engine"].as_str()), (Some("mujoco"), Some("mujoco")));
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
