@@ -147,3 +147,12 @@ def test_a_sweeps_settings_reach_its_trials_and_its_results_header(tmp_path):
     assert header["settings"]["controller"]["f_max"] == 220.0
     with pytest.raises(quadgait.ConfigError, match="unknown field `imu_rat`"):
         quadgait.sweep(speeds=[0.5], gaits=["trot"], terrains=["flat"], reps=1, duration=0.5, sensors={"imu_rat": 250.0})
+
+
+def test_a_sweep_on_mujoco_records_its_engine_in_its_results_header(tmp_path):
+    frame = quadgait.sweep(speeds=[0.5], gaits=["trot"], terrains=["flat"], reps=1, duration=1.0, jobs=1, out=tmp_path, engine="mujoco", friction=0.8)
+    assert list(frame["success"]) == [True]
+    header = json.loads((tmp_path / "results.jsonl").read_text().splitlines()[0])
+    assert header["settings"]["engine"] == "mujoco" and header["settings"]["plant"]["friction"] == 0.8
+    rapier = quadgait.sweep(speeds=[0.5], gaits=["trot"], terrains=["flat"], reps=1, duration=1.0, jobs=1)
+    assert list(frame["cot"]) != list(rapier["cot"])
