@@ -45,6 +45,11 @@ impl Engine {
         }
     }
 
+    /// Whether this is the default engine, Rapier.
+    pub fn is_rapier(&self) -> bool {
+        *self == Engine::Rapier
+    }
+
     /// Whether this build has the engine (MuJoCo needs the `mujoco` feature).
     pub fn available(self) -> bool {
         match self {

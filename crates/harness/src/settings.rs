@@ -331,8 +331,9 @@ impl Settings {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StudySettings {
-    /// The physics engine of the plant.
-    #[serde(default)]
+    /// The physics engine of the plant (left out of files for Rapier, so that a result written before
+    /// the choice existed reads, and resumes, as Rapier's).
+    #[serde(default, skip_serializing_if = "crate::physics::Engine::is_rapier")]
     pub engine: crate::physics::Engine,
     /// The controller.
     pub controller: ControllerConfig,

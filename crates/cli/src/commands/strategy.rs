@@ -128,7 +128,7 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
     let sensing = TerrainSensing::for_state(args.state, args.estimate_terrain);
     let stop = stop_flag();
     let plan = StrategyPlan { course: course.clone(), runs: args.runs, seed: args.seed, seeds: SeedSet::Development, sensing, actuators: args.actuators, state: args.state, jobs, settings };
-    plan.resolved_settings().map_err(super::settings_error)?;
+    let engine = plan.resolved_settings().map_err(super::settings_error)?.engine;
     let result = strategy_experiment(&model, &maps, &methods, &plan, &args.out, &stop).map_err(|e| {
         if stop.load(std::sync::atomic::Ordering::Relaxed) { CliError::Interrupted("interrupted: finished runs are kept; run the same command again to resume".into()) } else { experiment_error(e) }
     })?;
@@ -144,7 +144,7 @@ pub fn strategy(args: &StrategyArgs) -> Result<(), CliError> {
         return print_json(&result);
     }
     let speeds = if course.draws_speeds() { "speeds from [0.3, 2.7] m/s".to_string() } else { "the course's speed profile".to_string() };
-    outln!("{} runs per method on {} with {} actuators on {} state, {speeds} (seed {}):", args.runs, course.name, args.actuators, args.state, args.seed);
+    outln!("{} runs per method on {} ({} engine) with {} actuators on {} state, {speeds} (seed {}):", args.runs, course.name, engine, args.actuators, args.state, args.seed);
     let paper = if methods == Method::TABLE_I { paper_table(&course.terrain) } else { None };
     out!("{}", table_markdown(&result.table, paper));
     outln!("written to {}", args.out.display());
