@@ -66,3 +66,29 @@ fn replace_once(xml: &mut String, what: &str, with: &str) -> Result<(), MujocoEr
         n => Err(MujocoError::Model(format!("the Go2's MJCF holds `{what}` {n} times, not once"))),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn geoms(xml: &str) -> Vec<&str> {
+        xml.lines().filter(|l| l.trim_start().starts_with("<geom name=\"ground")).collect()
+    }
+
+    #[test]
+    fn each_section_is_a_box_and_one_with_its_own_friction_decides_its_contacts() {
+        let terrain = Terrain::parse("friction-change:at=3,mu=0.2").unwrap();
+        let xml = scene_xml(&terrain, 0.002, None).unwrap();
+        let ground = geoms(&xml);
+        assert_eq!(ground.len(), terrain.segments().len());
+        let own: Vec<_> = ground.iter().filter(|g| g.contains("priority=\"2\"")).collect();
+        assert_eq!(own.len(), 1, "{ground:?}");
+        assert!(own[0].contains("friction=\"0.2 0.02 0.01\""), "{}", own[0]);
+        // Without a friction given the feet's decide the rest: the model's own, untouched.
+        assert!(xml.contains(FOOT_FRICTION) && xml.contains("timestep=\"0.002\""));
+        // With one, the feet and the other sections take it.
+        let given = scene_xml(&terrain, 0.002, Some(0.8)).unwrap();
+        assert!(given.contains("friction=\"0.8 0.02 0.01\"") && !given.contains(FOOT_FRICTION));
+        assert_eq!(geoms(&given).iter().filter(|g| g.contains("friction=\"0.8 0.005 0.0001\"")).count(), ground.len() - 1);
+    }
+}
