@@ -42,13 +42,15 @@ mod robot_sensors;
 mod sensors;
 mod settings;
 mod stand;
+mod study_plant;
 mod terrain_scan;
 mod timeseries;
 mod trial;
 
 pub use closed_loop::ClosedLoop;
 pub use error::{TrialConfigError, TrialError};
-pub use plant::{lying_pose, Plant, RapierPlant, RapierPlantConfig, Spawn, StudyPlant};
+pub use plant::{lying_pose, Plant, RapierPlant, RapierPlantConfig, Spawn};
+pub use study_plant::StudyPlant;
 pub use physics::{Engine, Physics};
 #[cfg(feature = "mujoco")]
 pub use mujoco_plant::MujocoPlant;
