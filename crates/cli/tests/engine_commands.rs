@@ -42,6 +42,9 @@ fn a_run_names_its_engine_and_friction_and_a_bad_friction_is_refused() {
     let grippy = json(&quadgait(&["run", "--engine", "mujoco", "--friction", "0.8", "--duration", "1", "--json"]));
     assert_eq!(grippy["friction"].as_f64(), Some(0.8));
     assert_ne!(grippy["cot"], mujoco["cot"], "the friction reaches MuJoCo's contacts");
+    // A transition on MuJoCo records it in its settings.
+    let transition = json(&quadgait(&["transition", "--engine", "mujoco", "--sequence", "trot,walk", "--speed", "0.5", "--hold", "1", "--json"]));
+    assert_eq!(transition["settings"]["engine"], "mujoco", "{transition}");
     // A recording's summary names the engine too.
     let dir = temp("record");
     let file = dir.join("run.mcap");

@@ -126,9 +126,9 @@ fn check_quick_reproduction(out: &Path) {
             assert!(t["cot"].as_f64().is_some_and(|c| c > 0.0) && t["stb"].as_f64().is_some_and(|s| s > 0.0), "{f}: {t}");
         }
     }
-    // The default world, named in every file: the Go2's motors on estimated state.
+    // The default world, named in every file: the Go2's motors on estimated state, on Rapier.
     let findings: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("findings.json")).unwrap()).unwrap();
-    assert_eq!(findings["world"], "go2 / mechanical / estimated");
+    assert_eq!(findings["world"], "rapier / go2 / mechanical / estimated");
     let strategy: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("strategy/up-down.json")).unwrap()).unwrap();
     assert_eq!(strategy["state"], "estimated");
     let map: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("map.json")).unwrap()).unwrap();

@@ -25,8 +25,9 @@ use crate::strategy_files::{paper_table, statistics_markdown, table_markdown, ta
 /// The findings file of a reproduction (`findings.json`), read by another's ablation table.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct FindingsFile {
-    /// The world, energy and state: "go2 / mechanical / estimated", "ideal / mechanical /
-    /// ground-truth", … (files written before the state existed say only the first two: ground truth).
+    /// The engine, world, energy and state: "rapier / go2 / mechanical / estimated", "mujoco / go2 /
+    /// mechanical / estimated", … (files written before the engine existed leave it out: Rapier; those
+    /// written before the state existed say only the world and the energy: ground truth).
     pub world: String,
     /// Quick or full.
     pub quick: bool,
@@ -270,7 +271,7 @@ fn ablation_table(this: &FindingsFile, others: &[PathBuf]) -> Result<String, Str
         }
         files.push(f);
     }
-    let mut out = String::from("## Which findings survive real motors and estimated state (ablation)\n\nEach of the paper's findings and Table I orderings on flat-slope, in each world (actuators / the CoT the maps and orderings use / the controller's state; files without a state are ground truth): ✓ holds, ✗ does not, · not checked there.\n\n| finding |");
+    let mut out = String::from("## Which findings survive another engine, real motors and estimated state (ablation)\n\nEach of the paper's findings and Table I orderings on flat-slope, in each world (engine / actuators / the CoT the maps and orderings use / the controller's state; files without an engine are Rapier's, files without a state are ground truth): ✓ holds, ✗ does not, · not checked there.\n\n| finding |");
     for f in &files {
         let _ = write!(out, " {} |", f.world);
     }
