@@ -158,7 +158,8 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
 
     say("report");
     let mut report = String::new();
-    let engine = config.settings.study(config.actuators, config.state).map_err(|e| stage("report")(e.to_string()))?.engine;
+    let resolved = config.settings.study(config.actuators, config.state).map_err(|e| stage("report")(e.to_string()))?;
+    let (engine, friction) = (resolved.engine, resolved.plant.friction);
     let _ = writeln!(report, "# quadgait reproduces \"A Novel Multi-Gait Strategy for Stable and Efficient Quadruped Robot Locomotion\"\n");
     let _ = writeln!(
         report,
@@ -222,6 +223,9 @@ pub fn reproduce(model: &RobotModel, config: &ReproduceConfig, stop: &std::sync:
     }
     let _ = writeln!(report, "{}", crate::reproduce_strategy::adaptive_section(&inclines, &strategies, &new_courses, family.as_ref(), config.seeds, ours));
     let mut world = format!("{} / {} / {} / {}", engine, config.actuators, config.energy, config.state);
+    if friction != engine.default_friction() {
+        world.push_str(&format!(" / μ {friction}"));
+    }
     if let Some(document) = config.settings.document() {
         world.push_str(&format!(" / {document}"));
     }
@@ -250,10 +254,13 @@ fn args_text(config: &ReproduceConfig) -> String {
     if let Some(document) = config.settings.document() {
         let _ = write!(s, " --config {document}");
     }
-    if let Ok(settings) = config.settings.study(config.actuators, config.state)
-        && settings.engine != quadgait_harness::Engine::Rapier
-    {
-        let _ = write!(s, " --engine {}", settings.engine);
+    if let Ok(settings) = config.settings.study(config.actuators, config.state) {
+        if settings.engine != quadgait_harness::Engine::Rapier {
+            let _ = write!(s, " --engine {}", settings.engine);
+        }
+        if settings.plant.friction != settings.engine.default_friction() {
+            let _ = write!(s, " --friction {}", settings.plant.friction);
+        }
     }
     s
 }
