@@ -7,11 +7,11 @@
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use quadgait_estimation::JointReading;
-use quadgait_model::{MotorCommand, RobotModel, RobotState, Terrain, JOINT_COUNT, LEG_COUNT};
+use quadgait_model::{FootContact, MotorCommand, RobotModel, RobotState, Terrain, JOINT_COUNT, LEG_COUNT};
 use quadgait_runtime::SensorFrame;
 use quadgait_sim_mujoco::{MujocoConfig, MujocoError, MujocoSim};
 use quadgait_sim_rapier::actuator::MotorPower;
-use quadgait_sim_rapier::{FootContact, SimConfig, SimError};
+use quadgait_sim_rapier::{SimConfig, SimError};
 
 use crate::physics::{Engine, Physics};
 use crate::plant::{frame_of, lying_pose, Plant, Spawn};
@@ -129,7 +129,7 @@ impl Physics for MujocoPlant {
         self.sim.foot_positions()
     }
     fn foot_contacts(&self) -> [FootContact; LEG_COUNT] {
-        self.sim.foot_contacts().map(|c| FootContact { in_contact: c.in_contact, normal_force: c.normal_force, normal: c.normal })
+        self.sim.foot_contacts()
     }
     /// quadgait's model posed at MuJoCo's base pose and joint angles (MuJoCo's own bodies are Unitree's).
     fn body_poses(&self) -> Vec<Isometry3<f64>> {

@@ -2,9 +2,9 @@
 //! plant's engine (never the runtime's), the same for each engine.
 
 use nalgebra::{Isometry3, Vector3};
-use quadgait_model::{RobotModel, RobotState, Terrain, JOINT_COUNT, LEG_COUNT};
+use quadgait_model::{FootContact, RobotModel, RobotState, Terrain, JOINT_COUNT, LEG_COUNT};
 use quadgait_sim_rapier::actuator::MotorPower;
-use quadgait_sim_rapier::{FootContact, Simulator};
+use quadgait_sim_rapier::Simulator;
 use serde::{Deserialize, Serialize};
 
 /// The physics engine a plant runs on.

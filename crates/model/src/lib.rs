@@ -42,7 +42,7 @@ pub use robot::{
 };
 pub use ground::{Ground, GroundPlane};
 pub use home::{home_pose, HOME_LEG};
-pub use state::RobotState;
+pub use state::{FootContact, RobotState};
 pub use terrain::{Terrain, TerrainSegment};
 pub use terrain_spec::{Section, Sections, TerrainError, TerrainSpec, MAX_SECTIONS};
 

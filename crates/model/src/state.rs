@@ -54,3 +54,15 @@ impl RobotState {
             && self.q.iter().chain(self.qd.iter()).all(|v| v.is_finite())
     }
 }
+
+/// One foot's contact with the ground during the last physics step, as a simulator reports it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FootContact {
+    /// True if the ground pushed on the foot.
+    pub in_contact: bool,
+    /// Normal contact force (N).
+    pub normal_force: f64,
+    /// Direction of the normal force on the foot (unit, world frame, from the ground into the foot);
+    /// zero when not in contact. Friction forces are not reported.
+    pub normal: Vector3<f64>,
+}

@@ -36,7 +36,8 @@ mod scene;
 mod simulator;
 
 pub use scene::{scene_xml, GO2_MJCF};
-pub use simulator::{FootContact, MujocoConfig, MujocoSim, SensorData, StepReport};
+pub use quadgait_model::FootContact;
+pub use simulator::{MujocoConfig, MujocoSim, SensorData, StepReport};
 
 /// What can go wrong in the MuJoCo engine.
 #[derive(Debug, thiserror::Error)]

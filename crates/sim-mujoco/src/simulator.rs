@@ -2,7 +2,7 @@
 
 use mujoco_rs::prelude::*;
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
-use quadgait_model::{Ground, MotorCommand, RobotState, Terrain, JOINT_COUNT, LEG_COUNT, LEG_NAMES};
+use quadgait_model::{FootContact, Ground, MotorCommand, RobotState, Terrain, JOINT_COUNT, LEG_COUNT, LEG_NAMES};
 
 use crate::scene::scene_xml;
 use crate::MujocoError;
@@ -53,17 +53,6 @@ impl MujocoConfig {
         }
         Ok(steps.round() as usize)
     }
-}
-
-/// The contact of one foot with the ground in the last step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct FootContact {
-    /// True if the ground pushed on the foot.
-    pub in_contact: bool,
-    /// Normal contact force (N).
-    pub normal_force: f64,
-    /// Direction of the normal force on the foot (unit, world frame); zero when not in contact.
-    pub normal: Vector3<f64>,
 }
 
 /// What the Go2's IMU and joint sensors of the MJCF read (`imu_quat`, `imu_gyro`, `imu_acc` at the

@@ -13,17 +13,7 @@ use crate::config::SimConfig;
 use crate::error::SimError;
 use crate::convert::{pose_from_rapier, pose_to_rapier, rot_from_rapier, vec_from_rapier, vec_to_rapier};
 
-/// One foot's contact with the terrain during the last step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct FootContact {
-    /// True if the terrain pushed on the foot.
-    pub in_contact: bool,
-    /// Normal contact force (N).
-    pub normal_force: f64,
-    /// Direction of the normal force on the foot (unit, world frame, from the ground into the foot);
-    /// zero when not in contact. Friction forces are not reported.
-    pub normal: Vector3<f64>,
-}
+pub use quadgait_model::FootContact;
 
 /// What one step did with the commanded torques.
 #[derive(Clone, Copy, Debug, PartialEq)]
