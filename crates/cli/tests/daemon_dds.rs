@@ -454,6 +454,7 @@ fn trots_the_unitree_mujoco_go2_at_0_5_m_s_for_20_s_in_lock_step() {
 fn trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s_in_lock_step() {
     let Some(over_dds) = walks_the_unitree_mujoco_go2_for_20_s_in_lock_step("trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s_in_lock_step", "trot", 1.0) else { return };
     if !cfg!(feature = "mujoco") {
+        skip("trots_the_unitree_mujoco_go2_at_1_0_m_s_for_20_s_in_lock_step: the in-process comparison", "built without the `mujoco` feature", Cause::MissingDependency);
         return;
     }
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_quadgait")).args(["run", "--engine", "mujoco", "--behaviour", "daemon", "--gait", "trot", "--speed", "1.0", "--duration", "20", "--json"]).output().unwrap();

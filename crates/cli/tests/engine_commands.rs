@@ -5,6 +5,18 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+#[path = "../../../tests/support/skip.rs"]
+mod skip;
+
+/// Whether this build has the MuJoCo engine; a test that needs it says it is skipped otherwise (a
+/// failure on CI, whose suite builds every feature).
+fn with_mujoco(test: &str) -> bool {
+    if !cfg!(feature = "mujoco") {
+        skip::skip(test, "built without the `mujoco` feature (scripts/mujoco cargo test --features mujoco)", skip::Cause::MissingDependency);
+    }
+    cfg!(feature = "mujoco")
+}
+
 fn quadgait(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_quadgait")).args(args).output().expect("run quadgait")
 }
@@ -59,7 +71,7 @@ fn a_run_names_its_engine_and_friction_and_a_bad_friction_is_refused() {
 
 #[test]
 fn a_sweep_on_mujoco_records_its_engine_and_does_not_resume_on_another() {
-    if !cfg!(feature = "mujoco") {
+    if !with_mujoco("a_sweep_on_mujoco_records_its_engine_and_does_not_resume_on_another") {
         return;
     }
     let dir = temp("sweep");
@@ -80,7 +92,7 @@ fn a_sweep_on_mujoco_records_its_engine_and_does_not_resume_on_another() {
 
 #[test]
 fn a_matrix_on_mujoco_says_so_above_its_tables() {
-    if !cfg!(feature = "mujoco") {
+    if !with_mujoco("a_matrix_on_mujoco_says_so_above_its_tables") {
         return;
     }
     let dir = temp("matrix");
